@@ -1,0 +1,211 @@
+"""Inverse use of response surfaces: which coded factor settings give the measured value.
+
+With k factors and one response the points that hit a target form a (k-1)-dimensional
+set, so "the" calibrated point is a choice. :func:`solve_target` reports the whole set
+(sampled), its extent per factor, the factors the target cannot identify, and the point
+picked by a stated rule; if the target is outside what the box can give it says so and
+which way the ranges should move. :func:`solve_targets` combines several responses.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from itertools import product
+
+import numpy as np
+from scipy import optimize
+
+from ._json import plain
+from .response_surface import ResponseSurface
+
+RULES = {
+    "nearest_centre": "Of all points in the coded box whose prediction equals the target, "
+                      "the one nearest the design centre (smallest Euclidean norm in coded units).",
+}
+
+
+@dataclass(frozen=True, eq=False)
+class TargetSolution:
+    """Result of :func:`solve_target`; all points in coded units, factors in column order.
+
+    ``point`` is the chosen solution, or the best reachable point when ``reachable`` is
+    False (then ``direction`` gives, per factor, +1/-1 to shift its range up/down and 0
+    where moving it does not help). ``samples`` are points of the solution set, ``extent``
+    its min/max per factor, ``unidentified`` the factors whose extent covers more than
+    ``span_fraction`` of [-1, 1]. ``interval`` is the prediction interval at ``point``.
+    """
+
+    names: list[str]
+    target: float
+    reachable: bool
+    rule: str
+    rule_description: str
+    point: np.ndarray
+    predicted: float
+    interval: tuple[float, float]
+    alpha: float
+    gradient: np.ndarray
+    box_range: tuple[float, float]
+    samples: np.ndarray
+    extent: dict[str, tuple[float, float]]
+    unidentified: list[str]
+    direction: dict[str, int] | None
+
+    def to_dict(self) -> dict:
+        return plain({f: getattr(self, f) for f in self.__dataclass_fields__})
+
+
+@dataclass(frozen=True, eq=False)
+class MultiTargetSolution:
+    """Result of :func:`solve_targets`: the coded point minimising the weighted sum of
+    squared standardised errors (prediction - target) / std_dev, with per-response
+    predictions, standardised errors and prediction intervals."""
+
+    names: list[str]
+    point: np.ndarray
+    targets: dict[str, float]
+    weights: dict[str, float]
+    predicted: dict[str, float]
+    standardized_errors: dict[str, float]
+    intervals: dict[str, tuple[float, float]]
+    objective: float
+    rule: str
+    rule_description: str
+
+    def to_dict(self) -> dict:
+        return plain({f: getattr(self, f) for f in self.__dataclass_fields__})
+
+
+def solve_target(surface: ResponseSurface, target: float, rule: str = "nearest_centre",
+                 n_samples: int = 100, seed: int = 0, alpha: float = 0.05,
+                 span_fraction: float = 0.5) -> TargetSolution:
+    """Solve ``surface.predict(x) == target`` for x in [-1, 1]^k (see module docstring)."""
+    if rule not in RULES:
+        raise ValueError(f"rule must be one of {sorted(RULES)}, not {rule!r}")
+    k = len(surface.names)
+    rng = np.random.default_rng(seed)
+    starts = _starts(k, rng, 20)
+    low_value, low_point = _extreme(surface, +1, starts)
+    high_value, high_point = _extreme(surface, -1, starts)
+    tol = 1e-6 * max(1.0, abs(target), high_value - low_value)
+    reachable = low_value - tol <= target <= high_value + tol
+    samples = np.empty((0, k))
+    extent, unidentified, direction = {}, [], None
+    if reachable:
+        level = {"type": "eq", "fun": lambda x: surface.predict(x)[0] - target,
+                 "jac": surface.gradient}
+        samples = _on_level(rng.uniform(-1, 1, (n_samples, k)), surface, level, tol)
+        if len(samples) == 0:  # only the extremes touch the target
+            samples = np.array([low_point if target - low_value < high_value - target else high_point])
+        by_norm = samples[np.argsort(np.linalg.norm(samples, axis=1))[:5]]
+        point = _best(lambda x: x @ x, lambda x: 2 * x, by_norm, surface, level, tol, samples)
+        for i, name in enumerate(surface.names):
+            ends = [_best(lambda x, s=s: s * x[i], lambda x, s=s: s * np.eye(k)[i],
+                          samples[[np.argmin(s * samples[:, i])]], surface, level, tol,
+                          samples)[i] for s in (+1, -1)]
+            extent[name] = (float(ends[0]), float(ends[1]))
+            if ends[1] - ends[0] > 2 * span_fraction:
+                unidentified.append(name)
+    else:
+        below = target < low_value
+        point = low_point if below else high_point
+        side = -1.0 if below else +1.0
+        grad = surface.gradient(point)
+        at_bound = np.abs(point) > 1 - 1e-6
+        moves = np.where(at_bound & (np.sign(grad) * side * np.sign(point) > 0), np.sign(point), 0)
+        direction = dict(zip(surface.names, map(int, moves)))
+    lo, hi = surface.prediction_interval(point, alpha=alpha)
+    return TargetSolution(
+        names=surface.names, target=float(target), reachable=bool(reachable), rule=rule,
+        rule_description=RULES[rule], point=point, predicted=float(surface.predict(point)[0]),
+        interval=(float(lo[0]), float(hi[0])), alpha=alpha, gradient=surface.gradient(point),
+        box_range=(low_value, high_value), samples=samples, extent=extent,
+        unidentified=unidentified, direction=direction)
+
+
+def solve_targets(surfaces: dict[str, ResponseSurface], targets: dict[str, float],
+                  weights: dict[str, float] | None = None, n_starts: int = 50, seed: int = 0,
+                  alpha: float = 0.05) -> MultiTargetSolution:
+    """Several responses at once: minimise sum_r w_r ((y_r(x) - t_r) / s_r)^2 over the
+    coded box, s_r the residual std dev of surface r; among (near-)equal minima take the
+    point nearest the centre. All surfaces must share the same factors."""
+    names = {tuple(s.names) for s in surfaces.values()}
+    if len(names) != 1 or set(targets) != set(surfaces):
+        raise ValueError("surfaces must share their factors and each needs one target")
+    weights = {r: 1.0 for r in surfaces} if weights is None else dict(weights)
+    scale = {r: s.std_dev for r, s in surfaces.items()}
+    if not all(np.isfinite(v) and v > 0 for v in scale.values()):
+        raise ValueError("every surface needs a positive residual std dev to standardise errors")
+
+    def objective(x):
+        z = [(surfaces[r].predict(x)[0] - targets[r]) / scale[r] for r in surfaces]
+        return float(sum(weights[r] * zr ** 2 for r, zr in zip(surfaces, z)))
+
+    def jac(x):
+        return sum(2 * weights[r] * (surfaces[r].predict(x)[0] - targets[r]) / scale[r] ** 2
+                   * surfaces[r].gradient(x) for r in surfaces)
+
+    k = len(next(iter(names)))
+    starts = _starts(k, np.random.default_rng(seed), n_starts)
+    fits = [optimize.minimize(objective, x0, jac=jac, method="L-BFGS-B", bounds=[(-1, 1)] * k)
+            for x0 in starts]
+    best = min(fits, key=lambda f: f.fun)
+    floor = {"type": "ineq", "fun": lambda x: best.fun + 1e-8 * (1 + best.fun) - objective(x),
+             "jac": lambda x: -jac(x)}
+    near = optimize.minimize(lambda x: x @ x, best.x, jac=lambda x: 2 * x, method="SLSQP",
+                             bounds=[(-1, 1)] * k, constraints=[floor])
+    point = near.x if near.success and floor["fun"](near.x) >= -1e-9 else best.x
+    predicted = {r: float(s.predict(point)[0]) for r, s in surfaces.items()}
+    intervals = {}
+    for r, s in surfaces.items():
+        lo, hi = s.prediction_interval(point, alpha=alpha)
+        intervals[r] = (float(lo[0]), float(hi[0]))
+    return MultiTargetSolution(
+        names=list(next(iter(names))), point=point, targets=dict(targets), weights=weights,
+        predicted=predicted,
+        standardized_errors={r: (predicted[r] - targets[r]) / scale[r] for r in surfaces},
+        intervals=intervals, objective=objective(point), rule="nearest_centre",
+        rule_description="Minimum weighted sum of squared standardised errors; among equal "
+                         "minima, the point nearest the design centre.")
+
+
+def _starts(k: int, rng, n: int) -> np.ndarray:
+    """Centre, the corners (when few) and random points of the coded box."""
+    corners = np.array(list(product((-1.0, 1.0), repeat=k))) if k <= 6 else np.empty((0, k))
+    return np.vstack([np.zeros((1, k)), corners, rng.uniform(-1, 1, (n, k))])
+
+
+def _extreme(surface, sign: int, starts) -> tuple[float, np.ndarray]:
+    """Minimum (sign=+1) or maximum (sign=-1) prediction over the box, multi-start."""
+    fits = [optimize.minimize(lambda x: sign * surface.predict(x)[0], x0,
+                              jac=lambda x: sign * surface.gradient(x), method="L-BFGS-B",
+                              bounds=[(-1, 1)] * len(x0)) for x0 in starts]
+    best = min(fits, key=lambda f: f.fun)
+    return float(sign * best.fun), np.clip(best.x, -1, 1)
+
+
+def _feasible(x, surface, level, tol) -> bool:
+    return bool(np.all(np.abs(x) <= 1 + 1e-9) and abs(level["fun"](x)) <= tol)
+
+
+def _on_level(starts, surface, level, tol) -> np.ndarray:
+    """Project each start onto the target level set (nearest point, inside the box)."""
+    points = []
+    for x0 in starts:
+        fit = optimize.minimize(lambda x: (x - x0) @ (x - x0), x0, jac=lambda x: 2 * (x - x0),
+                                method="SLSQP", bounds=[(-1, 1)] * len(x0), constraints=[level])
+        if _feasible(fit.x, surface, level, tol):
+            points.append(np.clip(fit.x, -1, 1))
+    return np.array(points).reshape(-1, len(starts[0]))
+
+
+def _best(fun, jac, starts, surface, level, tol, fallback) -> np.ndarray:
+    """Minimise ``fun`` on the level set inside the box from several starts; the best
+    feasible result, or the best of ``fallback`` points if no run converges."""
+    candidates = list(fallback)
+    for x0 in starts:
+        fit = optimize.minimize(fun, x0, jac=jac, method="SLSQP",
+                                bounds=[(-1, 1)] * len(x0), constraints=[level])
+        if _feasible(fit.x, surface, level, tol):
+            candidates.append(np.clip(fit.x, -1, 1))
+    return min(candidates, key=fun)

@@ -1,0 +1,47 @@
+"""Heap profile figure for the report: surface points and fitted slopes of every sector."""
+
+from __future__ import annotations
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.figure import Figure  # noqa: E402
+
+from dem_calib.responses.angle_of_repose import HeapAngle  # noqa: E402
+
+
+def plot_heap_profile(heap: HeapAngle, ax=None, title: str | None = None) -> Figure:
+    """Plot radius vs height above the plate (mm) per sector with its fitted line.
+
+    Draws on `ax` if given (returning its figure), else on a new figure. The dashed
+    verticals mark the fit range; the legend gives angle +- spread, H and R98.
+    """
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(6, 4))
+    else:
+        fig = ax.figure
+    r_fit = np.array(heap.fit_range) * 1e3
+    for i, s in enumerate(heap.sectors):
+        color = f"C{i % 10}"
+        label = f"{s.theta_deg[0]:.0f}-{s.theta_deg[1]:.0f} deg: {s.angle_deg:.1f}"
+        ax.plot(np.array(s.r) * 1e3, np.array(s.height) * 1e3, ".", color=color, ms=4, label=label)
+        ax.plot(r_fit, s.intercept * 1e3 + s.slope * r_fit, "-", color=color, lw=1)
+    for r in r_fit:
+        ax.axvline(r, color="0.6", ls="--", lw=0.8)
+    ax.set_xlabel("radius from heap axis (mm)")
+    ax.set_ylabel("surface height above plate (mm)")
+    ax.set_xlim(left=0)
+    ax.set_ylim(bottom=0)
+    ax.set_title(title or "heap profile")
+    ax.text(
+        0.98, 0.97,
+        f"angle {heap.angle_deg:.1f} ± {heap.angle_std_deg:.1f} deg\n"
+        f"H {heap.height * 1e3:.1f} mm, R98 {heap.r98 * 1e3:.1f} mm\n"
+        f"atan(H/R98) {heap.height_angle_deg:.1f} deg",
+        transform=ax.transAxes, ha="right", va="top", fontsize=8,
+    )
+    ax.legend(fontsize=6, loc="lower left", title="sector: angle (deg)", title_fontsize=6)
+    return fig

@@ -187,16 +187,13 @@ def _fit(coded: pd.DataFrame, y: np.ndarray, terms, model: str, alpha: float) ->
         factors=dict(zip(letters, coded.columns)), model=model, terms=tuple(terms),
         coefficients=dict(zip(exog.columns, map(float, ols.params))),
         params=np.asarray(ols.params, dtype=float), conf_int=ci,
-        anova=anova, r2=float(ols.rsquared), adj_r2=_adj_r2(ols), pred_r2=pred_r2,
+        anova=anova, r2=float(ols.rsquared),
+        adj_r2=float(ols.rsquared_adj) if ols.df_resid > 0 else np.nan, pred_r2=pred_r2,
         press=press, adeq_precision=adeq, std_dev=std_dev, mean=float(np.mean(y)),
         cv_percent=float(100.0 * std_dev / np.mean(y)), warnings=[], coded=coded, y=y,
         leverage=leverage, ols=ols)
     surface.warnings.extend(_warnings(surface, alpha))
     return surface
-
-
-def _adj_r2(ols) -> float:
-    return float(ols.rsquared_adj) if ols.df_resid > 0 else np.nan
 
 
 def _warnings(s: ResponseSurface, alpha: float) -> list[str]:

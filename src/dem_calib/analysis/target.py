@@ -94,17 +94,19 @@ def solve_target(surface: ResponseSurface, target: float, rule: str = "nearest_c
     if reachable:
         level = {"type": "eq", "fun": lambda x: surface.predict(x)[0] - target,
                  "jac": surface.gradient}
-        samples = _on_level(rng.uniform(-1, 1, (n_samples, k)), surface, level, tol)
-        if len(samples) == 0:  # only the extremes touch the target
+        samples = _on_level(rng.uniform(-1, 1, (n_samples, k)), level, tol)
+        if len(samples) == 0:  # only an extreme touches the target
             samples = np.array([low_point if target - low_value < high_value - target else high_point])
         by_norm = samples[np.argsort(np.linalg.norm(samples, axis=1))[:5]]
-        point = _best(lambda x: x @ x, lambda x: 2 * x, by_norm, surface, level, tol, samples)
+        point = _best(lambda x: x @ x, lambda x: 2 * x, by_norm, level, tol, samples)
         for i, name in enumerate(surface.names):
-            ends = [_best(lambda x, s=s: s * x[i], lambda x, s=s: s * np.eye(k)[i],
-                          samples[[np.argmin(s * samples[:, i])]], surface, level, tol,
-                          samples)[i] for s in (+1, -1)]
-            extent[name] = (float(ends[0]), float(ends[1]))
-            if ends[1] - ends[0] > 2 * span_fraction:
+            e = np.eye(k)[i]  # minimise, then maximise, x_i over the solution set
+            low = _best(lambda x, e=e: x @ e, lambda x, e=e: e,
+                        samples[[samples[:, i].argmin()]], level, tol, samples)[i]
+            high = _best(lambda x, e=e: -x @ e, lambda x, e=e: -e,
+                         samples[[samples[:, i].argmax()]], level, tol, samples)[i]
+            extent[name] = (float(low), float(high))
+            if high - low > 2 * span_fraction:
                 unidentified.append(name)
     else:
         below = target < low_value
@@ -184,28 +186,28 @@ def _extreme(surface, sign: int, starts) -> tuple[float, np.ndarray]:
     return float(sign * best.fun), np.clip(best.x, -1, 1)
 
 
-def _feasible(x, surface, level, tol) -> bool:
+def _feasible(x, level, tol) -> bool:
     return bool(np.all(np.abs(x) <= 1 + 1e-9) and abs(level["fun"](x)) <= tol)
 
 
-def _on_level(starts, surface, level, tol) -> np.ndarray:
+def _on_level(starts, level, tol) -> np.ndarray:
     """Project each start onto the target level set (nearest point, inside the box)."""
     points = []
     for x0 in starts:
         fit = optimize.minimize(lambda x: (x - x0) @ (x - x0), x0, jac=lambda x: 2 * (x - x0),
                                 method="SLSQP", bounds=[(-1, 1)] * len(x0), constraints=[level])
-        if _feasible(fit.x, surface, level, tol):
+        if _feasible(fit.x, level, tol):
             points.append(np.clip(fit.x, -1, 1))
     return np.array(points).reshape(-1, len(starts[0]))
 
 
-def _best(fun, jac, starts, surface, level, tol, fallback) -> np.ndarray:
+def _best(fun, jac, starts, level, tol, fallback) -> np.ndarray:
     """Minimise ``fun`` on the level set inside the box from several starts; the best
     feasible result, or the best of ``fallback`` points if no run converges."""
     candidates = list(fallback)
     for x0 in starts:
         fit = optimize.minimize(fun, x0, jac=jac, method="SLSQP",
                                 bounds=[(-1, 1)] * len(x0), constraints=[level])
-        if _feasible(fit.x, surface, level, tol):
+        if _feasible(fit.x, level, tol):
             candidates.append(np.clip(fit.x, -1, 1))
     return min(candidates, key=fun)

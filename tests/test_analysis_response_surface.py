@@ -223,5 +223,5 @@ def test_reduce_drops_insignificant_terms_but_keeps_hierarchy():
     rng = np.random.default_rng(5)
     y = 10 + 2 * x[:, 1] + 3 * x[:, 0] ** 2 + rng.normal(0, 0.1, len(x))  # A^2 without A
     s = reduce(fit_response_surface(pd.DataFrame(x, columns=NAMES), y), alpha=0.1)
-    assert s.model == "reduced quadratic"
+    assert s.model == "reduced quadratic" and s.alpha == 0.05
     assert set(s.coefficients) == {"Intercept", "A", "B", "A^2"}

@@ -25,7 +25,8 @@ class ResponseSurface:
     ``factors`` maps letters to factor names in column order; ``coefficients`` and
     ``conf_int`` are keyed by Design-Expert labels ('Intercept', 'A', 'AB', 'A^2');
     ``params`` holds the same coefficients as an array (intercept first, then ``terms``).
-    ``pred_r2`` and ``adeq_precision`` are None where undefined.
+    ``pred_r2`` and ``adeq_precision`` are None where undefined. ``alpha`` is the level
+    of ``conf_int`` (1 - alpha) and of the lack-of-fit warning.
     """
 
     factors: dict[str, str]
@@ -47,6 +48,7 @@ class ResponseSurface:
     coded: pd.DataFrame
     y: np.ndarray
     leverage: np.ndarray
+    alpha: float
     fit_summary: pd.DataFrame | None = None
     ols: object = field(default=None, repr=False)
 
@@ -99,7 +101,8 @@ class ResponseSurface:
             "anova": self.anova,
             "r2": self.r2, "adj_r2": self.adj_r2, "pred_r2": self.pred_r2, "press": self.press,
             "adeq_precision": self.adeq_precision, "std_dev": self.std_dev,
-            "mean": self.mean, "cv_percent": self.cv_percent, "warnings": self.warnings,
+            "mean": self.mean, "cv_percent": self.cv_percent, "alpha": self.alpha,
+            "warnings": self.warnings,
             "design": {"coded": self.coded.to_numpy(), "y": self.y},
             "fit_summary": self.fit_summary,
         })
@@ -113,7 +116,8 @@ def fit_response_surface(coded, y, model: str = "quadratic", names=None,
     factors get letters A, B, C ... in column order. ``"auto"`` builds Design-Expert's
     fit summary (sequential F tests linear -> 2FI -> quadratic, lack of fit, adjusted
     and predicted R2) and returns the highest-order non-aliased model whose added terms
-    are significant at ``alpha``; the table is in ``fit_summary``.
+    are significant at ``alpha``; the table is in ``fit_summary``. ``alpha`` is also the
+    level of the coefficient intervals and of the lack-of-fit warning.
     """
     coded, y = _design(coded, y, names)
     if model == "auto":
@@ -135,7 +139,7 @@ def reduce(surface: ResponseSurface, alpha: float = 0.1) -> ResponseSurface:
             return surface
         terms.remove(max(candidates, key=candidates.get))
         model = surface.model if surface.model.startswith("reduced") else f"reduced {surface.model}"
-        surface = _fit(surface.coded, surface.y, tuple(terms), model, alpha)
+        surface = _fit(surface.coded, surface.y, tuple(terms), model, surface.alpha)
 
 
 def _design(coded, y, names) -> tuple[pd.DataFrame, np.ndarray]:
@@ -191,12 +195,12 @@ def _fit(coded: pd.DataFrame, y: np.ndarray, terms, model: str, alpha: float) ->
         adj_r2=float(ols.rsquared_adj) if ols.df_resid > 0 else np.nan, pred_r2=pred_r2,
         press=press, adeq_precision=adeq, std_dev=std_dev, mean=float(np.mean(y)),
         cv_percent=float(100.0 * std_dev / np.mean(y)), warnings=[], coded=coded, y=y,
-        leverage=leverage, ols=ols)
-    surface.warnings.extend(_warnings(surface, alpha))
+        leverage=leverage, alpha=alpha, ols=ols)
+    surface.warnings.extend(_warnings(surface))
     return surface
 
 
-def _warnings(s: ResponseSurface, alpha: float) -> list[str]:
+def _warnings(s: ResponseSurface) -> list[str]:
     rows = s.anova.set_index("term")
     pe, lof, resid = rows.loc["Pure error"], rows.loc["Lack of fit"], rows.loc["Residual"]
     out = []
@@ -222,7 +226,7 @@ def _warnings(s: ResponseSurface, alpha: float) -> list[str]:
     elif np.isfinite(s.adj_r2) and s.adj_r2 - s.pred_r2 > 0.2:
         out.append(f"Predicted R2 ({s.pred_r2:.3f}) is more than 0.2 below adjusted R2 "
                    f"({s.adj_r2:.3f}): the model may be over-fitted or some runs suspect.")
-    if np.isfinite(lof["p"]) and lof["p"] < alpha:
+    if np.isfinite(lof["p"]) and lof["p"] < s.alpha:
         out.append(f"Lack of fit is significant (p = {lof['p']:.3g}): the {s.model} model "
                    "misses structure that the replicates show is real.")
     return out

@@ -1,0 +1,108 @@
+"""Funnel angle of repose: soil poured through a funnel onto a fixed circular plate.
+
+The funnel is a cone frustum above the plate; the heap that builds on the plate is read
+by `responses.angle_of_repose.heap_angle` (free-surface fit in azimuthal sectors). Grains
+that roll off the plate fall to a catch floor and are not part of the heap.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Literal
+
+from pydantic import Field
+
+from ..decks import meshes
+from ..materials import rayleigh_time, sphere_mass
+from ..responses.angle_of_repose import heap_angle
+from ..responses.dump import read_dump
+from .common import RunFailed, TestSettings, mark_values, marks
+
+RESPONSES = ("angle_of_repose", "angle_spread", "heap_height", "r98", "height_angle",
+             "particles_on_plate")
+SETTINGS = ("plate_radius", "n_particles", "outlet_radius", "funnel_top_radius",
+            "funnel_half_angle_deg", "outlet_height", "timestep_fraction", "settle_speed",
+            "min_time", "max_time")
+
+PACKING_AT_INSERTION = 0.3  # solid fraction insert/pack reaches in the fill region
+
+
+class Settings(TestSettings):
+    """Funnel geometry and run control (m, s). Defaults: a 60 mm plate, ~4,000 grains."""
+    template: Literal["funnel"]
+    plate_radius: float = Field(default=0.03, gt=0)
+    n_particles: int = Field(default=4000, ge=200, le=200_000)
+    outlet_radius: float = Field(default=0.010, gt=0)
+    funnel_top_radius: float = Field(default=0.035, gt=0)
+    funnel_half_angle_deg: float = Field(default=30.0, gt=5, lt=80, description="cone wall from vertical")
+    outlet_height: float | None = Field(default=None, gt=0, description="above the plate; default 1.3 plate radii + 5 mm")
+    timestep_fraction: float = Field(default=0.3, gt=0, le=0.45, description="of the Rayleigh time")
+    settle_speed: float = Field(default=0.005, gt=0, description="mean grain speed counted as settled, m/s")
+    min_time: float = Field(default=0.3, gt=0)
+    max_time: float = Field(default=6.0, gt=0)
+    rolling_model: Literal["epsd2", "cdt"] = "epsd2"
+    n_sectors: int = Field(default=8, ge=2, le=36)
+
+
+def build(s: Settings, material, contact, seeds: tuple[int, int, int]) -> tuple[dict, dict[str, str]]:
+    """Deck context and mesh files for one funnel run."""
+    r = material.radius
+    if 2.0 * r * 4 > 2.0 * s.outlet_radius:
+        raise ValueError(f"funnel outlet radius {s.outlet_radius} m is under 4 grain diameters: it would jam")
+    dt = s.timestep_fraction * rayleigh_time(r, material.density, material.shear_modulus, material.poisson)
+    outlet_h = _outlet_height(s)
+    cone_h = (s.funnel_top_radius - s.outlet_radius) / math.tan(math.radians(s.funnel_half_angle_deg))
+    fill_radius = s.funnel_top_radius - 2.0 * r
+    fill_bottom = outlet_h + cone_h + 2.0 * r
+    fill_volume = s.n_particles * (4.0 / 3.0) * math.pi * r ** 3 / PACKING_AT_INSERTION
+    fill_top = fill_bottom + fill_volume / (math.pi * (fill_radius - r) ** 2)
+    ctx = contact.context() | {
+        "rolling_model": s.rolling_model,
+        "box_half": 1.8 * max(s.plate_radius, s.funnel_top_radius), "floor_z": -0.02,
+        "box_top": fill_top + 4.0 * r, "skin": r, "timestep": dt,
+        "catch_radius": 1.7 * max(s.plate_radius, s.funnel_top_radius),
+        "n_particles": s.n_particles, "density": material.density, "radius": r,
+        "seed": seeds[0], "seed_template": seeds[1], "seed_distribution": seeds[2],
+        "fill_radius": fill_radius, "fill_bottom": fill_bottom, "fill_top": fill_top,
+        "check_every": 1000, "thermo_every": 2000, "chunk_steps": max(1, int(0.05 / dt)),
+        "min_time": s.min_time, "max_time": s.max_time,
+        "ke_threshold": s.n_particles * 0.5 * sphere_mass(r, material.density) * s.settle_speed ** 2,
+    }
+    files = {"plate.stl": meshes.to_stl(meshes.disk(s.plate_radius, 0.0), "plate"),
+             "funnel.stl": meshes.to_stl(meshes.frustum(s.outlet_radius, s.funnel_top_radius,
+                                                        outlet_h, outlet_h + cone_h), "funnel")}
+    return ctx, files
+
+
+def _outlet_height(s: Settings) -> float:
+    return s.outlet_height if s.outlet_height is not None else 1.3 * s.plate_radius + 0.005
+
+
+def heap_of(run_dir: Path, s: Settings):
+    """The heap readings (HeapAngle) of a finished run, for the parser and the report."""
+    atoms = read_dump(run_dir / "final.dump").atoms
+    return heap_angle(atoms.x.to_numpy(), atoms.y.to_numpy(), atoms.z.to_numpy(),
+                      atoms.radius.to_numpy(), base_z=0.0, base_radius=s.plate_radius,
+                      n_sectors=s.n_sectors, axis=(0.0, 0.0))
+
+
+def parse(run_dir: Path, s: Settings) -> dict[str, float]:
+    """Responses from the final dump; a jammed, unsettled or short-filled run fails."""
+    m = marks(run_dir)
+    if "final" not in m:
+        raise RunFailed("missing_output", "the deck did not reach its final print")
+    final = mark_values(m["final"])
+    inserted = mark_values(m.get("inserted", ["atoms", "0"]))["atoms"]
+    if inserted < 0.95 * s.n_particles:
+        raise RunFailed("short_insertion", f"inserted {inserted:.0f} of {s.n_particles} grains")
+    if final["settled"] < 1:
+        raise RunFailed("not_settled", f"kinetic energy still {final['ke']:.3g} J at {final['time']:.2f} s")
+    atoms = read_dump(run_dir / "final.dump").atoms
+    in_funnel = int((atoms.z > _outlet_height(s)).sum())
+    if in_funnel > 0.02 * len(atoms):
+        raise RunFailed("funnel_jammed", f"{in_funnel} grains still in the funnel")
+    heap = heap_of(run_dir, s)
+    return {"angle_of_repose": heap.angle_deg, "angle_spread": heap.angle_std_deg,
+            "heap_height": heap.height, "r98": heap.r98, "height_angle": heap.height_angle_deg,
+            "particles_on_plate": float(heap.n_particles), "settle_time": final["time"]}

@@ -1,0 +1,92 @@
+"""dem-calib command line: parse arguments, call the library, map errors to exit codes.
+
+Exit status: 0 success, 1 finished with failed runs or an unmet target, 2 bad input.
+"""
+
+from __future__ import annotations
+
+import signal
+import sys
+from pathlib import Path
+
+import click
+
+from .config import CampaignError, load_campaign
+from .decks.render import DeckError
+from .execution.launcher import EngineMissing
+
+
+class UserError(click.ClickException):
+    exit_code = 2
+
+
+def _guard(fn):
+    """Turn user mistakes into one message and exit 2; no traceback unless --debug."""
+    def wrapper(*args, debug=False, **kwargs):
+        try:
+            return fn(*args, **kwargs)
+        except (CampaignError, DeckError, EngineMissing) as exc:
+            if debug:
+                raise
+            raise UserError(str(exc)) from None
+    wrapper.__name__, wrapper.__doc__ = fn.__name__, fn.__doc__
+    return click.option("--debug", is_flag=True, help="Show tracebacks.")(wrapper)
+
+
+def _interrupt(signum, frame):
+    """A batch system's SIGTERM cancels like Ctrl-C: runs in flight are killed, not recorded."""
+    raise KeyboardInterrupt
+
+
+@click.group()
+@click.version_option()
+def main():
+    """Calibrate DEM contact parameters against bench tests simulated with LIGGGHTS."""
+
+
+@main.command()
+@click.argument("campaign", type=click.Path(dir_okay=False))
+@_guard
+def validate(campaign):
+    """Check a campaign file: schema, ranges, templates and rendered decks."""
+    from .decks.build import build_run
+    from .pipeline import bounds, factor_names
+    c = load_campaign(campaign)
+    lows, _ = bounds(c)
+    for test in {m.test for m in c.measurements}:
+        build_run(c, test, dict(zip(factor_names(c), lows)), 0, "validate")
+    click.echo(f"{campaign}: ok ({len(c.parameters)} parameters, {len(c.tests)} tests, "
+               f"{len(c.measurements)} measurements, {len(c.stages)} stages)")
+
+
+@main.command()
+@click.argument("campaign", type=click.Path(dir_okay=False))
+@click.option("--out", type=click.Path(file_okay=False), default=None,
+              help="Output folder (default: out/<campaign name>).")
+@click.option("--jobs", type=click.IntRange(1), default=None, help="Runs at once (default: engine.jobs).")
+@_guard
+def run(campaign, out, jobs):
+    """Run every stage of CAMPAIGN; re-running resumes and skips finished runs."""
+    from .pipeline import run_campaign
+    from .progress import Progress
+    from .report.pdf import write_report
+    from .report.tables import write_tables
+    c = load_campaign(campaign)
+    out = Path(out or Path("out") / c.name)
+    out.mkdir(parents=True, exist_ok=True)
+    signal.signal(signal.SIGTERM, _interrupt)
+    progress = Progress()
+    try:
+        result = run_campaign(c, out, jobs=jobs, progress=progress)
+    except KeyboardInterrupt:
+        progress.log("interrupted: finished runs are kept; run the same command again to resume")
+        sys.exit(130)
+    written = write_tables(result) + [write_report(result)]
+    cal = result.calibration
+    for check in cal.get("verification", []):
+        progress.log(f"verification {check['test']}.{check['response']}: measured {check['measured']}, "
+                     f"simulated {check['simulated_mean']} +- {check['simulated_std']} (n={check['n']}), "
+                     f"met={check['met']}")
+    progress.log("wrote " + ", ".join(str(p) for p in written))
+    if result.failed or not cal.get("met", False):
+        sys.exit(1)

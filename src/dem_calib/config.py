@@ -1,0 +1,288 @@
+"""Campaign files: YAML loading (ruamel.yaml) and a typed, validated campaign (pydantic v2).
+
+Every mistake in a campaign file becomes a `CampaignError` naming the file, the line and
+the field, so the command line can print one clear message and exit with status 2.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from pathlib import Path
+from typing import Annotated, Any, Literal, Union
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from ruamel.yaml import YAML
+from ruamel.yaml.constructor import DuplicateKeyError
+from ruamel.yaml.error import MarkedYAMLError
+
+from .benchtests import SETTINGS_MODELS, responses_of
+
+PROPERTIES = ("restitution", "static_friction", "rolling_friction", "cohesion")
+
+
+class CampaignError(Exception):
+    """A user mistake in a campaign or measurement file."""
+
+    def __init__(self, file: str | Path, line: int | None, field: str, message: str):
+        self.file, self.line, self.field, self.message = str(file), line, field, message
+        where = f"{self.file}:{line}" if line else self.file
+        super().__init__(f"{where}: {field}: {message}" if field else f"{where}: {message}")
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class Material(_Strict):
+    """Intrinsic properties (SI). `radius` for particle materials only."""
+    density: float = Field(gt=0, description="kg/m3")
+    poisson: float = Field(gt=0, lt=0.5)
+    shear_modulus: float = Field(gt=0, description="Pa")
+    radius: float | None = Field(default=None, gt=0, description="particle radius, m")
+
+
+class Interaction(_Strict):
+    """Contact values of a material pair; a value listed under `parameters` is calibrated."""
+    restitution: float = Field(gt=0, le=1)
+    static_friction: float = Field(ge=0)
+    rolling_friction: float = Field(ge=0)
+    cohesion: float = Field(default=0.0, ge=0, description="cohesion energy density, J/m3")
+
+
+class Range(_Strict):
+    low: float
+    high: float
+
+    @model_validator(mode="after")
+    def _ordered(self):
+        if not self.low < self.high:
+            raise ValueError(f"low ({self.low}) must be below high ({self.high})")
+        return self
+
+
+class Measurement(_Strict):
+    """One measured response of a bench test; extra condition columns set test settings."""
+    model_config = ConfigDict(extra="allow", frozen=True)
+    test: str
+    response: str
+    value: float
+    std: float | None = Field(default=None, ge=0)
+    n: int | None = Field(default=None, ge=1)
+    held_out: bool = False
+
+    @property
+    def conditions(self) -> dict[str, Any]:
+        return dict(self.model_extra or {})
+
+
+class BoxBehnkenStage(_Strict):
+    kind: Literal["box_behnken"]
+    centre_points: int = Field(default=5, ge=1)
+    replicates: int = Field(default=1, ge=1, description="seed replicates of every point")
+
+
+class VerifyStage(_Strict):
+    kind: Literal["verify"]
+    replicates: int = Field(default=3, ge=1)
+    tolerance: float | None = Field(default=None, gt=0,
+                                    description="accepted |error| in the response's units; "
+                                                "the measurement's std if larger")
+
+
+Stage = Annotated[Union[BoxBehnkenStage, VerifyStage], Field(discriminator="kind")]
+
+
+class Engine(_Strict):
+    executable: str = "liggghts"
+    mpi_ranks: int = Field(default=1, ge=1)
+    timeout_s: float = Field(default=3600, gt=0)
+    jobs: int = Field(default=2, ge=1)
+
+
+class Campaign(_Strict):
+    name: str = Field(pattern=r"^[A-Za-z0-9_.-]+$")
+    description: str = ""
+    rolling_friction_convention: Literal["liggghts", "edem"] = "liggghts"
+    materials: dict[str, Material]
+    interactions: dict[str, Interaction]
+    parameters: dict[str, Range]
+    tests: dict[str, SETTINGS_MODELS]  # type: ignore[valid-type]
+    measurements: list[Measurement]
+    stages: list[Stage] = Field(min_length=1)
+    engine: Engine = Engine()
+
+    @field_validator("materials", "tests")
+    @classmethod
+    def _names(cls, v: dict):
+        for name in v:
+            if not name.replace("_", "").isalnum():
+                raise ValueError(f"name {name!r} must be letters, digits and underscores")
+        return v
+
+    @model_validator(mode="after")
+    def _consistent(self):
+        for pair in self.interactions:
+            a, sep, b = pair.partition("-")
+            if not sep or a not in self.materials or b not in self.materials:
+                raise ValueError(f"interactions: pair {pair!r} must be <material>-<material> "
+                                 f"of {sorted(self.materials)}")
+        for key, rng in self.parameters.items():
+            pair, _, prop = key.rpartition(".")
+            if pair not in self.interactions or prop not in PROPERTIES:
+                raise ValueError(f"parameters: {key!r} must be <pair>.<property> with a pair of "
+                                 f"{sorted(self.interactions)} and a property of {list(PROPERTIES)}")
+            lo_ok = {"restitution": rng.low > 0, "cohesion": rng.low >= 0}.get(prop, rng.low >= 0)
+            if not lo_ok or (prop == "restitution" and rng.high > 1):
+                raise ValueError(f"parameters: {key}: range {rng.low}..{rng.high} is not physical "
+                                 f"for {prop}")
+        for name, test in self.tests.items():
+            for role in ("material", "wall"):
+                m = getattr(test, role)
+                if m not in self.materials:
+                    raise ValueError(f"tests: {name}: {role} {m!r} is not a declared material")
+        for m in self.measurements:
+            if m.test not in self.tests:
+                raise ValueError(f"measurements: test {m.test!r} is not declared under tests")
+            known = responses_of(self.tests[m.test].template)
+            if m.response not in known:
+                raise ValueError(f"measurements: response {m.response!r} of test {m.test!r} "
+                                 f"must be one of {known}")
+        return self
+
+    def pair_values(self) -> dict[str, dict[str, float]]:
+        """Fixed contact values by pair, in LIGGGHTS' rolling-friction convention."""
+        out = {}
+        for pair, inter in self.interactions.items():
+            vals = inter.model_dump()
+            vals["rolling_friction"] = self.to_liggghts_rolling(pair, vals["rolling_friction"])
+            out[pair] = vals
+        return out
+
+    def to_liggghts_rolling(self, pair: str, value: float) -> float:
+        """A rolling-friction value of this campaign's convention in LIGGGHTS' convention."""
+        from .materials import edem_to_liggghts_rolling
+        a, _, b = pair.partition("-")
+        if self.rolling_friction_convention == "edem":
+            return edem_to_liggghts_rolling(value, particle_particle=(a == b))
+        return value
+
+
+# ---------------------------------------------------------------- loading with positions
+
+def _yaml() -> YAML:
+    y = YAML(typ="rt")
+    y.allow_duplicate_keys = False
+    return y
+
+
+def _line_of(doc: Any, loc: tuple) -> int | None:
+    """1-based line of the deepest node of `loc` that exists in the YAML document."""
+    node, line = doc, None
+    for part in loc:
+        try:
+            if hasattr(node, "lc") and isinstance(part, str) and part in node:
+                line = node.lc.key(part)[0] + 1
+            elif hasattr(node, "lc") and isinstance(part, int) and 0 <= part < len(node):
+                line = node.lc.item(part)[0] + 1
+            else:
+                continue
+            node = node[part]
+        except (KeyError, IndexError, TypeError, AttributeError):
+            continue
+    if line is None and hasattr(doc, "lc"):
+        line = doc.lc.line + 1
+    return line
+
+
+def load_campaign(path: str | Path) -> Campaign:
+    """Read and validate a campaign file; raise CampaignError with file, line and field."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as exc:
+        raise CampaignError(path, None, "", f"cannot read campaign file: {exc.strerror}") from None
+    try:
+        doc = _yaml().load(text)
+    except DuplicateKeyError as exc:
+        mark = exc.problem_mark
+        raise CampaignError(path, mark.line + 1 if mark else None, "",
+                            f"duplicate key: {exc.problem}") from None
+    except MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        raise CampaignError(path, mark.line + 1 if mark else None, "",
+                            f"YAML syntax error: {exc.problem or exc.context}") from None
+    if not isinstance(doc, dict):
+        raise CampaignError(path, 1, "", "the campaign file is empty or not a mapping of sections")
+    data = _plain(doc)
+    if isinstance(data.get("measurements"), str):
+        data["measurements"] = read_measurements(path.parent / data["measurements"])
+    try:
+        return Campaign.model_validate(data)
+    except ValidationError as exc:
+        err = exc.errors()[0]
+        loc = tuple(err["loc"])
+        msg = err["msg"].removeprefix("Value error, ")
+        loc, msg = _model_level(msg, loc, data)
+        field = ".".join(str(p) for p in loc)
+        raise CampaignError(path, _line_of(doc, loc), field, msg) from None
+
+
+def _model_level(msg: str, loc: tuple, data: dict) -> tuple[tuple, str]:
+    """Model-level messages start with '<section>: <name>': point the loc at that entry."""
+    if loc:
+        return loc, msg
+    section, sep, rest = msg.partition(": ")
+    if not sep or section not in Campaign.model_fields:
+        return loc, msg
+    entries = data.get(section)
+    names = list(entries) if isinstance(entries, dict) else []
+    for name in names:
+        if f"{name!r}" in rest or rest.startswith(f"{name}:"):
+            return (section, name), rest
+    if section == "measurements" and isinstance(entries, list):
+        for i, m in enumerate(entries):
+            if isinstance(m, dict) and (f"{m.get('test')!r}" in rest or f"{m.get('response')!r}" in rest):
+                return (section, i), rest
+    return (section,), rest
+
+
+def _plain(node: Any) -> Any:
+    """ruamel round-trip nodes to plain dicts and lists."""
+    if isinstance(node, dict):
+        return {str(k): _plain(v) for k, v in node.items()}
+    if isinstance(node, list):
+        return [_plain(v) for v in node]
+    return node
+
+
+def read_measurements(path: Path) -> list[dict]:
+    """Rows of `test,response,value,std,n[,conditions...]`; numbers parsed, blanks dropped."""
+    try:
+        with open(path, newline="") as fh:
+            rows = list(csv.DictReader(fh))
+    except OSError as exc:
+        raise CampaignError(path, None, "measurements", f"cannot read: {exc.strerror}") from None
+    out = []
+    for i, row in enumerate(rows, start=2):
+        clean = {}
+        for k, v in row.items():
+            if k is None or v is None or v.strip() == "":
+                continue
+            clean[k.strip()] = _number(v.strip())
+        for required in ("test", "response", "value"):
+            if required not in clean:
+                raise CampaignError(path, i, required, "missing value")
+        if not isinstance(clean["value"], float) or not math.isfinite(clean["value"]):
+            raise CampaignError(path, i, "value", f"not a number: {row['value']!r}")
+        out.append(clean)
+    if not out:
+        raise CampaignError(path, 1, "measurements", "no measurement rows")
+    return out
+
+
+def _number(text: str):
+    try:
+        return float(text)
+    except ValueError:
+        return {"true": True, "false": False}.get(text.lower(), text)

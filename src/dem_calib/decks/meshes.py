@@ -1,0 +1,49 @@
+"""Triangle meshes for bench-test walls, written as ASCII STL (lengths in m).
+
+Meshes are generated from numbers only, so their content is part of a run's hash and no
+user text can reach the simulator through a file name or a path.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+Triangles = np.ndarray  # shape (n, 3, 3): n triangles of three xyz vertices
+
+
+def disk(radius: float, z: float, segments: int = 64) -> Triangles:
+    """A horizontal disk of `radius` at height `z`, normals up (a plate)."""
+    phi = np.linspace(0.0, 2.0 * np.pi, segments + 1)
+    rim = np.stack([radius * np.cos(phi), radius * np.sin(phi), np.full_like(phi, z)], axis=1)
+    centre = np.array([0.0, 0.0, z])
+    return np.array([[centre, rim[i], rim[i + 1]] for i in range(segments)])
+
+
+def frustum(r_bottom: float, r_top: float, z_bottom: float, z_top: float,
+            segments: int = 64) -> Triangles:
+    """The open lateral surface of a cone frustum around the z axis (a funnel or tube)."""
+    phi = np.linspace(0.0, 2.0 * np.pi, segments + 1)
+    ring = lambda r, z: np.stack([r * np.cos(phi), r * np.sin(phi), np.full_like(phi, z)], axis=1)
+    lo, hi = ring(r_bottom, z_bottom), ring(r_top, z_top)
+    tris = []
+    for i in range(segments):
+        tris.append([lo[i], lo[i + 1], hi[i + 1]])
+        tris.append([lo[i], hi[i + 1], hi[i]])
+    return np.array(tris)
+
+
+def to_stl(triangles: Triangles, name: str = "mesh") -> str:
+    """ASCII STL text for `triangles`, normals from the vertex order."""
+    lines = [f"solid {name}"]
+    for a, b, c in triangles:
+        n = np.cross(b - a, c - a)
+        norm = np.linalg.norm(n)
+        n = n / norm if norm > 0 else n
+        lines.append(f"  facet normal {n[0]:.9e} {n[1]:.9e} {n[2]:.9e}")
+        lines.append("    outer loop")
+        for v in (a, b, c):
+            lines.append(f"      vertex {v[0]:.9e} {v[1]:.9e} {v[2]:.9e}")
+        lines.append("    endloop")
+        lines.append("  endfacet")
+    lines.append(f"endsolid {name}")
+    return "\n".join(lines) + "\n"

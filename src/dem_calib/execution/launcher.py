@@ -1,0 +1,164 @@
+"""How LIGGGHTS is launched on this machine (executable, MPI ranks), apart from any deck.
+
+Each run is its own process group, so a timeout, a cancel or the driver's death kills the
+whole tree (mpirun and its ranks included).
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import signal
+import subprocess
+import threading
+import time
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+
+LOG, SCREEN, DECK = "log.liggghts", "screen.txt", "in.deck"
+
+
+_ACTIVE: set[subprocess.Popen] = set()
+_ACTIVE_LOCK = threading.Lock()
+_CANCEL = threading.Event()
+
+
+class Cancelled(RuntimeError):
+    """The run was killed because the campaign was cancelled: record nothing."""
+
+
+def _die_with_parent() -> None:
+    """In the child: receive SIGKILL when the launching thread's process dies (Linux)."""
+    try:
+        import ctypes
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):
+        pass
+
+
+def reset_cancel() -> None:
+    """Allow runs again (a new campaign in the same process)."""
+    _CANCEL.clear()
+
+
+def kill_all() -> None:
+    """Kill the process group of every run still in flight (on cancel or interrupt)."""
+    _CANCEL.set()
+    with _ACTIVE_LOCK:
+        procs = list(_ACTIVE)
+    for proc in procs:
+        try:
+            os.killpg(proc.pid, signal.SIGKILL)
+        except (ProcessLookupError, PermissionError):
+            pass
+
+
+class EngineMissing(RuntimeError):
+    """The LIGGGHTS executable (or mpirun) cannot be found."""
+
+
+@dataclass(frozen=True)
+class Outcome:
+    returncode: int | None
+    wall_s: float
+    timed_out: bool
+
+
+@dataclass(frozen=True)
+class Launcher:
+    executable: str = "liggghts"
+    mpi_ranks: int = 1
+
+    def argv(self) -> list[str]:
+        exe = shutil.which(self.executable)
+        if exe is None:
+            raise EngineMissing(f"LIGGGHTS executable {self.executable!r} not found "
+                                "(Debian: apt-get install -y liggghts)")
+        # -screen none segfaults once an STL is read: the screen goes to a file
+        cmd = [exe, "-in", DECK, "-log", LOG, "-screen", SCREEN]
+        if self.mpi_ranks > 1:
+            mpirun = shutil.which("mpirun")
+            if mpirun is None:
+                raise EngineMissing("mpi_ranks > 1 needs mpirun (Debian: apt-get install -y openmpi-bin)")
+            cmd = [mpirun, "--allow-run-as-root", "-np", str(self.mpi_ranks)] + cmd
+        return cmd
+
+    def run(self, run_dir: Path, timeout_s: float) -> Outcome:
+        """Run the deck in `run_dir`; kill the process group at the timeout or on interrupt."""
+        if _CANCEL.is_set():
+            raise Cancelled(str(run_dir))
+        start = time.monotonic()
+        with open(run_dir / "stderr.txt", "wb") as err:
+            proc = subprocess.Popen(self.argv(), cwd=run_dir, stdin=subprocess.DEVNULL,
+                                    stdout=subprocess.DEVNULL, stderr=err, start_new_session=True,
+                                    preexec_fn=_die_with_parent)
+            with _ACTIVE_LOCK:
+                _ACTIVE.add(proc)
+            try:
+                rc = proc.wait(timeout=timeout_s)
+                timed_out = False
+            except subprocess.TimeoutExpired:
+                rc, timed_out = None, True
+            except BaseException:
+                _kill_group(proc)
+                raise
+            finally:
+                _kill_group(proc)
+                with _ACTIVE_LOCK:
+                    _ACTIVE.discard(proc)
+        if _CANCEL.is_set():
+            raise Cancelled(str(run_dir))
+        return Outcome(rc, time.monotonic() - start, timed_out)
+
+    @property
+    def version(self) -> str:
+        return liggghts_version(self.executable)
+
+
+def _kill_group(proc: subprocess.Popen) -> None:
+    try:
+        os.killpg(proc.pid, signal.SIGKILL)
+    except (ProcessLookupError, PermissionError):
+        pass
+    proc.wait()
+
+
+@lru_cache(maxsize=None)
+def liggghts_version(executable: str) -> str:
+    """'LIGGGHTS-PUBLIC 3.8.0 ...' as the binary prints it (part of every run key)."""
+    exe = shutil.which(executable)
+    if exe is None:
+        raise EngineMissing(f"LIGGGHTS executable {executable!r} not found "
+                            "(Debian: apt-get install -y liggghts)")
+    out = subprocess.run([exe, "-h"], capture_output=True, text=True, timeout=60,
+                         stdin=subprocess.DEVNULL).stdout
+    m = re.search(r"Version (.+?)\)", out)
+    return m.group(1) if m else "unknown"
+
+
+def classify_failure(run_dir: Path, outcome: Outcome) -> tuple[str, str] | None:
+    """(kind, reason) of a failed process from its exit status, log and screen; None if ok."""
+    if outcome.timed_out:
+        return "timeout", f"no result after {outcome.wall_s:.0f} s; process tree killed"
+    text = ""
+    for name in (SCREEN, LOG, "stderr.txt"):
+        p = run_dir / name
+        if p.exists():
+            text += p.read_text(errors="replace")
+    err = re.search(r"^ERROR.*$", text, re.MULTILINE)
+    if err:
+        line = err.group(0).strip()
+        if "Lost atoms" in line:
+            return "lost_particles", line
+        if "time-step" in line.lower() or "timestep" in line.lower():
+            return "timestep_too_large", line
+        return "input_error", line
+    if outcome.returncode and outcome.returncode < 0:
+        sig = -outcome.returncode
+        kind = "killed" if sig in (signal.SIGKILL, signal.SIGTERM, signal.SIGINT) else "crash"
+        return kind, f"LIGGGHTS died of signal {signal.Signals(sig).name}"
+    if outcome.returncode:
+        return "crash", f"LIGGGHTS exited with status {outcome.returncode}"
+    return None

@@ -1,0 +1,46 @@
+"""Execute one run: prepare its directory, launch, classify, parse, record.
+
+`execute` is a plain function of picklable arguments so that any executor (threads
+here, Dask workers on a cluster) can call it; the store, not the executor, decides what
+is finished.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Callable
+
+from ..benchtests import bench_test
+from ..benchtests.common import RunFailed
+from .launcher import Launcher, Outcome, classify_failure
+from .runspec import RunSpec
+from .store import RunStore
+
+#: the boundary that launches a prepared run directory; unit tests pass a fake one
+RunProcess = Callable[[Path, float], Outcome]
+
+
+def execute(spec: RunSpec, root: Path, launcher: Launcher, timeout_s: float,
+            run_process: RunProcess | None = None) -> dict:
+    """Run `spec` unless the store already holds its finished record; return the record."""
+    store = RunStore(root)
+    done = store.record(spec.key)
+    if done is not None:
+        return done | {"reused": True}
+    run_dir = store.prepare(spec)
+    outcome = (run_process or launcher.run)(run_dir, timeout_s)
+    failure = classify_failure(run_dir, outcome)
+    responses = {}
+    if failure is None:
+        module = bench_test(spec.template)
+        try:
+            responses = module.parse(run_dir, module.Settings.model_validate(spec.settings))
+        except RunFailed as exc:
+            failure = (exc.kind, exc.reason)
+        except (ValueError, OSError) as exc:
+            failure = ("parse_error", str(exc))
+    state = "done" if failure is None else "failed"
+    kind, reason = failure or (None, None)
+    return store.finish(spec.key, state, responses, kind=kind, reason=reason,
+                        wall_s=round(outcome.wall_s, 3), returncode=outcome.returncode) \
+        | {"reused": False}

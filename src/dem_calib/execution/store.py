@@ -1,0 +1,76 @@
+"""The run store: one directory per run key under `runs/`, the campaign's source of truth.
+
+A run directory appears only complete (written to a temporary name, then renamed), and
+`status.json` / `result.json` are replaced atomically, so a kill at any moment leaves
+either a finished run or one that will simply be run again. Tables are caches of this.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import tempfile
+from pathlib import Path
+
+from .runspec import RunSpec
+
+FINISHED = ("done", "failed")
+
+
+def write_json(path: Path, data: dict) -> None:
+    """Write JSON atomically (temporary file in the same folder, fsync, rename)."""
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
+    with os.fdopen(fd, "w") as fh:
+        json.dump(data, fh, indent=2, sort_keys=True, default=float)
+        fh.flush()
+        os.fsync(fh.fileno())
+    os.replace(tmp, path)
+
+
+def read_json(path: Path) -> dict | None:
+    try:
+        return json.loads(path.read_text())
+    except (OSError, ValueError):
+        return None
+
+
+class RunStore:
+    def __init__(self, root: Path):
+        self.root = Path(root)
+        self.runs = self.root / "runs"
+        self.runs.mkdir(parents=True, exist_ok=True)
+
+    def path(self, key: str) -> Path:
+        return self.runs / key
+
+    def record(self, key: str) -> dict | None:
+        """The finished record of a run (status and result), or None if not finished."""
+        status = read_json(self.path(key) / "status.json")
+        if not status or status.get("state") not in FINISHED:
+            return None
+        return status | {"responses": (read_json(self.path(key) / "result.json") or {}).get("responses", {})}
+
+    def prepare(self, spec: RunSpec) -> Path:
+        """A fresh run directory holding the spec's files (a stale unfinished one is redone)."""
+        final = self.path(spec.key)
+        if final.exists():
+            shutil.rmtree(final)
+        tmp = Path(tempfile.mkdtemp(dir=self.runs, prefix=f".{spec.key}."))
+        for name, text in spec.files.items():
+            (tmp / name).write_text(text)
+        write_json(tmp / "spec.json", spec.to_json())
+        os.rename(tmp, final)
+        return final
+
+    def finish(self, key: str, state: str, responses: dict, **status) -> dict:
+        """Write result.json then status.json (the latter marks the run finished)."""
+        d = self.path(key)
+        write_json(d / "result.json", {"responses": responses, "status": state})
+        write_json(d / "status.json", {"state": state, **status})
+        return self.record(key)
+
+    def specs(self) -> list[dict]:
+        """spec.json of every run directory (the index can always be rebuilt from these)."""
+        return [s for p in sorted(self.runs.iterdir()) if not p.name.startswith(".")
+                and (s := read_json(p / "spec.json"))]

@@ -1,0 +1,46 @@
+"""Intrinsic material properties and contact-pair values as LIGGGHTS needs them (SI)."""
+
+from __future__ import annotations
+
+import math
+
+#: LIGGGHTS refuses Young's moduli outside [5e6, 1e9] Pa unless told soft/hard particles
+SOFT_LIMIT_PA = 5e6
+HARD_LIMIT_PA = 1e9
+
+
+def youngs_modulus(shear_modulus_pa: float, poisson: float) -> float:
+    """Young's modulus E = 2 G (1 + nu), Pa."""
+    return 2.0 * shear_modulus_pa * (1.0 + poisson)
+
+
+def rayleigh_time(radius_m: float, density_kg_m3: float, shear_modulus_pa: float,
+                  poisson: float) -> float:
+    """Rayleigh time T_R = pi r sqrt(rho/G) / (0.1631 nu + 0.8766), s: the timestep scale."""
+    return math.pi * radius_m * math.sqrt(density_kg_m3 / shear_modulus_pa) / (0.1631 * poisson + 0.8766)
+
+
+def sphere_mass(radius_m: float, density_kg_m3: float) -> float:
+    """Mass of a sphere, kg."""
+    return density_kg_m3 * 4.0 / 3.0 * math.pi * radius_m ** 3
+
+
+def edem_to_liggghts_rolling(mu_r_edem: float, particle_particle: bool) -> float:
+    """Convert an EDEM rolling-friction coefficient to LIGGGHTS' convention.
+
+    LIGGGHTS limits the rolling torque by mu_r |Fn| R* with R* = R1 R2 / (R1 + R2), which is
+    R/2 for two equal spheres; EDEM uses the particle radius R. A particle-particle value
+    therefore doubles; particle-wall contacts (R* = R) need no factor.
+    """
+    return 2.0 * mu_r_edem if particle_particle else mu_r_edem
+
+
+def prime_seed(index: int) -> int:
+    """The `index`-th prime above 10,000 (LIGGGHTS insists on prime seeds > 10000)."""
+    candidate, found = 10_007, -1
+    while True:
+        if all(candidate % d for d in range(3, int(candidate ** 0.5) + 1, 2)) and candidate % 2:
+            found += 1
+            if found == index:
+                return candidate
+        candidate += 2

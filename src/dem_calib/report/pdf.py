@@ -1,0 +1,108 @@
+"""report.pdf: the human review of a campaign (design, ANOVA, surfaces, heaps, verification)."""
+
+from __future__ import annotations
+
+import itertools
+import json
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.backends.backend_pdf import PdfPages  # noqa: E402
+
+from ..benchtests import bench_test  # noqa: E402
+from .heap_plot import plot_heap_profile  # noqa: E402
+from .surface_plots import contour_plot, predicted_vs_actual  # noqa: E402
+
+A4 = (8.27, 11.69)
+
+
+def _text_page(pdf: PdfPages, title: str, lines: list[str]) -> None:
+    fig = plt.figure(figsize=A4)
+    fig.text(0.06, 0.96, title, fontsize=15, weight="bold", va="top")
+    fig.text(0.06, 0.92, "\n".join(lines), fontsize=8.5, va="top", family="monospace")
+    pdf.savefig(fig)
+    plt.close(fig)
+
+
+def _table_page(pdf: PdfPages, title: str, frame, max_rows: int = 45) -> None:
+    fig, ax = plt.subplots(figsize=A4)
+    ax.axis("off")
+    ax.set_title(title, fontsize=12, loc="left")
+    shown = frame.head(max_rows)
+    cells = [[f"{v:.4g}" if isinstance(v, float) else str(v) for v in row] for row in shown.to_numpy()]
+    table = ax.table(cellText=cells, colLabels=list(shown.columns), loc="upper center", cellLoc="right")
+    table.auto_set_font_size(False)
+    table.set_fontsize(6.5)
+    table.scale(1.0, 1.15)
+    pdf.savefig(fig)
+    plt.close(fig)
+
+
+def write_report(result) -> Path:
+    """Write report.pdf into the campaign's output folder and return its path."""
+    out = Path(result.out)
+    path = out / "report.pdf"
+    c, runs, cal = result.campaign, result.runs, result.calibration
+    names = list(c.parameters)
+    with PdfPages(path) as pdf:
+        lines = [f"campaign: {c.name}", c.description, "",
+                 f"runs: {len(runs)}  failed: {result.failed}",
+                 f"rolling friction convention of the campaign: {c.rolling_friction_convention}", ""]
+        if cal:
+            lines += ["calibrated parameters:"] + [
+                f"  {n:34s} {p['value']:.4g}" + (f"  (LIGGGHTS {p['value_liggghts']:.4g})" if "value_liggghts" in p else "")
+                for n, p in cal["parameters"].items()]
+            lines += ["", f"rule: {cal['rule_description']}", f"target reachable in the ranges: {cal['reachable']}",
+                      f"predicted at the point: {cal['predicted']:.3f}  95% PI {cal['prediction_interval']}", ""]
+            for v in cal["verification"]:
+                lines.append(f"verification {v['test']}.{v['response']}: measured {v['measured']}, simulated "
+                             f"{v['simulated_mean']} +- {v['simulated_std']} (n={v['n']}), met={v['met']}")
+            lines += ["", "solution set:", *json.dumps(cal["solution_set"], indent=1, default=str).splitlines()[:25]]
+            if cal["surface_warnings"]:
+                lines += ["", "warnings:", *cal["surface_warnings"]]
+        failed = runs[runs.status != "done"] if len(runs) else runs
+        if len(failed):
+            lines += ["", "failed runs:"] + [f"  {r.key} {r.stage} point {r.point}: {r.failure}: {r.reason}"
+                                              for r in failed.itertuples()]
+        _text_page(pdf, "dem-calib calibration report", lines)
+        if len(runs):
+            cols = ["stage", "point", "replicate", "seed", *names] + \
+                   [k for k in runs.columns if k.startswith("resp_angle_of_repose")] + ["status", "wall_s"]
+            _table_page(pdf, "Runs", runs[[k for k in cols if k in runs.columns]]
+                        .rename(columns=lambda k: k.split(".")[-1] if "." in k else k))
+        for (stage, test, response), surface in result.surfaces.items():
+            _table_page(pdf, f"ANOVA {stage} {test}.{response}  R2={surface.r2:.3f} "
+                        f"adj R2={surface.adj_r2:.3f} pred R2={surface.pred_r2}", surface.anova)
+            for x, y in itertools.combinations(surface.names, 2):
+                fig = contour_plot(surface, x, y)
+                pdf.savefig(fig)
+                plt.close(fig)
+            fig = predicted_vs_actual(surface, response)
+            pdf.savefig(fig)
+            plt.close(fig)
+        _heap_pages(pdf, result)
+    return path
+
+
+def _heap_pages(pdf: PdfPages, result) -> None:
+    """Heap profiles of the verification runs (or the first design runs)."""
+    runs = result.runs
+    if not len(runs):
+        return
+    done = runs[runs.status == "done"]
+    pick = done[done.stage == done.stage.iloc[-1]].head(4) if len(done) else done
+    for row in pick.itertuples():
+        test = result.campaign.tests[row.test]
+        module = bench_test(test.template)
+        if not hasattr(module, "heap_of"):
+            continue
+        try:
+            heap = module.heap_of(Path(result.out) / "runs" / row.key, test)
+        except (OSError, ValueError):
+            continue
+        fig = plot_heap_profile(heap, title=f"{row.stage} point {row.point} replicate {row.replicate} ({row.key})")
+        pdf.savefig(fig)
+        plt.close(fig)

@@ -1,0 +1,23 @@
+"""CSV and JSON outputs of a campaign (DESIGN section 4)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from ..execution.store import write_json
+
+
+def write_tables(result) -> list[Path]:
+    """runs.csv, anova_<stage>_<response>.csv and calibration.json into the output folder."""
+    out = Path(result.out)
+    written = [out / "runs.csv"]
+    result.runs.to_csv(written[0], index=False)
+    for (stage, test, response), surface in result.surfaces.items():
+        path = out / f"anova_{stage}_{response}.csv"
+        surface.anova.to_csv(path, index=False)
+        written.append(path)
+    if result.calibration:
+        path = out / "calibration.json"
+        write_json(path, result.calibration)
+        written.append(path)
+    return written

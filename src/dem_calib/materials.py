@@ -36,11 +36,16 @@ def edem_to_liggghts_rolling(mu_r_edem: float, particle_particle: bool) -> float
 
 
 def prime_seed(index: int) -> int:
-    """The `index`-th prime above 10,000 (LIGGGHTS insists on prime seeds > 10000)."""
-    candidate, found = 10_007, -1
-    while True:
-        if all(candidate % d for d in range(3, int(candidate ** 0.5) + 1, 2)) and candidate % 2:
-            found += 1
-            if found == index:
-                return candidate
-        candidate += 2
+    """A distinct prime seed above 10,000 for every index (LIGGGHTS insists on primes).
+
+    The first prime at or above 10,007 + 300 index: prime gaps stay below 300 under 1e8,
+    so different indices never share a seed.
+    """
+    candidate = 10_007 + 300 * index
+    while not _is_prime(candidate):
+        candidate += 1
+    return candidate
+
+
+def _is_prime(n: int) -> bool:
+    return n > 1 and n % 2 == 1 and all(n % d for d in range(3, int(n ** 0.5) + 1, 2))

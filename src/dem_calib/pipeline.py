@@ -92,7 +92,9 @@ class Runner:
                                | {"status": record["state"], "failure": record.get("kind"),
                                   "reason": record.get("reason"), "wall_s": record.get("wall_s"),
                                   "key": spec.key, "reused": record.get("reused", False)})
-        return pd.DataFrame(out).drop_duplicates(subset=["stage", "point", "replicate", "test"])
+        keys = ["stage", "point", "replicate", "test"]
+        # completion order varies between invocations; the fit must not
+        return pd.DataFrame(out).drop_duplicates(subset=keys).sort_values(keys, ignore_index=True)
 
 
 def _describe(spec, record) -> str:
@@ -168,8 +170,7 @@ def _solve(result: CampaignResult, campaign: Campaign, stage: str, progress: Pro
         progress.log(f"{stage}: too few finished runs to fit {m.test}.{m.response}")
         return None
     sol = solve_target(surface, m.value)
-    lows, highs = bounds(campaign)
-    actual = to_actual(sol.point[None, :], lows, highs)[0]
+    actual = chosen_values(campaign, sol)
     if sol.reachable:
         progress.log(f"{stage}: {m.response} = {m.value} is reachable; chosen point "
                      + ", ".join(f"{n}={v:.4g}" for n, v in zip(sol.names, actual)))
@@ -181,10 +182,17 @@ def _solve(result: CampaignResult, campaign: Campaign, stage: str, progress: Pro
     return sol
 
 
-def _verify_points(campaign: Campaign, solution, stage: VerifyStage) -> pd.DataFrame:
-    names = factor_names(campaign)
+def chosen_values(campaign: Campaign, solution) -> np.ndarray:
+    """The solution's point in actual units, to 6 significant digits (so that a resumed
+    campaign renders the very same verification decks)."""
     lows, highs = bounds(campaign)
     actual = to_actual(solution.point[None, :], lows, highs)[0]
+    return np.array([float(f"{v:.6g}") for v in actual])
+
+
+def _verify_points(campaign: Campaign, solution, stage: VerifyStage) -> pd.DataFrame:
+    names = factor_names(campaign)
+    actual = chosen_values(campaign, solution)
     row = {n: a for n, a in zip(names, actual)} | {f"{n}_coded": c for n, c in zip(names, solution.point)}
     return pd.DataFrame([row | {"point": 0, "replicate": r} for r in range(stage.replicates)])
 
@@ -193,8 +201,7 @@ def calibration(campaign: Campaign, result: CampaignResult, stage: str, verify: 
     """calibration.json: parameters, predicted and simulated responses, errors, solution set."""
     sol = result.solution
     names = factor_names(campaign)
-    lows, highs = bounds(campaign)
-    actual = to_actual(sol.point[None, :], lows, highs)[0]
+    actual = chosen_values(campaign, sol)
     params = {}
     for n, v in zip(names, actual):
         pair = n.rpartition(".")[0]

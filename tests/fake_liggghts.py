@@ -1,0 +1,46 @@
+"""A FAKE LIGGGHTS for unit tests only: writes the files a funnel deck would, with a
+synthetic heap whose angle is a known function of the deck's friction values.
+
+The product never uses this; every bench test also has tests on the real binary.
+"""
+
+import re
+from pathlib import Path
+
+import numpy as np
+
+from dem_calib.execution.launcher import LOG, Outcome
+from synthetic import dump_text, make_heap
+
+
+def fake_angle(friction: float, rolling: float) -> float:
+    """The heap angle (degrees) this fake returns for particle-particle mu and mu_r."""
+    return 20.0 + 15.0 * friction + 12.0 * rolling
+
+
+def _pp_value(deck: str, name: str) -> float:
+    return float(re.search(rf"{name} peratomtypepair 2 (\S+)", deck).group(1))
+
+
+def fake_liggghts_run(run_dir: Path, timeout_s: float, calls: list | None = None) -> Outcome:
+    deck = (run_dir / "in.deck").read_text()
+    n = int(re.search(r"particles_in_region (\d+)", deck).group(1))
+    angle = fake_angle(_pp_value(deck, "coefficientFriction"), _pp_value(deck, "coefficientRollingFriction"))
+    seed = int(re.search(r"insert/pack seed (\d+)", deck).group(1))
+    x, y, z = make_heap(angle, r_foot=0.03, seed=seed % 1000)
+    (run_dir / "final.dump").write_text(dump_text(1000, x, y, z - 0.01, range(1, len(x) + 1)))
+    (run_dir / LOG).write_text(f"DEMCALIB inserted atoms {n}\n"
+                               f"DEMCALIB final settled 1 time 1.0 ke 1e-9 atoms {n}\nDEMCALIB done\n")
+    if calls is not None:
+        calls.append(run_dir.name)
+    return Outcome(0, 0.01, False)
+
+
+def fake_crash(run_dir: Path, timeout_s: float) -> Outcome:
+    """A run that dies with a LIGGGHTS error on its screen."""
+    (run_dir / "screen.txt").write_text("ERROR: Lost atoms: original 4000 current 3990\n")
+    return Outcome(1, 0.01, False)
+
+
+def fake_angles(rows) -> np.ndarray:
+    return np.array([fake_angle(f, r) for f, r in rows])

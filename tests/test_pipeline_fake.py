@@ -1,0 +1,74 @@
+"""The whole campaign data flow on a FAKE LIGGGHTS (tests/fake_liggghts.py) whose heap
+angle is a known function of friction: the calibration must find parameters that give the
+target, a second invocation must rerun nothing, and crashing runs must not stop it."""
+
+import functools
+import json
+
+import pandas as pd
+import pytest
+
+from campaign_text import CAMPAIGN, write_campaign
+from dem_calib.config import load_campaign
+from dem_calib.execution.local import LocalExecutor
+from dem_calib.pipeline import run_campaign
+from dem_calib.progress import Progress
+from dem_calib.report.pdf import write_report
+from dem_calib.report.tables import write_tables
+from fake_liggghts import fake_angle, fake_crash, fake_liggghts_run
+
+
+def _run(campaign, out, run_process):
+    return run_campaign(campaign, out, executor=LocalExecutor(2), progress=Progress(live=False),
+                        run_process=run_process)
+
+
+def test_calibration_hits_target_and_resume_reruns_nothing(tmp_path):
+    campaign = load_campaign(write_campaign(tmp_path))
+    calls = []
+    result = _run(campaign, tmp_path / "out", functools.partial(fake_liggghts_run, calls=calls))
+    assert len(calls) == 13 + 2  # Box-Behnken with 1 centre point, then 2 verification runs
+    cal = result.calibration
+    mu = cal["parameters"]["soil-soil.static_friction"]["value"]
+    mur = cal["parameters"]["soil-soil.rolling_friction"]["value"]
+    # the fake's angle is linear in mu and mu_r, so the quadratic surface is exact
+    assert fake_angle(mu, mur) == pytest.approx(38.0, abs=0.3)
+    check = cal["verification"][0]
+    assert check["n"] == 2 and abs(check["error"]) < 1.0 and check["met"]
+    # restitution does not act on the fake's angle: the solution set leaves it unidentified
+    assert "soil-soil.restitution" in cal["solution_set"]["unidentified"]
+    paths = write_tables(result) + [write_report(result)]
+    assert all(p.stat().st_size > 0 for p in paths)
+    runs = pd.read_csv(tmp_path / "out" / "runs.csv")
+    assert len(runs) == 15 and set(runs.status) == {"done"}
+    assert runs.seed.nunique() == 15  # every replicate has its own insertion seed
+    anova = pd.read_csv(tmp_path / "out" / "anova_1-box_behnken_angle_of_repose.csv")
+    assert list(anova.columns) == ["term", "sum_sq", "df", "mean_sq", "F", "p"]
+    json.loads((tmp_path / "out" / "calibration.json").read_text())
+
+    again = []
+    result2 = _run(campaign, tmp_path / "out", functools.partial(fake_liggghts_run, calls=again))
+    assert again == [] and result2.runs.reused.all()
+    assert result2.calibration["parameters"] == cal["parameters"]
+
+
+def test_unfinished_run_directory_is_run_again(tmp_path):
+    campaign = load_campaign(write_campaign(tmp_path))
+    calls = []
+    _run(campaign, tmp_path / "out", functools.partial(fake_liggghts_run, calls=calls))
+    victim = tmp_path / "out" / "runs" / calls[0]
+    (victim / "status.json").unlink()  # as if killed before it finished
+    again = []
+    _run(campaign, tmp_path / "out", functools.partial(fake_liggghts_run, calls=again))
+    assert again == [calls[0]]
+
+
+def test_crashing_runs_are_recorded_and_campaign_goes_on(tmp_path):
+    campaign = load_campaign(write_campaign(tmp_path))
+    result = _run(campaign, tmp_path / "out", fake_crash)
+    assert len(result.runs) == 13 and result.failed == 13
+    assert set(result.runs.failure) == {"lost_particles"}
+    assert result.runs.reason.str.contains("Lost atoms").all()
+    assert result.calibration == {}  # nothing to fit, nothing verified
+    write_tables(result)
+    write_report(result)

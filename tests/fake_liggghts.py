@@ -10,6 +10,8 @@ from pathlib import Path
 import numpy as np
 
 from dem_calib.execution.launcher import LOG, Outcome
+from dem_calib.materials import prime_seed
+from dem_calib.pipeline import VERIFY_SEED_BASE
 from synthetic import dump_text, make_heap
 
 
@@ -22,11 +24,16 @@ def _pp_value(deck: str, name: str) -> float:
     return float(re.search(rf"{name} peratomtypepair 2 (\S+)", deck).group(1))
 
 
-def fake_liggghts_run(run_dir: Path, timeout_s: float, calls: list | None = None) -> Outcome:
+def fake_liggghts_run(run_dir: Path, timeout_s: float, calls: list | None = None,
+                      verify_bias: float = 0.0) -> Outcome:
+    """`verify_bias` (degrees) is added to runs with verification seeds, so that the
+    design's surface is off by that much where the verification runs."""
     deck = (run_dir / "in.deck").read_text()
     n = int(re.search(r"particles_in_region (\d+)", deck).group(1))
     angle = fake_angle(_pp_value(deck, "coefficientFriction"), _pp_value(deck, "coefficientRollingFriction"))
     seed = int(re.search(r"insert/pack seed (\d+)", deck).group(1))
+    if seed > prime_seed(VERIFY_SEED_BASE * 3 - 1):
+        angle += verify_bias
     x, y, z = make_heap(angle, r_foot=0.03, seed=seed % 1000)
     (run_dir / "final.dump").write_text(dump_text(1000, x, y, z - 0.01, range(1, len(x) + 1)))
     (run_dir / LOG).write_text(f"DEMCALIB inserted atoms {n}\n"

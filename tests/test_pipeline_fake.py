@@ -72,3 +72,17 @@ def test_crashing_runs_are_recorded_and_campaign_goes_on(tmp_path):
     assert result.calibration == {}  # nothing to fit, nothing verified
     write_tables(result)
     write_report(result)
+
+
+def test_verification_miss_is_corrected_along_the_gradient(tmp_path):
+    text = CAMPAIGN.replace("{kind: verify, replicates: 2, tolerance: 1.0}",
+                            "{kind: verify, replicates: 2, tolerance: 1.0, refine: 2}")
+    campaign = load_campaign(write_campaign(tmp_path, text))
+    run = functools.partial(fake_liggghts_run, verify_bias=3.0)  # the surface is 3 degrees off
+    cal = _run(campaign, tmp_path / "out", run).calibration
+    history = cal["refinement"]
+    assert len(history) == 2 and history[0]["error"] == pytest.approx(3.0, abs=0.4)
+    assert abs(history[1]["error"]) < 0.5 and cal["verification"][0]["met"]
+    mu = cal["parameters"]["soil-soil.static_friction"]["value"]
+    mur = cal["parameters"]["soil-soil.rolling_friction"]["value"]
+    assert fake_angle(mu, mur) + 3.0 == pytest.approx(38.0, abs=1.0)  # extraction bias of a synthetic heap

@@ -88,6 +88,9 @@ class VerifyStage(_Strict):
     tolerance: float | None = Field(default=None, gt=0,
                                     description="accepted |error| in the response's units; "
                                                 "the measurement's std if larger")
+    refine: int = Field(default=0, ge=0, le=5,
+                        description="corrective steps along the surface gradient while the "
+                                    "verification misses the measurement")
 
 
 Stage = Annotated[Union[BoxBehnkenStage, VerifyStage], Field(discriminator="kind")]

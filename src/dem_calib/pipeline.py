@@ -153,10 +153,8 @@ def run_campaign(campaign: Campaign, out: Path, jobs: int | None = None, progres
             if result.solution is None:
                 progress.log(f"{name}: no fitted design stage before it; nothing to verify")
                 continue
-            frames.append(runner.run(name, _verify_points(campaign, result.solution, stage),
-                                     [VERIFY_SEED_BASE + r for r in range(stage.replicates)]))
+            frames.append(verify(runner, campaign, result, name, stage, progress))
             result.runs = pd.concat(frames, ignore_index=True)
-            result.calibration = calibration(campaign, result, name, stage)
     result.runs = pd.concat(frames, ignore_index=True) if frames else result.runs
     return result
 
@@ -170,7 +168,7 @@ def _solve(result: CampaignResult, campaign: Campaign, stage: str, progress: Pro
         progress.log(f"{stage}: too few finished runs to fit {m.test}.{m.response}")
         return None
     sol = solve_target(surface, m.value)
-    actual = chosen_values(campaign, sol)
+    actual = actual_values(campaign, sol.point)
     if sol.reachable:
         progress.log(f"{stage}: {m.response} = {m.value} is reachable; chosen point "
                      + ", ".join(f"{n}={v:.4g}" for n, v in zip(sol.names, actual)))
@@ -182,35 +180,70 @@ def _solve(result: CampaignResult, campaign: Campaign, stage: str, progress: Pro
     return sol
 
 
-def chosen_values(campaign: Campaign, solution) -> np.ndarray:
-    """The solution's point in actual units, to 6 significant digits (so that a resumed
-    campaign renders the very same verification decks)."""
+def actual_values(campaign: Campaign, coded: np.ndarray) -> np.ndarray:
+    """A coded point in actual units, to 6 significant digits (so that a resumed campaign
+    renders the very same decks)."""
     lows, highs = bounds(campaign)
-    actual = to_actual(solution.point[None, :], lows, highs)[0]
+    actual = to_actual(np.asarray(coded)[None, :], lows, highs)[0]
     return np.array([float(f"{v:.6g}") for v in actual])
 
 
-def _verify_points(campaign: Campaign, solution, stage: VerifyStage) -> pd.DataFrame:
+def _points(campaign: Campaign, coded: np.ndarray, attempt: int, replicates: int) -> pd.DataFrame:
     names = factor_names(campaign)
-    actual = chosen_values(campaign, solution)
-    row = {n: a for n, a in zip(names, actual)} | {f"{n}_coded": c for n, c in zip(names, solution.point)}
-    return pd.DataFrame([row | {"point": 0, "replicate": r} for r in range(stage.replicates)])
+    row = dict(zip(names, actual_values(campaign, coded))) | {f"{n}_coded": float(c) for n, c in zip(names, coded)}
+    return pd.DataFrame([row | {"point": attempt, "replicate": r} for r in range(replicates)])
 
 
-def calibration(campaign: Campaign, result: CampaignResult, stage: str, verify: VerifyStage) -> dict:
+def verify(runner: Runner, campaign: Campaign, result: CampaignResult, name: str,
+           stage: VerifyStage, progress: Progress) -> pd.DataFrame:
+    """Simulate the solution with seed replicates; while the mean misses the measurement
+    by more than the tolerance, take up to `stage.refine` corrective steps along the
+    surface's gradient (a Newton step on the simulator, the surface giving the slope),
+    each verified with fresh seeds. The last attempt is the calibration."""
+    m = calibration_targets(campaign)[0]
+    surface = result.surfaces[next(k for k in result.surfaces if k[1:] == (m.test, m.response))]
+    coded = np.asarray(result.solution.point, dtype=float)
+    frames, history = [], []
+    for attempt in range(stage.refine + 1):
+        seeds = [VERIFY_SEED_BASE + 1000 * attempt + r for r in range(stage.replicates)]
+        runs = runner.run(name, _points(campaign, coded, attempt, stage.replicates), seeds)
+        frames.append(runs)
+        col = f"resp_{m.response}"
+        got = runs[(runs.test == m.test) & (runs.status == "done")]
+        mean = float(got[col].mean()) if col in got and len(got) else float("nan")
+        error = mean - m.value
+        history.append({"attempt": attempt, "coded": [float(c) for c in coded],
+                        "values": dict(zip(factor_names(campaign), actual_values(campaign, coded).tolist())),
+                        "simulated_mean": mean, "error": error})
+        tol = max(stage.tolerance or 0.0, m.std or 0.0)
+        if not np.isfinite(error) or abs(error) <= tol or attempt == stage.refine:
+            break
+        g = surface.gradient(coded)
+        if not np.any(g):
+            break
+        coded = np.clip(coded - error * g / float(g @ g), -1.0, 1.0)
+        progress.log(f"{name}: mean {mean:.2f} misses {m.value} by {error:+.2f}; "
+                     f"corrective step {attempt + 1} to coded {np.round(coded, 3).tolist()}")
+    all_runs = pd.concat(frames, ignore_index=True)
+    result.calibration = calibration(campaign, result, all_runs[all_runs.point == history[-1]["attempt"]],
+                                     coded, stage) | {"refinement": history}
+    return all_runs
+
+
+def calibration(campaign: Campaign, result: CampaignResult, runs: pd.DataFrame, coded: np.ndarray,
+                verify: VerifyStage) -> dict:
     """calibration.json: parameters, predicted and simulated responses, errors, solution set."""
     sol = result.solution
     names = factor_names(campaign)
-    actual = chosen_values(campaign, sol)
+    actual = actual_values(campaign, coded)
     params = {}
     for n, v in zip(names, actual):
         pair = n.rpartition(".")[0]
-        entry = {"value": float(v), "coded": float(sol.point[names.index(n)]),
+        entry = {"value": float(v), "coded": float(coded[names.index(n)]),
                  "convention": campaign.rolling_friction_convention if n.endswith("rolling_friction") else None}
         if n.endswith("rolling_friction"):
             entry["value_liggghts"] = campaign.to_liggghts_rolling(pair, float(v))
         params[n] = entry
-    runs = result.runs[result.runs.stage == stage]
     checks = []
     for m in campaign.measurements:
         got = runs[(runs.test == m.test) & (runs.status == "done")]
@@ -226,14 +259,15 @@ def calibration(campaign: Campaign, result: CampaignResult, stage: str, verify: 
             "simulated": [float(v) for v in vals],
             "error": err, "error_percent": None if err is None else 100.0 * err / m.value,
             "tolerance": tol, "met": None if err is None or tol is None else bool(abs(err) <= tol)})
-    surface = result.surfaces.get((next(k for k in result.surfaces)[0], checks[0]["test"], checks[0]["response"])) \
-        if result.surfaces else None
+    first = calibration_targets(campaign)[0]
+    surface = next((s for k, s in result.surfaces.items() if k[1:] == (first.test, first.response)), None)
+    predicted = float(surface.predict(coded[None, :])[0]) if surface is not None else None
+    interval = [float(b[0]) for b in surface.prediction_interval(coded[None, :])] if surface is not None else None
     return {"campaign": campaign.name, "parameters": params,
             "fixed": campaign.pair_values(),
             "rolling_friction_convention": campaign.rolling_friction_convention,
             "rule": sol.rule, "rule_description": sol.rule_description,
-            "reachable": sol.reachable, "predicted": sol.predicted,
-            "prediction_interval": list(sol.interval),
+            "reachable": sol.reachable, "predicted": predicted, "prediction_interval": interval,
             "solution_set": {"extent_coded": sol.extent, "unidentified": sol.unidentified,
                              "gradient_coded": [float(g) for g in sol.gradient],
                              "samples": len(sol.samples), "direction_if_unreachable": sol.direction,

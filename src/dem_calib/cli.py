@@ -5,6 +5,7 @@ Exit status: 0 success, 1 finished with failed runs or an unmet target, 2 bad in
 
 from __future__ import annotations
 
+import json
 import signal
 import sys
 from pathlib import Path
@@ -90,3 +91,33 @@ def run(campaign, out, jobs):
     progress.log("wrote " + ", ".join(str(p) for p in written))
     if result.failed or not cal.get("met", False):
         sys.exit(1)
+
+
+@main.command()
+@click.argument("campaign", type=click.Path(dir_okay=False))
+@click.option("--test", "test", required=True, help="Bench test of the campaign.")
+@click.option("--set", "sets", multiple=True, metavar="KEY=VALUE",
+              help="A parameter (soil-soil.static_friction=0.8) or a test setting (n_particles=2000).")
+@click.option("--seed", type=click.IntRange(0), default=0, help="Seed index (a prime seed is derived).")
+@click.option("--out", type=click.Path(file_okay=False), required=True)
+@_guard
+def simulate(campaign, test, sets, seed, out):
+    """Run one bench test of CAMPAIGN once; write OUT/result.json."""
+    from .simulate import simulate_once, split_sets
+    c = load_campaign(campaign)
+    pairs = {}
+    for item in sets:
+        key, sep, value = item.partition("=")
+        if not sep:
+            raise UserError(f"--set {item!r}: expected KEY=VALUE")
+        pairs[key.strip()] = value.strip()
+    values, settings = split_sets(c, test, pairs, campaign)
+    Path(out).mkdir(parents=True, exist_ok=True)
+    result = simulate_once(c, test, values, settings, seed, Path(out))
+    click.echo(json.dumps({k: result[k] for k in ("status", "reason", "responses", "key")}, indent=2))
+    if result["status"] != "done":
+        sys.exit(1)
+
+
+if __name__ == "__main__":
+    main()

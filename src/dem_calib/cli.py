@@ -61,6 +61,35 @@ def validate(campaign):
 
 
 @main.command()
+@click.argument("table", type=click.Path())
+@click.option("--factor", "factors", multiple=True, required=True, metavar="NAME:LOW:HIGH",
+              help="A factor column and its actual values at coded -1 and +1; repeat, letters A, B, ... follow this order.")
+@click.option("--response", required=True, metavar="COLUMN", help="Column of the response.")
+@click.option("--model", type=click.Choice(["auto", "linear", "2fi", "quadratic"]), default="auto",
+              show_default=True, help="Polynomial order; auto picks it from Design-Expert's fit summary.")
+@click.option("--target", type=float, default=None, help="Solve the surface for this response value.")
+@click.option("--reduce", "reduce_terms", is_flag=True, help="Backward elimination of terms with p > 0.1 (hierarchical).")
+@click.option("--out", type=click.Path(file_okay=False), required=True, help="Folder for anova.csv and fit.json.")
+@click.option("--debug", is_flag=True, help="Show tracebacks.")
+def fit(table, factors, response, model, target, reduce_terms, out, debug):
+    """Fit a response surface to TABLE (CSV, factors in actual units); write OUT/anova.csv
+    and OUT/fit.json. Exit 1 when --target is outside what the ranges can give."""
+    from .analysis.table_fit import TableError, fit_table, parse_factor, summary_text, write_fit
+    try:
+        result = fit_table(table, [parse_factor(f) for f in factors], response, model=model,
+                           reduce_terms=reduce_terms, target=target)
+        written = write_fit(result, out)
+    except TableError as exc:
+        if debug:
+            raise
+        raise UserError(str(exc)) from None
+    click.echo(summary_text(result))
+    click.echo("wrote " + ", ".join(str(p) for p in written))
+    if result.solution is not None and not result.solution.reachable:
+        sys.exit(1)
+
+
+@main.command()
 @click.argument("campaign", type=click.Path(dir_okay=False))
 @click.option("--out", type=click.Path(file_okay=False), default=None,
               help="Output folder (default: out/<campaign name>).")

@@ -7,7 +7,7 @@
 #   doubles particle-particle values for LIGGGHTS (R* = R/2 for equal spheres).
 # - Cohesion 50,000 J/m3 (SJKR) is fixed: the soil holds 9 % moisture, and dry LIGGGHTS
 #   spheres top out near 35-39 degrees on this heap even at mu = 0.9, mu_r = 0.9, short of
-#   the measured 43.6. The loop campaign (soil-loop) shows how to find such an effect.
+#   the measured 43.6 (the closing-the-loop stage is meant to find such an effect).
 # - Ranges are widened from Table 4 (static 0.70-0.80, rolling 0.20-0.32) to 0.6-1.0 and
 #   0.20-0.45, where LIGGGHTS heaps reach the measured angle.
 # - The calibrated reading is the fixed-base cone angle atan(H / R98) (ISO 4324 style) of a

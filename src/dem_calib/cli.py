@@ -15,6 +15,7 @@ import click
 from .config import CampaignError, load_campaign
 from .decks.render import DeckError
 from .execution.launcher import EngineMissing
+from .execution.store import StoreBusy
 
 
 class UserError(click.ClickException):
@@ -26,7 +27,7 @@ def _guard(fn):
     def wrapper(*args, debug=False, **kwargs):
         try:
             return fn(*args, **kwargs)
-        except (CampaignError, DeckError, EngineMissing) as exc:
+        except (CampaignError, DeckError, EngineMissing, StoreBusy) as exc:
             if debug:
                 raise
             raise UserError(str(exc)) from None
@@ -89,28 +90,64 @@ def fit(table, factors, response, model, target, reduce_terms, out, debug):
         sys.exit(1)
 
 
+def _executor(name: str, scheduler: str | None, jobs: int, mpi_ranks: int):
+    """The executor of `run --executor`; a remote scheduler is reached now (exit 2 if not)."""
+    if name == "local":
+        from .execution.local import LocalExecutor
+        return LocalExecutor(jobs)
+    from .execution.dask import DaskExecutor, DaskUnavailable, _import_distributed
+    try:
+        _import_distributed()
+        executor = DaskExecutor(scheduler) if scheduler else DaskExecutor(n_workers=jobs)
+        if scheduler:
+            executor.connect(mpi_ranks)
+    except DaskUnavailable as exc:
+        raise UserError(str(exc)) from None
+    return executor
+
+
 @main.command()
 @click.argument("campaign", type=click.Path(dir_okay=False))
 @click.option("--out", type=click.Path(file_okay=False), default=None,
               help="Output folder (default: out/<campaign name>).")
 @click.option("--jobs", type=click.IntRange(1), default=None, help="Runs at once (default: engine.jobs).")
+@click.option("--executor", "executor_name", type=click.Choice(["local", "dask"]), default="local",
+              show_default=True, help="local: a process pool here; dask: Dask workers (a LocalCluster "
+              "of --jobs workers, or the cluster of --scheduler).")
+@click.option("--scheduler", default=None, metavar="ADDR",
+              help="Dask scheduler address (tcp://host:port); needs --executor dask.")
 @_guard
-def run(campaign, out, jobs):
+def run(campaign, out, jobs, executor_name, scheduler):
     """Run every stage of CAMPAIGN; re-running resumes and skips finished runs."""
     from .pipeline import run_campaign
     from .progress import Progress
     from .report.pdf import write_report
     from .report.tables import write_tables
+    from .execution.store import RunStore
+    from .execution.dask import StoreNotShared
+    if scheduler is not None and executor_name != "dask":
+        raise UserError("--scheduler needs --executor dask")
+    if scheduler is not None and jobs is not None:
+        raise UserError("--jobs does not apply with --scheduler: the cluster's workers "
+                        "(their --resources cores=N) decide how many runs go at once")
+    if scheduler is not None and (not scheduler.strip() or any(ch.isspace() for ch in scheduler)):
+        raise UserError(f"--scheduler {scheduler!r}: expected an address like tcp://host:8786")
     c = load_campaign(campaign)
     out = Path(out or Path("out") / c.name)
     out.mkdir(parents=True, exist_ok=True)
     signal.signal(signal.SIGTERM, _interrupt)
     progress = Progress()
+    executor = _executor(executor_name, scheduler, jobs or c.engine.jobs, c.engine.mpi_ranks)
     try:
-        result = run_campaign(c, out, jobs=jobs, progress=progress)
+        with RunStore(out).lock():
+            result = run_campaign(c, out, jobs=jobs, progress=progress, executor=executor)
     except KeyboardInterrupt:
         progress.log("interrupted: finished runs are kept; run the same command again to resume")
         sys.exit(130)
+    except StoreNotShared as exc:
+        raise UserError(str(exc)) from None
+    finally:
+        getattr(executor, "close", lambda: None)()
     written = write_tables(result) + [write_report(result)]
     cal = result.calibration
     for check in cal.get("verification", []):
@@ -146,6 +183,24 @@ def simulate(campaign, test, sets, seed, out):
     click.echo(json.dumps({k: result[k] for k in ("status", "reason", "responses", "key")}, indent=2))
     if result["status"] != "done":
         sys.exit(1)
+
+
+@main.command()
+@click.argument("folder", type=click.Path(file_okay=False))
+@_guard
+def status(folder):
+    """Runs per state in a campaign's output FOLDER, failures with reasons, what is left."""
+    from .execution.store import RunStore
+    if not (Path(folder) / "runs").is_dir():
+        raise UserError(f"{folder}: no runs/ folder here; is it a campaign's --out folder?")
+    s = RunStore(Path(folder)).summary()
+    total = sum(s["states"].values())
+    click.echo(f"{folder}: {total} finished runs: " +
+               ", ".join(f"{n} {state}" for state, n in sorted(s["states"].items())))
+    if s["unfinished"]:
+        click.echo(f"{len(s['unfinished'])} started but unfinished (will run again): " + " ".join(s["unfinished"]))
+    for f in s["failures"]:
+        click.echo(f"failed {f['key']} {f['stage']} {f['test']}: {f['kind']}: {f['reason']}")
 
 
 if __name__ == "__main__":

@@ -7,15 +7,22 @@ either a finished run or one that will simply be run again. Tables are caches of
 
 from __future__ import annotations
 
+import fcntl
 import json
 import os
 import shutil
 import tempfile
+from collections import Counter
+from contextlib import contextmanager
 from pathlib import Path
 
 from .runspec import RunSpec
 
 FINISHED = ("done", "failed")
+
+
+class StoreBusy(RuntimeError):
+    """Another driver holds this output folder."""
 
 
 def write_json(path: Path, data: dict) -> None:
@@ -74,3 +81,42 @@ class RunStore:
         """spec.json of every run directory (the index can always be rebuilt from these)."""
         return [s for p in sorted(self.runs.iterdir()) if not p.name.startswith(".")
                 and (s := read_json(p / "spec.json"))]
+
+    @contextmanager
+    def lock(self):
+        """Hold the folder for one driver; a second one gets StoreBusy at once."""
+        fh = open(self.root / ".lock", "a+")
+        try:
+            fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            fh.seek(0)
+            holder = fh.read().strip() or "?"
+            fh.close()
+            raise StoreBusy(f"{self.root} is in use by another dem-calib run (pid {holder}); "
+                            "wait for it or use another --out") from None
+        fh.seek(0)
+        fh.truncate()
+        fh.write(str(os.getpid()))
+        fh.flush()
+        try:
+            yield self
+        finally:
+            fh.close()
+
+    def summary(self) -> dict:
+        """Runs per state, failures with their reasons, and run folders left unfinished."""
+        states, failures, unfinished = Counter(), [], []
+        for p in sorted(self.runs.iterdir()):
+            if p.name.startswith("."):
+                continue
+            status = read_json(p / "status.json")
+            if not status:
+                unfinished.append(p.name)
+                continue
+            states[status["state"]] += 1
+            if status["state"] == "failed":
+                spec = read_json(p / "spec.json") or {}
+                failures.append({"key": p.name, "test": spec.get("test"), "kind": status.get("kind"),
+                                 "reason": status.get("reason"),
+                                 "stage": (spec.get("labels") or {}).get("stage")})
+        return {"states": dict(states), "failures": failures, "unfinished": unfinished}

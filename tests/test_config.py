@@ -31,6 +31,13 @@ BROKEN = [
     ("YAML syntax error", "stages:\n", "stages: [\n", 17, ["YAML syntax error"]),
     ("name with a newline escape", "name: tiny", "name: \"tiny\\nshell rm -rf x\"", 1, ["name", "pattern"]),
     ("zero jobs", "jobs: 2", "jobs: 0", 19, ["engine.jobs"]),
+    ("ascent without screening", "  - {kind: box_behnken, centre_points: 1}\n",
+     "  - {kind: steepest_ascent}\n  - {kind: box_behnken, centre_points: 1}\n", 17,
+     ["stages.0", "steepest_ascent", "plackett_burman stage just before"]),
+    ("verify without a surface", "  - {kind: box_behnken, centre_points: 1}\n", "", 17,
+     ["stages.0", "verify", "box_behnken stage before"]),
+    ("too few factors for Box-Behnken", "  soil-soil.restitution: {low: 0.4, high: 0.6}\n", "", 16,
+     ["stages.0", "at least 3 active factors"]),
 ]
 
 

@@ -86,3 +86,63 @@ def test_verification_miss_is_corrected_along_the_gradient(tmp_path):
     mu = cal["parameters"]["soil-soil.static_friction"]["value"]
     mur = cal["parameters"]["soil-soil.rolling_friction"]["value"]
     assert fake_angle(mu, mur) + 3.0 == pytest.approx(38.0, abs=1.0)  # extraction bias of a synthetic heap
+
+
+CHAINED = CAMPAIGN.replace(
+    "  soil-soil.rolling_friction: {low: 0.2, high: 0.9}\n",
+    "  soil-soil.rolling_friction: {low: 0.2, high: 0.9}\n"
+    "  soil-steel.static_friction: {low: 0.3, high: 0.7}\n"
+    "  soil-steel.rolling_friction: {low: 0.1, high: 0.5}\n"
+    "  soil-soil.cohesion: {low: 0, high: 60000}\n").replace(
+    "value: 38.0", "value: 50.0").replace(
+    "  - {kind: box_behnken, centre_points: 1}\n",
+    "  - {kind: plackett_burman, alpha: 0.05}\n"
+    "  - {kind: steepest_ascent, steps: 5, base_step: 0.5}\n"
+    "  - {kind: box_behnken, centre_points: 1}\n").replace(
+    "{kind: verify, replicates: 2, tolerance: 1.0}", "{kind: verify, replicates: 2, tolerance: 1.0, refine: 2}")
+
+
+def test_screening_ascent_and_box_behnken_chain_to_a_target_outside_the_first_ranges(tmp_path):
+    """The fake's angle depends on soil-soil mu and mu_r only, and 50 degrees lies beyond
+    the declared ranges: screening must keep those two (topped up to the 3 a Box-Behnken
+    needs), the ascent must walk up to the step nearest 50, and the Box-Behnken around it
+    must calibrate to 50."""
+    campaign = load_campaign(write_campaign(tmp_path, CHAINED))
+    calls = []
+    result = _run(campaign, tmp_path / "out", functools.partial(fake_liggghts_run, calls=calls))
+    effects = result.screening["1-plackett_burman"]
+    kept = set(effects.factor[effects.kept])
+    assert {"soil-soil.static_friction", "soil-soil.rolling_friction"} <= kept and len(kept) == 3
+    assert set(effects.factor[effects.p < 0.05]) == {"soil-soil.static_friction", "soil-soil.rolling_friction"}
+    # effects in degrees per low-to-high change: 15 x 0.5 for mu, 12 x 0.7 for mu_r
+    effect = effects.set_index("factor")["effect"]
+    assert effect["soil-soil.static_friction"] == pytest.approx(7.5, abs=0.5)
+    assert effect["soil-soil.rolling_friction"] == pytest.approx(8.4, abs=0.5)
+
+    path = result.ascent["2-steepest_ascent"]
+    assert path["mean"].dropna().is_monotonic_increasing  # the path climbs toward 50 (a step
+    # whose tall heap reaches the funnel outlet fails, as it would in LIGGGHTS)
+    best = int(path.index[path.best][0])
+    assert abs(path["error"][best]) == pytest.approx(path["error"].abs().min())
+    assert 0 < best < len(path) - 1                      # bracketed by the path
+
+    cal = result.calibration
+    held = {n for n, p in cal["parameters"].items() if p["screened_out"]}
+    assert held == set(campaign.parameters) - kept
+    for n in held:                                       # held at the centre of its range
+        r = campaign.parameters[n]
+        assert cal["parameters"][n]["value"] == pytest.approx((r.low + r.high) / 2)
+    mu = cal["parameters"]["soil-soil.static_friction"]["value"]
+    mur = cal["parameters"]["soil-soil.rolling_friction"]["value"]
+    assert fake_angle(mu, mur) == pytest.approx(50.0, abs=3.0)  # extraction bias of a synthetic heap
+    assert mu > 1.0 or mur > 0.9                          # outside the declared ranges
+    assert cal["verification"][0]["met"]
+    assert len(calls) == 12 + len(path) + 13 + 2 * len(cal["refinement"])
+    paths = write_tables(result) + [write_report(result)]
+    names = {p.name for p in paths}
+    assert {"screening_1-plackett_burman.csv", "ascent_2-steepest_ascent.csv",
+            "anova_3-box_behnken_angle_of_repose.csv"} <= names
+
+    again = []
+    result2 = _run(campaign, tmp_path / "out", functools.partial(fake_liggghts_run, calls=again))
+    assert again == [] and result2.calibration["parameters"] == cal["parameters"]

@@ -52,11 +52,12 @@ def main():
 def validate(campaign):
     """Check a campaign file: schema, ranges, templates and rendered decks."""
     from .decks.build import build_run
-    from .pipeline import bounds, factor_names
+    from .space import FactorSpace
     c = load_campaign(campaign)
-    lows, _ = bounds(c)
-    for test in {m.test for m in c.measurements}:
-        build_run(c, test, dict(zip(factor_names(c), lows)), 0, "validate")
+    space = FactorSpace.of(c)
+    for corner in (-1.0, 1.0):
+        for test in {m.test for m in c.measurements}:
+            build_run(c, test, space.values([corner] * len(space.names)), 0, "validate")
     click.echo(f"{campaign}: ok ({len(c.parameters)} parameters, {len(c.tests)} tests, "
                f"{len(c.measurements)} measurements, {len(c.stages)} stages)")
 
@@ -114,8 +115,8 @@ def _executor(name: str, scheduler: str | None, jobs: int, mpi_ranks: int):
 @click.option("--executor", "executor_name", type=click.Choice(["local", "dask"]), default="local",
               show_default=True, help="local: a process pool here; dask: Dask workers (a LocalCluster "
               "of --jobs workers, or the cluster of --scheduler).")
-@click.option("--scheduler", default=None, metavar="ADDR",
-              help="Dask scheduler address (tcp://host:port); needs --executor dask.")
+@click.option("--scheduler", default=None, metavar="ADDR|FILE",
+              help="Dask scheduler address (tcp://host:port) or scheduler file (JSON); needs --executor dask.")
 @_guard
 def run(campaign, out, jobs, executor_name, scheduler):
     """Run every stage of CAMPAIGN; re-running resumes and skips finished runs."""
@@ -130,8 +131,10 @@ def run(campaign, out, jobs, executor_name, scheduler):
     if scheduler is not None and jobs is not None:
         raise UserError("--jobs does not apply with --scheduler: the cluster's workers "
                         "(their --resources cores=N) decide how many runs go at once")
-    if scheduler is not None and (not scheduler.strip() or any(ch.isspace() for ch in scheduler)):
-        raise UserError(f"--scheduler {scheduler!r}: expected an address like tcp://host:8786")
+    if scheduler is not None and not Path(scheduler).is_file() and (
+            not scheduler.strip() or any(ch.isspace() for ch in scheduler)):
+        raise UserError(f"--scheduler {scheduler!r}: expected an address like tcp://host:8786 "
+                        "or a scheduler file")
     c = load_campaign(campaign)
     out = Path(out or Path("out") / c.name)
     out.mkdir(parents=True, exist_ok=True)

@@ -76,6 +76,26 @@ class Measurement(_Strict):
         return dict(self.model_extra or {})
 
 
+class PlackettBurmanStage(_Strict):
+    """Screening: a two-level Plackett-Burman design over every active factor; factors
+    whose main effect on the first calibrated response is not significant are held at the
+    centre of their range for the stages after it."""
+    kind: Literal["plackett_burman"]
+    alpha: float = Field(default=0.10, gt=0, lt=1, description="significance level of an effect")
+    min_factors: int = Field(default=3, ge=1, description="keep at least this many (largest |t|)")
+    max_factors: int | None = Field(default=None, ge=1)
+    replicates: int = Field(default=1, ge=1, description="seed replicates of every point")
+
+
+class SteepestAscentStage(_Strict):
+    """Steps along the first-order model of the stage before it toward the measured value;
+    the step nearest it becomes the centre of the next design, `base_step` coded units wide."""
+    kind: Literal["steepest_ascent"]
+    steps: int = Field(default=5, ge=2, le=20)
+    base_step: float = Field(default=0.5, gt=0, le=2, description="coded units per step of the largest factor")
+    replicates: int = Field(default=1, ge=1)
+
+
 class BoxBehnkenStage(_Strict):
     kind: Literal["box_behnken"]
     centre_points: int = Field(default=5, ge=1)
@@ -93,7 +113,8 @@ class VerifyStage(_Strict):
                                     "verification misses the measurement")
 
 
-Stage = Annotated[Union[BoxBehnkenStage, VerifyStage], Field(discriminator="kind")]
+Stage = Annotated[Union[PlackettBurmanStage, SteepestAscentStage, BoxBehnkenStage, VerifyStage],
+                  Field(discriminator="kind")]
 
 
 class Engine(_Strict):
@@ -151,7 +172,32 @@ class Campaign(_Strict):
             if m.response not in known:
                 raise ValueError(f"measurements: response {m.response!r} of test {m.test!r} "
                                  f"must be one of {known}")
+        self._stage_order()
         return self
+
+    def _stage_order(self) -> None:
+        """Each stage has what it needs from the stages before it."""
+        active, screened = len(self.parameters), False
+        for i, stage in enumerate(self.stages):
+            where = f"stages: {i}: {stage.kind}"
+            if isinstance(stage, PlackettBurmanStage):
+                if screened:
+                    raise ValueError(f"{where}: only one screening stage")
+                screened = True
+                active = min(active, stage.max_factors or active)
+                if stage.min_factors > len(self.parameters):
+                    raise ValueError(f"{where}: min_factors {stage.min_factors} is more than "
+                                     f"the {len(self.parameters)} parameters")
+            elif isinstance(stage, SteepestAscentStage) and not isinstance(self.stages[i - 1] if i else None,
+                                                                           PlackettBurmanStage):
+                raise ValueError(f"{where}: needs a plackett_burman stage just before it "
+                                 "(its first-order model gives the path)")
+            elif isinstance(stage, BoxBehnkenStage) and active < 3:
+                raise ValueError(f"{where}: a Box-Behnken design needs at least 3 active factors, "
+                                 f"{active} are left")
+            elif isinstance(stage, VerifyStage) and not any(
+                    isinstance(s, BoxBehnkenStage) for s in self.stages[:i]):
+                raise ValueError(f"{where}: needs a box_behnken stage before it (its surface gives the point)")
 
     def pair_values(self) -> dict[str, dict[str, float]]:
         """Fixed contact values by pair, in LIGGGHTS' rolling-friction convention."""
@@ -243,6 +289,9 @@ def _model_level(msg: str, loc: tuple, data: dict) -> tuple[tuple, str]:
     for name in names:
         if f"{name!r}" in rest or rest.startswith(f"{name}:"):
             return (section, name), rest
+    index, sep, after = rest.partition(": ")
+    if isinstance(entries, list) and sep and index.isdigit() and int(index) < len(entries):
+        return (section, int(index)), after
     if section == "measurements" and isinstance(entries, list):
         for i, m in enumerate(entries):
             if isinstance(m, dict) and (f"{m.get('test')!r}" in rest or f"{m.get('response')!r}" in rest):

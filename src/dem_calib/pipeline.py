@@ -15,17 +15,22 @@ import pandas as pd
 
 from .analysis.response_surface import fit_response_surface
 from .analysis.target import solve_target
-from .config import BoxBehnkenStage, Campaign, VerifyStage
+from .config import (BoxBehnkenStage, Campaign, PlackettBurmanStage, SteepestAscentStage,
+                     VerifyStage)
 from .decks.build import build_run
 from .doe.box_behnken import box_behnken
-from .doe.coding import to_actual
+from .doe.plackett_burman import plackett_burman, screening_effects
+from .doe.steepest_ascent import ascent_path, best_step
 from .doe.table import design_table
 from .execution.launcher import Launcher
 from .execution.local import LocalExecutor
 from .progress import Progress
+from .space import FactorSpace
 
 #: seed indices of verification runs start here, apart from design runs
 VERIFY_SEED_BASE = 100_000
+#: seed indices of screening and ascent runs (Box-Behnken runs count from 0)
+SCREENING_SEED_BASE, ASCENT_SEED_BASE = 20_000, 40_000
 
 
 @dataclass
@@ -36,20 +41,14 @@ class CampaignResult:
     runs: pd.DataFrame
     surfaces: dict = field(default_factory=dict)      # (stage, test, response) -> ResponseSurface
     solution: object = None                           # TargetSolution of the design stage
+    space: FactorSpace | None = None                  # the factor space of `solution`
+    screening: dict = field(default_factory=dict)     # stage -> effects table (Pareto order)
+    ascent: dict = field(default_factory=dict)        # stage -> path table with mean responses
     calibration: dict = field(default_factory=dict)
 
     @property
     def failed(self) -> int:
         return int((self.runs["status"] != "done").sum()) if len(self.runs) else 0
-
-
-def factor_names(campaign: Campaign) -> list[str]:
-    return list(campaign.parameters)
-
-
-def bounds(campaign: Campaign) -> tuple[np.ndarray, np.ndarray]:
-    rngs = list(campaign.parameters.values())
-    return np.array([r.low for r in rngs]), np.array([r.high for r in rngs])
 
 
 def calibration_targets(campaign: Campaign) -> list:
@@ -66,21 +65,24 @@ class Runner:
         self.launcher, self.progress, self.run_process = launcher, progress, run_process
         self.version = launcher.version if run_process is None else "fake"
 
-    def run(self, stage: str, points: pd.DataFrame, seed_indices: list[int]) -> pd.DataFrame:
-        """Run every measured test at every row of `points` (factor columns, actual units
-        and `<name>_coded`), with the given seed index per row; return one row per run."""
-        names = factor_names(self.campaign)
+    def run(self, stage: str, points: pd.DataFrame, seed_indices: list[int],
+            space: FactorSpace) -> pd.DataFrame:
+        """Run every measured test at every row of `points` (`<name>_coded` columns of the
+        active factors of `space`), with the given seed index per row; one row per run,
+        with every calibrated parameter's actual value."""
         tests = sorted({m.test for m in calibration_targets(self.campaign)})
         specs, rows = [], {}
         for (i, point), seed_index in zip(points.iterrows(), seed_indices):
-            values = {n: float(point[n]) for n in names}
+            coded = [float(point[f"{n}_coded"]) for n in space.names]
+            values = space.values(coded)
             for test in tests:
                 spec = build_run(self.campaign, test, values, seed_index, self.version,
                                  labels={"stage": stage})
                 specs.append(spec)
                 base = {"stage": stage, "point": int(point.get("point", i)),
                         "replicate": int(point.get("replicate", 0)), "seed": spec.seed, "test": test}
-                base |= {n: values[n] for n in names} | {f"{n}_coded": float(point[f"{n}_coded"]) for n in names}
+                base |= {k: int(point[k]) for k in ("std_order", "run_order") if k in point}
+                base |= values | {f"{n}_coded": c for n, c in zip(space.names, coded)}
                 rows.setdefault(spec.key, []).append(base)
         out = []
         with self.progress.stage(stage, len(specs)) as advance:
@@ -104,31 +106,94 @@ def _describe(spec, record) -> str:
     return f"{spec.test} {spec.key} {record['state']}{again}: {what}"
 
 
-def box_behnken_runs(campaign: Campaign, stage: BoxBehnkenStage) -> tuple[pd.DataFrame, list[int]]:
+def _replicated(table: pd.DataFrame, replicates: int) -> pd.DataFrame:
+    return pd.concat([table.assign(replicate=r) for r in range(replicates)], ignore_index=True)
+
+
+def design_runs(coded: np.ndarray, space: FactorSpace, replicates: int) -> pd.DataFrame:
     """The design's points (standard order, run order, coded and actual), one row per
-    seed replicate, and the seed index of every row (all distinct: pure error is real)."""
-    names = factor_names(campaign)
-    lows, highs = bounds(campaign)
-    coded = box_behnken(len(names), stage.centre_points)
-    table = design_table(coded, names, lows, highs, seed=0)
+    seed replicate."""
+    table = design_table(coded, space.names, space.lows, space.highs, seed=0)
     table["point"] = table["std_order"]
-    reps = pd.concat([table.assign(replicate=r) for r in range(stage.replicates)], ignore_index=True)
-    return reps, list(range(len(reps)))
+    return _replicated(table, replicates)
 
 
-def fit_stage(runs: pd.DataFrame, campaign: Campaign, stage: str) -> dict:
+def _target_runs(runs: pd.DataFrame, stage: str, m) -> pd.DataFrame:
+    """The stage's finished runs of measurement m's test that report its response."""
+    col = f"resp_{m.response}"
+    ok = runs[(runs.stage == stage) & (runs.test == m.test) & (runs.status == "done")]
+    return ok[ok[col].notna()] if col in ok else ok.iloc[0:0]
+
+
+def fit_stage(runs: pd.DataFrame, campaign: Campaign, stage: str, space: FactorSpace) -> dict:
     """Quadratic surface per measured (test, response) on the stage's finished runs."""
-    names = factor_names(campaign)
+    names = list(space.names)
     surfaces = {}
     for m in calibration_targets(campaign):
-        col = f"resp_{m.response}"
-        ok = runs[(runs.stage == stage) & (runs.test == m.test) & (runs.status == "done")]
-        if col not in ok or len(ok) < 2 * len(names) + 2:
+        ok = _target_runs(runs, stage, m)
+        if len(ok) < 2 * len(names) + 2:
             continue
         coded = ok[[f"{n}_coded" for n in names]].rename(columns=lambda c: c[:-6])
-        surfaces[(stage, m.test, m.response)] = fit_response_surface(coded, ok[col].to_numpy(),
-                                                                     model="quadratic", names=names)
+        surfaces[(stage, m.test, m.response)] = fit_response_surface(
+            coded, ok[f"resp_{m.response}"].to_numpy(), model="quadratic", names=names)
     return surfaces
+
+
+def screen(runner: Runner, campaign: Campaign, result: CampaignResult, name: str,
+           stage: PlackettBurmanStage, space: FactorSpace, keep_at_least: int,
+           progress: Progress) -> tuple[pd.DataFrame, FactorSpace]:
+    """Plackett-Burman runs and the main effects on the first calibrated response. Kept:
+    the factors with p < alpha, topped up in Pareto order to `keep_at_least` and cut to
+    `max_factors`; the others are held at their centre."""
+    k = len(space.names)
+    points = design_runs(plackett_burman(k)[:, :k], space, stage.replicates)
+    runs = runner.run(name, points, [SCREENING_SEED_BASE + i for i in range(len(points))], space)
+    m = calibration_targets(campaign)[0]
+    ok = _target_runs(runs, name, m)
+    if len(ok) < k + 2:
+        progress.log(f"{name}: only {len(ok)} finished runs; keeping every factor")
+        return runs, space
+    effects = screening_effects(ok[[f"{n}_coded" for n in space.names]].to_numpy(),
+                                ok[f"resp_{m.response}"].to_numpy(), space.names)
+    n_keep = int((effects.p < stage.alpha).sum())
+    n_keep = min(max(n_keep, keep_at_least), stage.max_factors or k, k)
+    effects["kept"] = [i < n_keep for i in range(len(effects))]
+    effects.attrs |= {"alpha": stage.alpha, "mean": float(ok[f"resp_{m.response}"].mean()),
+                      "response": m.response}
+    result.screening[name] = effects
+    keep = [n for n in space.names if n in set(effects.factor[:n_keep])]
+    progress.log(f"{name}: kept {', '.join(keep)}; held at their centre: "
+                 + (", ".join(n for n in space.names if n not in keep) or "none"))
+    return runs, space.reduced(keep)
+
+
+def ascend(runner: Runner, campaign: Campaign, result: CampaignResult, name: str,
+           stage: SteepestAscentStage, space: FactorSpace, effects: pd.DataFrame,
+           progress: Progress) -> tuple[pd.DataFrame, FactorSpace]:
+    """Steps along the screening's first-order model toward the measured value (up when
+    the design's mean is below it); the step whose mean is nearest it centres the next
+    region, `base_step` coded units wide each side. The path stops at physical limits."""
+    m = calibration_targets(campaign)[0]
+    slopes = effects.set_index("factor")["effect"] / 2.0           # coded coefficients
+    direction = 1 if effects.attrs["mean"] < m.value else -1
+    path = ascent_path({n: float(slopes[n]) for n in space.names}, stage.base_step, stage.steps, direction)
+    valid = [space.inside_limits(p) for p in path]
+    path = path[: valid.index(False)] if False in valid else path
+    table = pd.DataFrame(path, columns=[f"{n}_coded" for n in space.names]).assign(point=range(len(path)))
+    points = _replicated(table, stage.replicates)
+    runs = runner.run(name, points, [ASCENT_SEED_BASE + i for i in range(len(points))], space)
+    col = f"resp_{m.response}"
+    means = _target_runs(runs, name, m).groupby("point")[col].mean().reindex(range(len(path)))
+    if means.isna().all():
+        progress.log(f"{name}: no step finished; the region stays where it was")
+        return runs, space
+    best = best_step(path, means.to_numpy(), m.value)
+    result.ascent[name] = table.assign(**{n: [space.actual(p)[i] for p in path] for i, n in enumerate(space.names)},
+                                       mean=means.to_numpy(), error=means.to_numpy() - m.value,
+                                       best=[i == best for i in range(len(path))])
+    progress.log(f"{name}: step {best} is nearest {m.value} (mean {means[best]:.3g})"
+                 + ("; it is the path's last: the target may lie further" if best == len(path) - 1 else ""))
+    return runs, space.recentred(path[best], stage.base_step)
 
 
 def run_campaign(campaign: Campaign, out: Path, jobs: int | None = None, progress: Progress | None = None,
@@ -140,26 +205,35 @@ def run_campaign(campaign: Campaign, out: Path, jobs: int | None = None, progres
     executor = executor or LocalExecutor(jobs or campaign.engine.jobs)
     runner = Runner(campaign, out, executor, launcher, progress, run_process)
     result = CampaignResult(campaign, out, pd.DataFrame())
-    frames = []
+    space, frames, effects = FactorSpace.of(campaign), [], None
     for index, stage in enumerate(campaign.stages):
         name = f"{index + 1}-{stage.kind}"
-        if isinstance(stage, BoxBehnkenStage):
-            points, seeds = box_behnken_runs(campaign, stage)
-            frames.append(runner.run(name, points, seeds))
-            result.runs = pd.concat(frames, ignore_index=True)
-            result.surfaces |= fit_stage(result.runs, campaign, name)
-            result.solution = _solve(result, campaign, name, progress)
-        elif isinstance(stage, VerifyStage):
-            if result.solution is None:
-                progress.log(f"{name}: no fitted design stage before it; nothing to verify")
+        if isinstance(stage, PlackettBurmanStage):
+            later_bb = any(isinstance(s, BoxBehnkenStage) for s in campaign.stages[index:])
+            runs, space = screen(runner, campaign, result, name, stage, space,
+                                 max(stage.min_factors, 3 if later_bb else 1), progress)
+            effects = result.screening.get(name)
+        elif isinstance(stage, SteepestAscentStage):
+            if effects is None:
+                progress.log(f"{name}: the screening found no first-order model; no ascent")
                 continue
-            frames.append(verify(runner, campaign, result, name, stage, progress))
-            result.runs = pd.concat(frames, ignore_index=True)
-    result.runs = pd.concat(frames, ignore_index=True) if frames else result.runs
+            runs, space = ascend(runner, campaign, result, name, stage, space, effects, progress)
+        elif isinstance(stage, BoxBehnkenStage):
+            points = design_runs(box_behnken(len(space.names), stage.centre_points), space, stage.replicates)
+            runs = runner.run(name, points, list(range(len(points))), space)
+            result.surfaces |= fit_stage(runs, campaign, name, space)
+            result.solution, result.space = _solve(result, campaign, name, space, progress), space
+        elif result.solution is None:
+            progress.log(f"{name}: no fitted design stage before it; nothing to verify")
+            continue
+        else:
+            runs = verify(runner, campaign, result, name, stage, progress)
+        frames.append(runs)
+        result.runs = pd.concat(frames, ignore_index=True)
     return result
 
 
-def _solve(result: CampaignResult, campaign: Campaign, stage: str, progress: Progress):
+def _solve(result: CampaignResult, campaign: Campaign, stage: str, space: FactorSpace, progress: Progress):
     """Solve the (single) measured target on its surface; several targets come later."""
     targets = calibration_targets(campaign)
     m = targets[0]
@@ -168,7 +242,7 @@ def _solve(result: CampaignResult, campaign: Campaign, stage: str, progress: Pro
         progress.log(f"{stage}: too few finished runs to fit {m.test}.{m.response}")
         return None
     sol = solve_target(surface, m.value)
-    actual = actual_values(campaign, sol.point)
+    actual = space.actual(sol.point)
     if sol.reachable:
         progress.log(f"{stage}: {m.response} = {m.value} is reachable; chosen point "
                      + ", ".join(f"{n}={v:.4g}" for n, v in zip(sol.names, actual)))
@@ -180,18 +254,9 @@ def _solve(result: CampaignResult, campaign: Campaign, stage: str, progress: Pro
     return sol
 
 
-def actual_values(campaign: Campaign, coded: np.ndarray) -> np.ndarray:
-    """A coded point in actual units, to 6 significant digits (so that a resumed campaign
-    renders the very same decks)."""
-    lows, highs = bounds(campaign)
-    actual = to_actual(np.asarray(coded)[None, :], lows, highs)[0]
-    return np.array([float(f"{v:.6g}") for v in actual])
-
-
-def _points(campaign: Campaign, coded: np.ndarray, attempt: int, replicates: int) -> pd.DataFrame:
-    names = factor_names(campaign)
-    row = dict(zip(names, actual_values(campaign, coded))) | {f"{n}_coded": float(c) for n, c in zip(names, coded)}
-    return pd.DataFrame([row | {"point": attempt, "replicate": r} for r in range(replicates)])
+def _surface_of(result: CampaignResult, m):
+    """The latest surface fitted to measurement m's response, or None."""
+    return next((s for k, s in reversed(result.surfaces.items()) if k[1:] == (m.test, m.response)), None)
 
 
 def verify(runner: Runner, campaign: Campaign, result: CampaignResult, name: str,
@@ -201,19 +266,20 @@ def verify(runner: Runner, campaign: Campaign, result: CampaignResult, name: str
     surface's gradient (a Newton step on the simulator, the surface giving the slope),
     each verified with fresh seeds. The last attempt is the calibration."""
     m = calibration_targets(campaign)[0]
-    surface = result.surfaces[next(k for k in result.surfaces if k[1:] == (m.test, m.response))]
+    surface, space = _surface_of(result, m), result.space
     coded = np.asarray(result.solution.point, dtype=float)
     frames, history = [], []
     for attempt in range(stage.refine + 1):
         seeds = [VERIFY_SEED_BASE + 1000 * attempt + r for r in range(stage.replicates)]
-        runs = runner.run(name, _points(campaign, coded, attempt, stage.replicates), seeds)
+        point = pd.DataFrame([{f"{n}_coded": float(c) for n, c in zip(space.names, coded)} | {"point": attempt}])
+        runs = runner.run(name, _replicated(point, stage.replicates), seeds, space)
         frames.append(runs)
         col = f"resp_{m.response}"
         got = runs[(runs.test == m.test) & (runs.status == "done")]
         mean = float(got[col].mean()) if col in got and len(got) else float("nan")
         error = mean - m.value
         history.append({"attempt": attempt, "coded": [float(c) for c in coded],
-                        "values": dict(zip(factor_names(campaign), actual_values(campaign, coded).tolist())),
+                        "values": space.values(coded),
                         "simulated_mean": mean, "error": error})
         tol = max(stage.tolerance or 0.0, m.std or 0.0)
         if not np.isfinite(error) or abs(error) <= tol or attempt == stage.refine:
@@ -233,13 +299,12 @@ def verify(runner: Runner, campaign: Campaign, result: CampaignResult, name: str
 def calibration(campaign: Campaign, result: CampaignResult, runs: pd.DataFrame, coded: np.ndarray,
                 verify: VerifyStage) -> dict:
     """calibration.json: parameters, predicted and simulated responses, errors, solution set."""
-    sol = result.solution
-    names = factor_names(campaign)
-    actual = actual_values(campaign, coded)
+    sol, space = result.solution, result.space
+    coded_of = dict(zip(space.names, (float(c) for c in coded)))
     params = {}
-    for n, v in zip(names, actual):
+    for n, v in space.values(coded).items():
         pair = n.rpartition(".")[0]
-        entry = {"value": float(v), "coded": float(coded[names.index(n)]),
+        entry = {"value": float(v), "coded": coded_of.get(n), "screened_out": n in space.fixed,
                  "convention": campaign.rolling_friction_convention if n.endswith("rolling_friction") else None}
         if n.endswith("rolling_friction"):
             entry["value_liggghts"] = campaign.to_liggghts_rolling(pair, float(v))
@@ -259,12 +324,13 @@ def calibration(campaign: Campaign, result: CampaignResult, runs: pd.DataFrame, 
             "simulated": [float(v) for v in vals],
             "error": err, "error_percent": None if err is None else 100.0 * err / m.value,
             "tolerance": tol, "met": None if err is None or tol is None else bool(abs(err) <= tol)})
-    first = calibration_targets(campaign)[0]
-    surface = next((s for k, s in result.surfaces.items() if k[1:] == (first.test, first.response)), None)
+    surface = _surface_of(result, calibration_targets(campaign)[0])
     predicted = float(surface.predict(coded[None, :])[0]) if surface is not None else None
     interval = [float(b[0]) for b in surface.prediction_interval(coded[None, :])] if surface is not None else None
     return {"campaign": campaign.name, "parameters": params,
-            "fixed": campaign.pair_values(),
+            "fixed": campaign.pair_values(), "space": space.describe(),
+            "screening": {k: t.to_dict("records") for k, t in result.screening.items()},
+            "ascent": {k: t.to_dict("records") for k, t in result.ascent.items()},
             "rolling_friction_convention": campaign.rolling_friction_convention,
             "rule": sol.rule, "rule_description": sol.rule_description,
             "reachable": sol.reachable, "predicted": predicted, "prediction_interval": interval,

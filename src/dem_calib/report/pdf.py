@@ -14,7 +14,19 @@ from matplotlib.backends.backend_pdf import PdfPages  # noqa: E402
 
 from ..benchtests import bench_test  # noqa: E402
 from .heap_plot import plot_heap_profile  # noqa: E402
-from .surface_plots import contour_plot, predicted_vs_actual  # noqa: E402
+from .surface_plots import (contour_plot, normal_probability_plot, pareto_chart,  # noqa: E402
+                            predicted_vs_actual, residuals_vs_run_order)
+
+_SHORT = {"restitution": "e", "static_friction": "mu_s", "rolling_friction": "mu_r", "cohesion": "coh"}
+
+
+def _short(column: str) -> str:
+    """'soil-soil.static_friction_coded' -> 'soil-soil mu_s_coded' (table headers)."""
+    pair, dot, rest = column.partition(".")
+    for prop, short in _SHORT.items():
+        if dot and rest.startswith(prop):
+            return f"{pair} {short}{rest[len(prop):]}"
+    return column
 
 A4 = (8.27, 11.69)
 
@@ -69,10 +81,19 @@ def write_report(result) -> Path:
                                               for r in failed.itertuples()]
         _text_page(pdf, "dem-calib calibration report", lines)
         if len(runs):
-            cols = ["stage", "point", "replicate", "seed", *names] + \
+            cols = ["stage", "point", "run_order", "replicate", "seed", *names] + \
                    [k for k in runs.columns if k.startswith("resp_angle_of_repose")] + ["status", "wall_s"]
             _table_page(pdf, "Runs", runs[[k for k in cols if k in runs.columns]]
-                        .rename(columns=lambda k: k.split(".")[-1] if "." in k else k))
+                        .rename(columns=_short))
+        for stage, effects in result.screening.items():
+            _table_page(pdf, f"Screening {stage}: main effects on {effects.attrs['response']} "
+                        f"(error df {effects.attrs['df_error']})", effects.round(4))
+            fig = pareto_chart(effects, alpha=effects.attrs["alpha"])
+            pdf.savefig(fig)
+            plt.close(fig)
+        for stage, steps in result.ascent.items():
+            _table_page(pdf, f"Steepest ascent {stage}", steps.round(4)
+                        .rename(columns=_short))
         for (stage, test, response), surface in result.surfaces.items():
             _table_page(pdf, f"ANOVA {stage} {test}.{response}  R2={surface.r2:.3f} "
                         f"adj R2={surface.adj_r2:.3f} pred R2={surface.pred_r2}", surface.anova)
@@ -80,9 +101,10 @@ def write_report(result) -> Path:
                 fig = contour_plot(surface, x, y)
                 pdf.savefig(fig)
                 plt.close(fig)
-            fig = predicted_vs_actual(surface, response)
-            pdf.savefig(fig)
-            plt.close(fig)
+            for fig in (predicted_vs_actual(surface, response), normal_probability_plot(surface),
+                        residuals_vs_run_order(surface)):
+                pdf.savefig(fig)
+                plt.close(fig)
         _heap_pages(pdf, result)
     return path
 

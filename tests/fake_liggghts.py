@@ -29,6 +29,12 @@ def fake_liggghts_run(run_dir: Path, timeout_s: float, calls: list | None = None
     """`verify_bias` (degrees) is added to runs with verification seeds, so that the
     design's surface is off by that much where the verification runs."""
     deck = (run_dir / "in.deck").read_text()
+    for line in re.findall(r"property/global \w+ \w+ (.*)", deck):
+        try:
+            [float(v) for v in line.split()]
+        except ValueError:  # as LIGGGHTS would stop
+            (run_dir / "screen.txt").write_text("ERROR: Expected floating point parameter in input script\n")
+            return Outcome(1, 0.01, False)
     n = int(re.search(r"particles_in_region (\d+)", deck).group(1))
     angle = fake_angle(_pp_value(deck, "coefficientFriction"), _pp_value(deck, "coefficientRollingFriction"))
     seed = int(re.search(r"insert/pack seed (\d+)", deck).group(1))

@@ -85,3 +85,13 @@ def test_shipped_deck_is_lint_clean(tmp_path):
     deck = build_run(c, "funnel", {"soil-soil.static_friction": 0.6}, 3, "test").files["in.deck"]
     lint(deck)
     assert "coefficientFriction peratomtypepair 2 0.6 0.5 0.5 0.5" in deck
+
+
+def test_numpy_numbers_render_as_plain_numbers(tmp_path):
+    """numpy's float64 subclasses float but prints as np.float64(...): LIGGGHTS would stop."""
+    import numpy as np
+    c = load_campaign(write_campaign(tmp_path))
+    deck = build_run(c, "funnel", {"soil-soil.static_friction": np.float64(0.55),
+                                   "soil-soil.cohesion": np.float64(15000.0)}, 3, "test").files["in.deck"]
+    assert "coefficientFriction peratomtypepair 2 0.55 0.5 0.5 0.5" in deck
+    assert "cohesionEnergyDensity peratomtypepair 2 15000.0 " in deck and "np." not in deck

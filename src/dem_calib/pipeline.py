@@ -122,7 +122,7 @@ def _target_runs(runs: pd.DataFrame, stage: str, m) -> pd.DataFrame:
     """The stage's finished runs of measurement m's test that report its response."""
     col = f"resp_{m.response}"
     ok = runs[(runs.stage == stage) & (runs.test == m.test) & (runs.status == "done")]
-    return ok[ok[col].notna()] if col in ok else ok.iloc[0:0]
+    return ok[ok[col].notna()] if col in ok else ok.assign(**{col: np.nan}).iloc[0:0]
 
 
 def fit_stage(runs: pd.DataFrame, campaign: Campaign, stage: str, space: FactorSpace) -> dict:

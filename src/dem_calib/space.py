@@ -29,6 +29,10 @@ def round6(values) -> np.ndarray:
     return np.array([float(f"{v:.6g}") for v in np.ravel(values)])
 
 
+def _plain(values) -> list[float]:
+    return [float(v) for v in values]
+
+
 @dataclass(frozen=True)
 class FactorSpace:
     """Active factors with their low/high (actual units) and the held parameters."""
@@ -50,12 +54,12 @@ class FactorSpace:
 
     def values(self, coded) -> dict[str, float]:
         """Every calibrated parameter's value at a coded point of the active factors."""
-        return dict(self.fixed) | dict(zip(self.names, self.actual(coded).tolist()))
+        return dict(self.fixed) | dict(zip(self.names, _plain(self.actual(coded))))
 
     def reduced(self, keep: list[str]) -> "FactorSpace":
         """Only `keep` stay active; the others are held at the centre of their range."""
         idx = [self.names.index(n) for n in keep]
-        held = {n: v for n, v in zip(self.names, self.actual(np.zeros(len(self.names))))
+        held = {n: v for n, v in zip(self.names, _plain(self.actual(np.zeros(len(self.names)))))
                 if n not in keep}
         return FactorSpace(tuple(keep), self.lows[idx], self.highs[idx], dict(self.fixed) | held)
 

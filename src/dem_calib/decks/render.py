@@ -37,7 +37,7 @@ def _finalize(value):
     if isinstance(value, float):
         if not math.isfinite(value):
             raise DeckError(f"non-finite number {value!r} in a deck")
-        return repr(value)
+        return repr(float(value))  # numpy's float64 is a float whose repr is not a number
     if isinstance(value, str) and value in ALLOWED_WORDS:
         return value
     raise DeckError(f"value {value!r} is not a number or an allowed word; decks take no text")

@@ -56,7 +56,8 @@ def build(s: Settings, material, contact, seeds: tuple[int, int, int]) -> tuple[
     fill_radius = s.funnel_top_radius - 2.0 * r
     fill_bottom = outlet_h + cone_h + 2.0 * r
     fill_volume = s.n_particles * (4.0 / 3.0) * math.pi * r ** 3 / PACKING_AT_INSERTION
-    fill_top = fill_bottom + fill_volume / (math.pi * (fill_radius - r) ** 2)
+    # all_in keeps centres one radius inside every face: the region is 2 r taller than the packing
+    fill_top = fill_bottom + 2.0 * r + fill_volume / (math.pi * (fill_radius - r) ** 2)
     ctx = contact.context() | {
         "rolling_model": s.rolling_model,
         "box_half": 1.8 * max(s.plate_radius, s.funnel_top_radius), "floor_z": -0.02,

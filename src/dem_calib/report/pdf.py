@@ -15,7 +15,7 @@ from matplotlib.backends.backend_pdf import PdfPages  # noqa: E402
 from ..benchtests import bench_test  # noqa: E402
 from .heap_plot import plot_heap_profile  # noqa: E402
 from .surface_plots import (contour_plot, normal_probability_plot, pareto_chart,  # noqa: E402
-                            predicted_vs_actual, residuals_vs_run_order)
+                            predicted_vs_actual, residuals_vs_run_order, surface_3d_plot)
 
 _SHORT = {"restitution": "e", "static_friction": "mu_s", "rolling_friction": "mu_r", "cohesion": "coh"}
 
@@ -97,11 +97,9 @@ def write_report(result) -> Path:
         for (stage, test, response), surface in result.surfaces.items():
             _table_page(pdf, f"ANOVA {stage} {test}.{response}  R2={surface.r2:.3f} "
                         f"adj R2={surface.adj_r2:.3f} pred R2={surface.pred_r2}", surface.anova)
-            for x, y in itertools.combinations(surface.names, 2):
-                fig = contour_plot(surface, x, y)
-                pdf.savefig(fig)
-                plt.close(fig)
-            for fig in (predicted_vs_actual(surface, response), normal_probability_plot(surface),
+            pairs = itertools.combinations(surface.names, 2)
+            for fig in (*(plot(surface, x, y) for x, y in pairs for plot in (contour_plot, surface_3d_plot)),
+                        predicted_vs_actual(surface, response), normal_probability_plot(surface),
                         residuals_vs_run_order(surface)):
                 pdf.savefig(fig)
                 plt.close(fig)

@@ -47,3 +47,10 @@ def to_stl(triangles: Triangles, name: str = "mesh") -> str:
         lines.append("  endfacet")
     lines.append(f"endsolid {name}")
     return "\n".join(lines) + "\n"
+
+
+def parallelogram(origin, u, v) -> Triangles:
+    """The flat parallelogram origin + a u + b v (0 <= a, b <= 1) as two triangles, normal
+    along u x v (an inclined plate or a strip)."""
+    o, u, v = (np.asarray(p, dtype=float) for p in (origin, u, v))
+    return np.array([[o, o + u, o + u + v], [o, o + u + v, o + v]])

@@ -1,0 +1,154 @@
+"""45-degree plate collision: restitution of a particle against a wall material (Eqs. 13-16).
+
+One particle falls vertically onto a plate inclined at `plate_angle_deg`. The deck starts
+it `start_gap` above the plate with the speed of a free fall from `drop_height` (the lab's
+H1), so the box stays a few radii wide, and prints its state every step. From that
+trajectory (`trajectory.txt`):
+
+- `restitution`: normal rebound speed / normal impact speed, the quantity LIGGGHTS'
+  `coefficientRestitution` stands for;
+- `speed_ratio`: rebound speed / impact speed, what the reference study reports as its
+  "collision recovery coefficient" (not the same number: friction and spin change the
+  tangential component);
+- `tangential_ratio`: the same for the down-slope component;
+- `landing_distance` (S1, m) and `flight_time` (t2, s): the ballistic flight of the centre
+  from its rebound state to a floor `plate_length` (S2, along the plate) below the impact
+  point, S1 measured from the plate's foot, as the lab measures it (`responses.lab`);
+  `clears_plate` is 0 when that flight would meet the plate again before its foot;
+- `contact_time` (s): how long the particle touched the plate.
+
+The timestep is the smaller of `timestep_fraction` Rayleigh times and 1/`steps_per_contact`
+of the Hertz contact time at the impact speed: restitution needs the contact resolved.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+from pydantic import Field
+
+from ..decks import meshes
+from ..materials import rayleigh_time, sphere_mass
+from ..responses import lab
+from .common import RunFailed, TestSettings, mark_values, marks
+from .trajectory import read_trajectory
+
+RESPONSES = ("restitution", "speed_ratio", "tangential_ratio", "landing_distance", "flight_time",
+             "clears_plate", "contact_time")
+SETTINGS = ("drop_height", "plate_length", "plate_angle_deg", "start_gap", "timestep_fraction",
+            "steps_per_contact")
+
+G = 9.81
+
+
+class Settings(TestSettings):
+    """Lab geometry (m, degrees) and run control. Defaults: the study's Section 2.4.1."""
+    template: Literal["collision"]
+    drop_height: float = Field(default=0.200, gt=0, description="H1: fall height to the impact point, m")
+    plate_length: float = Field(default=0.170, gt=0, description="S2: along the plate from impact point to floor, m")
+    plate_angle_deg: float = Field(default=45.0, gt=5, lt=85)
+    start_gap: float = Field(default=2.0, gt=0.1, le=20, description="start height above the plate, in radii")
+    timestep_fraction: float = Field(default=0.3, gt=0, le=0.45, description="of the Rayleigh time, at most")
+    steps_per_contact: int = Field(default=60, ge=10, le=2000, description="timesteps per Hertz contact, at least")
+    rolling_model: Literal["epsd2", "cdt"] = "epsd2"
+
+
+def hertz_contact_time(radius: float, density: float, youngs: tuple[float, float],
+                       poisson: tuple[float, float], normal_speed: float) -> float:
+    """Duration of an elastic Hertz impact of a sphere on a rigid-mass wall, s:
+    2.868 (m^2 / (R E*^2 v))^(1/5) with 1/E* = sum (1 - nu^2) / E."""
+    e_star = 1.0 / sum((1.0 - nu * nu) / e for e, nu in zip(youngs, poisson))
+    m = sphere_mass(radius, density)
+    return 2.868 * (m * m / (radius * e_star * e_star * normal_speed)) ** 0.2
+
+
+def _frame(s: Settings):
+    a = math.radians(s.plate_angle_deg)
+    normal = np.array([math.sin(a), math.cos(a)])     # (x, z), outward
+    tangent = np.array([math.cos(a), -math.sin(a)])   # down the slope
+    return a, normal, tangent
+
+
+def build(s: Settings, material, contact, seeds: tuple[int, int, int]) -> tuple[dict, dict[str, str]]:
+    """Deck context and the plate mesh for one collision."""
+    r = material.radius
+    a, normal, tangent = _frame(s)
+    v_impact = math.sqrt(2.0 * G * s.drop_height)
+    gap = s.start_gap * r
+    # centre on the vertical through the origin; it touches the plate at z = r / cos(a)
+    z_touch = r / math.cos(a)
+    fall = gap / math.cos(a)                            # vertical distance to first touch
+    start_speed = math.sqrt(v_impact ** 2 - 2.0 * G * fall) if v_impact ** 2 > 2.0 * G * fall else 0.0
+    t_c = hertz_contact_time(r, material.density, contact.youngs, contact.poisson, v_impact * math.cos(a))
+    dt = min(s.timestep_fraction * rayleigh_time(r, material.density, material.shear_modulus, material.poisson),
+             t_c / s.steps_per_contact)
+    t_approach = fall / max(start_speed, 1e-3)
+    run_time = t_approach + 4.0 * t_c + 40.0 * dt
+    half = 12.0 * r                                     # plate half-length along the slope
+    corner = -half * np.array([tangent[0], 0.0, tangent[1]]) + np.array([0.0, -4.0 * r, 0.0])
+    # u (down the slope) x v (+y) is the outward normal
+    plate = meshes.parallelogram(corner, 2.0 * half * np.array([tangent[0], 0.0, tangent[1]]),
+                                 np.array([0.0, 8.0 * r, 0.0]))
+    reach = half * max(math.cos(a), math.sin(a)) + 2.0 * r
+    ctx = contact.context() | {
+        "rolling_model": s.rolling_model,
+        "box_x": [-reach, reach], "box_y": [-5.0 * r, 5.0 * r],
+        "box_z": [-reach, max(reach, z_touch + fall + 4.0 * r)],
+        "skin": r, "timestep": dt, "radius": r, "density": material.density,
+        "start": [0.0, z_touch + fall], "start_speed": start_speed,
+        "print_every": 1, "thermo_every": 10_000, "n_steps": int(math.ceil(run_time / dt)),
+    }
+    return ctx, {"plate.stl": meshes.to_stl(plate, "plate")}
+
+
+def parse(run_dir: Path, s: Settings) -> dict[str, float]:
+    """Impact and rebound velocities from the trajectory; the lab readings from the rebound."""
+    m = marks(run_dir)
+    if "final" not in m or "particle" not in m:
+        raise RunFailed("missing_output", "the deck did not reach its final print")
+    traj = read_trajectory(run_dir, 7)
+    t, x, z, vx, vz = traj[:, 0], traj[:, 1], traj[:, 2], traj[:, 3], traj[:, 5]
+    a, normal, tangent = _frame(s)
+    r = mark_values(m["particle"])["radius"]
+    overlap = r - (x * normal[0] + z * normal[1])
+    touching = np.flatnonzero(overlap > 0)
+    if len(touching) == 0:
+        raise RunFailed("no_impact", "the particle never touched the plate")
+    i0, i1 = touching[0], touching[-1]
+    if i0 == 0:
+        raise RunFailed("no_impact", "the particle started in contact")
+    if i1 == len(t) - 1:
+        raise RunFailed("no_rebound", "the particle was still touching the plate at the end")
+    if np.any(overlap[i0:i1 + 1] <= 0):
+        raise RunFailed("multiple_contacts", "the particle left and touched the plate again")
+    g = np.array([0.0, -G])
+    # contact start and end by linear interpolation of the overlap's zero crossings
+    t_in = _crossing(t[i0 - 1], t[i0], overlap[i0 - 1], overlap[i0])
+    t_out = _crossing(t[i1], t[i1 + 1], overlap[i1], overlap[i1 + 1])
+    v_in = np.array([vx[i0 - 1], vz[i0 - 1]]) + g * (t_in - t[i0 - 1])
+    v_out = np.array([vx[i1 + 1], vz[i1 + 1]]) + g * (t_out - t[i1 + 1])   # back to separation
+    c_out = np.array([x[i1 + 1], z[i1 + 1]]) - v_out * (t[i1 + 1] - t_out) \
+        - 0.5 * g * (t[i1 + 1] - t_out) ** 2
+    vn_in, vn_out = -v_in @ normal, v_out @ normal
+    vt_in, vt_out = v_in @ tangent, v_out @ tangent
+    if vn_out <= 0:
+        raise RunFailed("no_rebound", f"normal rebound speed {vn_out:.3g} m/s")
+    # the lab's floor lies S2 sin(a) below the impact point, the plate's foot S2 cos(a)
+    # down the slope from it; the centre lands one radius above the floor
+    impact_point = np.array([x[i0], z[i0]]) - (r - overlap[i0]) * normal
+    foot = impact_point + s.plate_length * tangent
+    t2, run = lab.ballistic_landing(v_out[0], v_out[1], c_out[1] - (foot[1] + r))
+    clears = lab.clears_plate(v_out[0], vn_out, s.plate_length, s.plate_angle_deg)
+    return {"restitution": float(vn_out / vn_in),
+            "speed_ratio": float(np.hypot(*v_out) / np.hypot(*v_in)),
+            "tangential_ratio": float(vt_out / vt_in) if abs(vt_in) > 1e-9 else float("nan"),
+            "landing_distance": float(c_out[0] + run - foot[0]),
+            "flight_time": float(t2), "clears_plate": float(clears),
+            "contact_time": float(t_out - t_in)}
+
+
+def _crossing(t0, t1, f0, f1) -> float:
+    return float(t0 + (t1 - t0) * (0.0 - f0) / (f1 - f0)) if f1 != f0 else float(t0)

@@ -1,0 +1,49 @@
+"""Single-particle wall tests on the real binary: a campaign with the three of them and a
+helper that runs parameter points (two LIGGGHTS processes at a time)."""
+
+from dem_calib.config import load_campaign
+from dem_calib.decks.build import build_run
+from dem_calib.execution.launcher import Launcher
+from dem_calib.execution.local import LocalExecutor
+
+from campaign_text import write_campaign
+
+WALL_CAMPAIGN = """\
+name: wall-tests
+materials:
+  soil: {density: 1610, poisson: 0.36, shear_modulus: 1.0e6, radius: 0.001}
+  steel: {density: 7850, poisson: 0.30, shear_modulus: 7.9e10}
+interactions:
+  soil-steel: {restitution: 0.43, static_friction: 0.50, rolling_friction: 0.31}
+  soil-soil: {restitution: 0.5, static_friction: 0.75, rolling_friction: 0.5}
+parameters:
+  soil-steel.restitution: {low: 0.2, high: 0.9}
+  soil-steel.static_friction: {low: 0.2, high: 0.9}
+  soil-steel.rolling_friction: {low: 0.05, high: 0.5}
+tests:
+  collision: {template: collision, material: soil, wall: steel}
+  roll: {template: incline_roll, material: soil, wall: steel}
+  slip: {template: incline_slip, material: soil, wall: steel}
+measurements:
+  - {test: collision, response: landing_distance, value: 0.0098}
+  - {test: roll, response: roll_distance, value: 0.158}
+  - {test: slip, response: slip_angle, value: 26.5}
+stages:
+  - {kind: box_behnken, centre_points: 1}
+engine: {jobs: 2, timeout_s: 300}
+"""
+
+
+def run_points(tmp_path, test, points):
+    """Responses of one real run per (values, settings) point, in order; every run must finish."""
+    campaign = load_campaign(write_campaign(tmp_path, WALL_CAMPAIGN))
+    launcher = Launcher()
+    specs = [build_run(campaign, test, values, i, launcher.version, settings_override=settings or None)
+             for i, (values, settings) in enumerate(points)]
+    records = {s.key: r for s, r in LocalExecutor(2).map(specs, tmp_path / "out", launcher, 300)}
+    out = []
+    for spec in specs:
+        rec = records[spec.key]
+        assert rec["state"] == "done", rec
+        out.append(rec["responses"] | {"wall_s": rec.get("wall_s")})
+    return out

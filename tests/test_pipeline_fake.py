@@ -4,6 +4,7 @@ target, a second invocation must rerun nothing, and crashing runs must not stop 
 
 import functools
 import json
+import re
 
 import pandas as pd
 import pytest
@@ -15,6 +16,8 @@ from dem_calib.pipeline import run_campaign
 from dem_calib.progress import Progress
 from dem_calib.report.pdf import write_report
 from dem_calib.report.tables import write_tables
+from dem_calib.materials import prime_seed
+from dem_calib.pipeline import RETRY_SEED_STRIDE
 from fake_liggghts import fake_angle, fake_crash, fake_liggghts_run
 
 
@@ -137,7 +140,9 @@ def test_screening_ascent_and_box_behnken_chain_to_a_target_outside_the_first_ra
     assert fake_angle(mu, mur) == pytest.approx(50.0, abs=3.0)  # extraction bias of a synthetic heap
     assert mu > 1.0 or mur > 0.9                          # outside the declared ranges
     assert cal["verification"][0]["met"]
-    assert len(calls) == 12 + len(path) + 13 + 2 * len(cal["refinement"])
+    retried = result.runs[result.runs.retried_after.notna()]
+    assert set(retried.retried_after) == {"funnel_jammed"} and set(retried.stage) == {"2-steepest_ascent"}
+    assert len(calls) == 12 + len(path) + 13 + 2 * len(cal["refinement"]) + len(retried)
     paths = write_tables(result) + [write_report(result)]
     names = {p.name for p in paths}
     assert {"screening_1-plackett_burman.csv", "ascent_2-steepest_ascent.csv",
@@ -146,3 +151,29 @@ def test_screening_ascent_and_box_behnken_chain_to_a_target_outside_the_first_ra
     again = []
     result2 = _run(campaign, tmp_path / "out", functools.partial(fake_liggghts_run, calls=again))
     assert again == [] and result2.calibration["parameters"] == cal["parameters"]
+
+
+def test_run_failing_with_one_seed_is_retried_with_another(tmp_path):
+    """Lost particles depend on the packing a seed gives: such a run is run again with a
+    new seed (engine.retries), the campaign uses the retry, and resuming reruns nothing."""
+    campaign = load_campaign(write_campaign(tmp_path))
+    calls = []
+    first_seeds = prime_seed(3 * RETRY_SEED_STRIDE)
+
+    def unlucky(run_dir, timeout_s):
+        deck = (run_dir / "in.deck").read_text()
+        seed = int(re.search(r"insert/pack seed (\d+)", deck).group(1))
+        if seed < first_seeds and "coefficientFriction peratomtypepair 2 1.0 " in deck:
+            calls.append(("lost", run_dir.name))
+            return fake_crash(run_dir, timeout_s)
+        return fake_liggghts_run(run_dir, timeout_s, calls=calls)
+
+    result = _run(campaign, tmp_path / "out", unlucky)
+    runs = result.runs
+    retried = runs[runs.retried_after.notna()]
+    assert len(retried) == 4 and set(retried.retried_after) == {"lost_particles"}  # the 4 high-mu BB points
+    assert set(runs.status) == {"done"} and result.calibration["verification"][0]["met"]
+    assert (retried.seed > first_seeds).all()
+    again = []
+    _run(campaign, tmp_path / "out", functools.partial(fake_liggghts_run, calls=again))
+    assert again == []

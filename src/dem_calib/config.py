@@ -122,6 +122,11 @@ class Engine(_Strict):
     mpi_ranks: int = Field(default=1, ge=1)
     timeout_s: float = Field(default=3600, gt=0)
     jobs: int = Field(default=2, ge=1)
+    retries: int = Field(default=1, ge=0, le=5,
+                         description="runs again with a new seed after a failure that a seed can cause")
+    retry_on: list[Literal["lost_particles", "crash", "timeout", "not_settled", "funnel_jammed",
+                           "short_insertion", "missing_output"]] = [
+        "lost_particles", "crash", "not_settled", "funnel_jammed", "short_insertion"]
 
 
 class Campaign(_Strict):

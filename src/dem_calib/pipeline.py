@@ -31,6 +31,8 @@ from .space import FactorSpace
 VERIFY_SEED_BASE = 100_000
 #: seed indices of screening and ascent runs (Box-Behnken runs count from 0)
 SCREENING_SEED_BASE, ASCENT_SEED_BASE = 20_000, 40_000
+#: a retry of a failed run moves its seed index by this much
+RETRY_SEED_STRIDE = 1_000_000
 
 
 @dataclass
@@ -69,34 +71,57 @@ class Runner:
             space: FactorSpace) -> pd.DataFrame:
         """Run every measured test at every row of `points` (`<name>_coded` columns of the
         active factors of `space`), with the given seed index per row; one row per run,
-        with every calibrated parameter's actual value."""
+        with every calibrated parameter's actual value. A run that fails in a way a seed
+        can cause (engine.retry_on) is run again with a new seed, up to engine.retries times."""
         tests = sorted({m.test for m in calibration_targets(self.campaign)})
-        specs, rows = [], {}
+        jobs = []                                   # (row, values, test, seed index)
         for (i, point), seed_index in zip(points.iterrows(), seed_indices):
             coded = [float(point[f"{n}_coded"]) for n in space.names]
             values = space.values(coded)
-            for test in tests:
-                spec = build_run(self.campaign, test, values, seed_index, self.version,
-                                 labels={"stage": stage})
-                specs.append(spec)
-                base = {"stage": stage, "point": int(point.get("point", i)),
-                        "replicate": int(point.get("replicate", 0)), "seed": spec.seed, "test": test}
-                base |= {k: int(point[k]) for k in ("std_order", "run_order") if k in point}
-                base |= values | {f"{n}_coded": c for n, c in zip(space.names, coded)}
-                rows.setdefault(spec.key, []).append(base)
+            row = {"stage": stage, "point": int(point.get("point", i)),
+                   "replicate": int(point.get("replicate", 0))}
+            row |= {k: int(point[k]) for k in ("std_order", "run_order") if k in point}
+            row |= values | {f"{n}_coded": c for n, c in zip(space.names, coded)}
+            jobs += [(row | {"test": test}, values, test, seed_index) for test in tests]
+        engine = self.campaign.engine
+        results, first_failure, pending = {}, {}, list(range(len(jobs)))
+        for attempt in range(engine.retries + 1):
+            results |= self._attempt(stage if attempt == 0 else f"{stage} retry {attempt}", jobs, pending, attempt)
+            pending = [i for i in pending if results[i][1]["state"] == "failed"
+                       and results[i][1].get("kind") in engine.retry_on]
+            for i in pending:
+                first_failure.setdefault(i, results[i][1].get("kind"))
         out = []
-        with self.progress.stage(stage, len(specs)) as advance:
-            for spec, record in self.executor.map(specs, self.out, self.launcher,
-                                                  self.campaign.engine.timeout_s, self.run_process):
-                advance(_describe(spec, record))
-                for base in rows[spec.key]:
-                    out.append(base | {f"resp_{k}": v for k, v in record["responses"].items()}
-                               | {"status": record["state"], "failure": record.get("kind"),
-                                  "reason": record.get("reason"), "wall_s": record.get("wall_s"),
-                                  "key": spec.key, "reused": record.get("reused", False)})
+        for i, (row, *_rest) in enumerate(jobs):
+            spec, record = results[i]
+            out.append(row | {"seed": spec.seed} | {f"resp_{k}": v for k, v in record["responses"].items()}
+                       | {"status": record["state"], "failure": record.get("kind"),
+                          "reason": record.get("reason"), "wall_s": record.get("wall_s"),
+                          "key": spec.key, "reused": record.get("reused", False),
+                          "retried_after": first_failure.get(i)})
         keys = ["stage", "point", "replicate", "test"]
         # completion order varies between invocations; the fit must not
         return pd.DataFrame(out).drop_duplicates(subset=keys).sort_values(keys, ignore_index=True)
+
+    def _attempt(self, label: str, jobs: list, which: list[int], attempt: int) -> dict:
+        """Run jobs[i] for i in `which` (seed index moved by RETRY_SEED_STRIDE per attempt);
+        {i: (spec, record)}. Jobs with the same run key run once."""
+        specs, by_key = {}, {}
+        for i in which:
+            _row, values, test, seed_index = jobs[i]
+            spec = build_run(self.campaign, test, values, seed_index + RETRY_SEED_STRIDE * attempt,
+                             self.version, labels={"stage": jobs[i][0]["stage"]})
+            specs.setdefault(spec.key, spec)
+            by_key.setdefault(spec.key, []).append(i)
+        done = {}
+        if not specs:
+            return done
+        with self.progress.stage(label, len(specs)) as advance:
+            for spec, record in self.executor.map(list(specs.values()), self.out, self.launcher,
+                                                  self.campaign.engine.timeout_s, self.run_process):
+                advance(_describe(spec, record))
+                done |= {i: (spec, record) for i in by_key[spec.key]}
+        return done
 
 
 def _describe(spec, record) -> str:

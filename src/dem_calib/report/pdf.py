@@ -75,6 +75,10 @@ def write_report(result) -> Path:
             lines += ["", "solution set:", *json.dumps(cal["solution_set"], indent=1, default=str).splitlines()[:25]]
             if cal["surface_warnings"]:
                 lines += ["", "warnings:", *cal["surface_warnings"]]
+        retried = runs[runs.retried_after.notna()] if "retried_after" in runs else runs.iloc[0:0]
+        if len(retried):
+            lines += ["", f"runs again with a new seed after a failure: {len(retried)} "
+                      f"({', '.join(f'{k} x{n}' for k, n in retried.retried_after.value_counts().items())})"]
         failed = runs[runs.status != "done"] if len(runs) else runs
         if len(failed):
             lines += ["", "failed runs:"] + [f"  {r.key} {r.stage} point {r.point}: {r.failure}: {r.reason}"

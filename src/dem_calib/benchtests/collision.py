@@ -144,7 +144,7 @@ def parse(run_dir: Path, s: Settings) -> dict[str, float]:
     clears = lab.clears_plate(v_out[0], vn_out, s.plate_length, s.plate_angle_deg)
     return {"restitution": float(vn_out / vn_in),
             "speed_ratio": float(np.hypot(*v_out) / np.hypot(*v_in)),
-            "tangential_ratio": float(vt_out / vt_in) if abs(vt_in) > 1e-9 else float("nan"),
+            "tangential_ratio": float(vt_out / vt_in),
             "landing_distance": float(c_out[0] + run - foot[0]),
             "flight_time": float(t2), "clears_plate": float(clears),
             "contact_time": float(t_out - t_in)}

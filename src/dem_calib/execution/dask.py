@@ -1,16 +1,18 @@
 """Dask executor: runs on the workers of a `dask.distributed` cluster (a LocalCluster here,
 or any scheduler, e.g. one whose workers dask-jobqueue starts on SLURM or PBS).
 
-The run store, not Dask, decides what is done. Dask's own retries are switched off
+The run store, not Dask, decides what is done. Dask's own retries are off
 (`distributed.scheduler.allowed-failures: 0`; set it on a remote scheduler too): a run whose
-worker died has no finished record, so this executor submits it again, up to
-`max_attempts` times, then reports it failed with kind `worker_lost` (not written to the
-store: the next invocation tries it again). LIGGGHTS dies with the worker that launched it
-(the launcher's PR_SET_PDEATHSIG), so a lost worker leaves no run behind.
+worker died has no finished record, so this executor submits it again; after
+`max_attempts` deaths while it was running it is reported failed with kind `worker_lost`
+(not written to the store: the next invocation tries it again). LIGGGHTS dies with the
+worker that launched it (the launcher's PR_SET_PDEATHSIG), so a lost worker leaves no run
+behind.
 
 Every run asks for `resources={"cores": mpi_ranks}`; start workers with
 `--nthreads N --resources cores=N`. The output folder must be visible at the same path
-on every worker (a shared file system): the run directories are the results.
+on every worker (a shared file system): the run directories are the results. One campaign
+at a time per cluster: a cancel kills every run on its workers.
 """
 
 from __future__ import annotations
@@ -29,9 +31,9 @@ from .store import RunStore
 
 log = logging.getLogger(__name__)
 
-#: submissions of one run before it is reported as `worker_lost`
+#: deaths of a worker while running one run before it is reported as `worker_lost`
 MAX_ATTEMPTS = 3
-#: Dask settings every run of ours relies on (the store decides retries)
+#: the store decides retries, not the scheduler
 DASK_CONFIG = {"distributed.scheduler.allowed-failures": 0}
 
 
@@ -64,13 +66,23 @@ def _import_distributed():
     return dask, distributed
 
 
+def _dir_id(path: Path):
+    """Identity of a run directory: `RunStore.prepare` makes a new one when a run starts."""
+    try:
+        st = path.stat()
+    except FileNotFoundError:
+        return None
+    return st.st_ino, st.st_mtime_ns
+
+
 class DaskExecutor:
     """`.map` like LocalExecutor, on Dask workers.
 
-    scheduler: address of a running scheduler (``tcp://host:port``), or None to start a
-    LocalCluster on this machine with `n_workers` single-threaded worker processes
-    (default: cores // mpi_ranks), each offering ``cores = mpi_ranks``.
-    The cluster or connection is opened by the first `map` and kept until `close()`.
+    scheduler: address of a running scheduler (``tcp://host:port``) or its scheduler file
+    (JSON), or None to start a LocalCluster here with `n_workers` single-threaded worker
+    processes (default: cores // mpi_ranks), each offering ``cores = mpi_ranks``.
+    The cluster or connection is opened by the first `map` (or `connect`) and kept until
+    `close()`.
     """
 
     def __init__(self, scheduler: str | None = None, n_workers: int | None = None,
@@ -79,41 +91,39 @@ class DaskExecutor:
             raise ValueError("n_workers applies only to a LocalCluster (scheduler=None)")
         self.scheduler, self.n_workers = scheduler, n_workers
         self.max_attempts, self.connect_timeout_s = max_attempts, connect_timeout_s
-        self.client = None
-        self.cluster = None
-        self._cores = None
+        self.client = self.cluster = None
 
-    # -- lifecycle -------------------------------------------------------------------
     def connect(self, cores: int = 1):
-        """Open the client (and the LocalCluster); `cores` sizes a local worker."""
+        """Open the client (and the LocalCluster, whose workers offer `cores`)."""
         if self.client is not None:
             return self.client
         dask, distributed = _import_distributed()
-        with dask.config.set(DASK_CONFIG):
-            if self.scheduler is None:
+        if self.scheduler is None:
+            with dask.config.set(DASK_CONFIG):
                 n = self.n_workers or max(1, (os.cpu_count() or 1) // cores)
                 self.cluster = distributed.LocalCluster(
                     n_workers=n, threads_per_worker=1, processes=True, resources={"cores": cores},
                     dashboard_address=":0", silence_logs=logging.ERROR)
-                self.client = distributed.Client(self.cluster)
-                self._cores = cores
-            else:
-                try:
-                    self.client = distributed.Client(self.scheduler, timeout=self.connect_timeout_s)
-                except (OSError, TimeoutError) as exc:
-                    raise DaskUnavailable(f"cannot reach the Dask scheduler at {self.scheduler}: {exc}") from None
+            self.client = distributed.Client(self.cluster)
+            return self.client
+        where = ({"scheduler_file": self.scheduler} if Path(self.scheduler).is_file()
+                 else {"address": self.scheduler})
+        try:
+            self.client = distributed.Client(**where, timeout=self.connect_timeout_s)
+        except (OSError, TimeoutError, ValueError) as exc:
+            raise DaskUnavailable(f"cannot reach the Dask scheduler at {self.scheduler}: {exc}") from None
         return self.client
 
     def close(self) -> None:
         """Close the client, and the LocalCluster this executor started (its workers'
         LIGGGHTS processes die with them)."""
-        client, cluster, self.client, self.cluster = self.client, self.cluster, None, None
-        for thing in (client, cluster):
+        for thing in (self.client, self.cluster):
             if thing is not None:
                 try:
                     thing.close()
                 except Exception as exc:  # closing must not hide the campaign's outcome
                     log.debug("closing %r: %s", thing, exc)
+        self.client = self.cluster = None
 
     def __enter__(self):
         return self
@@ -121,18 +131,13 @@ class DaskExecutor:
     def __exit__(self, *exc):
         self.close()
 
-    # -- running ---------------------------------------------------------------------
     def map(self, specs: Iterable[RunSpec], root: Path, launcher: Launcher, timeout_s: float,
             run_process: RunProcess | None = None) -> Iterator[tuple[RunSpec, dict]]:
         """Yield (spec, record) as runs finish. Runs the store already holds are yielded
-        without a task. On interrupt, unfinished futures are cancelled (and the runs on
-        a LocalCluster of ours are killed; on a remote cluster a run already started
-        finishes and records its result, which the next invocation reuses)."""
+        without a task. On interrupt, unfinished futures are cancelled and the runs on the
+        workers killed; nothing unfinished is recorded."""
         _, distributed = _import_distributed()
         cores = max(1, launcher.mpi_ranks)
-        if self.cluster is not None and self._cores is not None and cores > self._cores:
-            raise ValueError(f"this executor's LocalCluster offers {self._cores} cores per worker; "
-                             f"runs need {cores}")
         store = RunStore(root)          # creates runs/, which workers check for
         by_key: dict[str, list[RunSpec]] = {}
         for spec in specs:
@@ -148,65 +153,59 @@ class DaskExecutor:
         if not todo:
             return
         client = self.connect(cores)
-        if self.cluster is not None:
-            client.run(reset_cancel)
-        else:
+        client.run(reset_cancel)
+        if self.cluster is None:
             self._warn_if_no_worker_fits(client, cores)
 
-        futures: dict = {}                       # future -> run key
-        attempts: dict[str, int] = {}
+        futures: dict = {}                 # future -> (run key, its directory when submitted)
+        deaths: dict[str, int] = {}
         queue = distributed.as_completed()
 
         def submit(key: str) -> None:
-            attempts[key] = attempts.get(key, 0) + 1
             fut = client.submit(run_on_worker, by_key[key][0], str(root), launcher, timeout_s, run_process,
                                 key=f"dem-calib-run-{key}-{uuid.uuid4().hex[:8]}", pure=False,
                                 resources={"cores": cores}, retries=0)
-            futures[fut] = key
+            futures[fut] = key, _dir_id(store.path(key))
             queue.add(fut)
 
         for key in todo:
             submit(key)
         try:
             for fut in queue:
-                key = futures.pop(fut)
-                if fut.status == "finished":
-                    record = fut.result()
-                elif fut.status == "error" and isinstance(fut.exception(), distributed.KilledWorker):
+                key, dir_before = futures.pop(fut)
+                if fut.status == "error" and isinstance(fut.exception(), distributed.KilledWorker):
                     record = store.record(key)     # the store decides: did it finish after all?
                     if record is None:
-                        if attempts[key] < self.max_attempts:
-                            log.warning("run %s: its worker died (attempt %d of %d); submitting it again",
-                                        key, attempts[key], self.max_attempts)
+                        # a run queued on the dead worker never started: no attempt of its own
+                        if _dir_id(store.path(key)) != dir_before:
+                            deaths[key] = deaths.get(key, 0) + 1
+                        if deaths.get(key, 0) < self.max_attempts:
+                            log.warning("run %s: its worker died (%d deaths while running it); "
+                                        "submitting it again", key, deaths.get(key, 0))
                             submit(key)
                             continue
                         record = {"state": "failed", "kind": "worker_lost",
-                                  "reason": f"the worker running it died {attempts[key]} times",
+                                  "reason": f"the worker running it died {deaths[key]} times",
                                   "responses": {}, "wall_s": None, "returncode": None}
                     record = record | {"reused": False}
-                elif fut.status == "error":
-                    fut.result()                   # re-raises the run's own exception
                 else:
-                    raise RuntimeError(f"run {key}: the Dask future was {fut.status} by the cluster")
+                    # re-raises the run's own exception; a result lost with its worker is
+                    # computed again by Dask, and then read from the store: not reused from
+                    # an earlier invocation (those were yielded above)
+                    record = fut.result() | {"reused": False}
                 for spec in by_key[key]:
                     yield spec, record
         finally:
             if futures:
-                self._cancel(client, list(futures))
-
-    def _cancel(self, client, futures) -> None:
-        try:
-            client.cancel(futures, force=True)
-            if self.cluster is not None:       # our own workers: kill their runs now
-                client.run(kill_all)
-        except Exception as exc:
-            log.debug("cancelling: %s", exc)
+                try:
+                    client.cancel(list(futures), force=True)
+                    client.run(kill_all)
+                except Exception as exc:
+                    log.debug("cancelling: %s", exc)
 
     @staticmethod
     def _warn_if_no_worker_fits(client, cores: int) -> None:
         workers = client.scheduler_info().get("workers", {})
-        fit = [w for w in workers.values() if (w.get("resources") or {}).get("cores", 0) >= cores]
-        if not fit:
-            log.warning("no worker of %s offers cores=%d yet; runs wait for one "
-                        "(start workers with --resources cores=N, N >= %d)",
-                        client.scheduler.address, cores, cores)
+        if not any((w.get("resources") or {}).get("cores", 0) >= cores for w in workers.values()):
+            log.warning("no worker offers cores=%d yet; runs wait for one "
+                        "(start workers with --resources cores=N, N >= %d)", cores, cores)

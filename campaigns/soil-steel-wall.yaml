@@ -29,9 +29,9 @@ tests:
   roll: {template: incline_roll, material: soil, wall: steel, slope_angle_deg: 45, slope_length: 0.100}
   collision: {template: collision, material: soil, wall: steel, drop_height: 0.200, plate_length: 0.170,
               plate_angle_deg: 45}
-measurements:
-  - {test: slip, response: slip_angle, value: 26.5}
+measurements:                # the pipeline solves the first for now; the others are verified
   - {test: roll, response: roll_distance, value: 0.158}
+  - {test: slip, response: slip_angle, value: 26.5}
   - {test: collision, response: landing_distance, value: 0.0098, n: 10}
 stages:
   - {kind: box_behnken, centre_points: 1}

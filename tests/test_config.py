@@ -13,6 +13,8 @@ BROKEN = [
     ("wrong type", "density: 1610,", "density: heavy,", 3, ["materials.soil.density", "number"]),
     ("negative friction", "static_friction: 0.50", "static_friction: -0.5", 6,
      ["interactions.soil-steel.static_friction", "greater than or equal to 0"]),
+    ("restitution LIGGGHTS refuses", "restitution: 0.43", "restitution: 0.04", 6,
+     ["interactions.soil-steel.restitution", "greater than 0.05"]),
     ("restitution above 1", "restitution: 0.43", "restitution: 1.2", 6,
      ["interactions.soil-steel.restitution", "less than or equal to 1"]),
     ("low above high", "{low: 0.5, high: 1.0}", "{low: 1.0, high: 0.5}", 10,

@@ -17,6 +17,7 @@ from ruamel.yaml.constructor import DuplicateKeyError
 from ruamel.yaml.error import MarkedYAMLError
 
 from .benchtests import SETTINGS_MODELS, responses_of
+from .materials import MIN_RESTITUTION
 
 PROPERTIES = ("restitution", "static_friction", "rolling_friction", "cohesion")
 
@@ -44,7 +45,7 @@ class Material(_Strict):
 
 class Interaction(_Strict):
     """Contact values of a material pair; a value listed under `parameters` is calibrated."""
-    restitution: float = Field(gt=0, le=1)
+    restitution: float = Field(gt=MIN_RESTITUTION, le=1, description="LIGGGHTS needs 0.05 < e <= 1")
     static_friction: float = Field(ge=0)
     rolling_friction: float = Field(ge=0)
     cohesion: float = Field(default=0.0, ge=0, description="cohesion energy density, J/m3")
@@ -161,7 +162,7 @@ class Campaign(_Strict):
             if pair not in self.interactions or prop not in PROPERTIES:
                 raise ValueError(f"parameters: {key!r} must be <pair>.<property> with a pair of "
                                  f"{sorted(self.interactions)} and a property of {list(PROPERTIES)}")
-            lo_ok = {"restitution": rng.low > 0, "cohesion": rng.low >= 0}.get(prop, rng.low >= 0)
+            lo_ok = {"restitution": rng.low > MIN_RESTITUTION, "cohesion": rng.low >= 0}.get(prop, rng.low >= 0)
             if not lo_ok or (prop == "restitution" and rng.high > 1):
                 raise ValueError(f"parameters: {key}: range {rng.low}..{rng.high} is not physical "
                                  f"for {prop}")

@@ -7,6 +7,8 @@ import math
 #: LIGGGHTS refuses Young's moduli outside [5e6, 1e9] Pa unless told soft/hard particles
 SOFT_LIMIT_PA = 5e6
 HARD_LIMIT_PA = 1e9
+#: LIGGGHTS' Hertz model stops unless 0.05 < restitution <= 1
+MIN_RESTITUTION = 0.05
 
 
 def youngs_modulus(shear_modulus_pa: float, poisson: float) -> float:

@@ -13,10 +13,12 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .doe.coding import to_actual
+from .materials import MIN_RESTITUTION
 
 #: physical limits of each calibrated property (a moved range is clipped to them)
-PHYSICAL = {"restitution": (1e-3, 1.0), "static_friction": (0.0, np.inf),
-            "rolling_friction": (0.0, np.inf), "cohesion": (0.0, np.inf)}
+PHYSICAL = {"restitution": (MIN_RESTITUTION * 1.02, 1.0),   # strictly above LIGGGHTS' 0.05
+            "static_friction": (0.0, np.inf), "rolling_friction": (0.0, np.inf),
+            "cohesion": (0.0, np.inf)}
 
 
 def physical_limits(name: str) -> tuple[float, float]:

@@ -17,7 +17,7 @@ from dem_calib.progress import Progress
 from dem_calib.report.pdf import write_report
 from dem_calib.report.tables import write_tables
 from dem_calib.materials import prime_seed
-from dem_calib.pipeline import RETRY_SEED_STRIDE
+from dem_calib.runner import RETRY_SEED_STRIDE
 from fake_liggghts import fake_angle, fake_crash, fake_liggghts_run
 
 

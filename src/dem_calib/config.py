@@ -114,7 +114,17 @@ class VerifyStage(_Strict):
                                     "verification misses the measurement")
 
 
-Stage = Annotated[Union[PlackettBurmanStage, SteepestAscentStage, BoxBehnkenStage, VerifyStage],
+class LoopStage(_Strict):
+    """Close the loop: simulate every measurement at the calibrated point, test the misfit,
+    score candidate effects the model lacks, add the best one and report before/after."""
+    kind: Literal["loop"]
+    replicates: int = Field(default=3, ge=2, description="seed replicates per measurement case")
+    alpha: float = Field(default=0.05, gt=0, lt=1, description="significance of misfit and of an effect")
+    candidates: list[str] | None = Field(default=None, description="effect names; default every one that applies")
+    steps: int = Field(default=2, ge=1, le=5, description="Gauss-Newton steps in the extended space")
+
+
+Stage = Annotated[Union[PlackettBurmanStage, SteepestAscentStage, BoxBehnkenStage, VerifyStage, LoopStage],
                   Field(discriminator="kind")]
 
 
@@ -174,6 +184,16 @@ class Campaign(_Strict):
         for m in self.measurements:
             if m.test not in self.tests:
                 raise ValueError(f"measurements: test {m.test!r} is not declared under tests")
+            test = self.tests[m.test]
+            unknown = set(m.conditions) - set(type(test).model_fields) - {"template", "material", "wall"}
+            if unknown:
+                raise ValueError(f"measurements: condition {sorted(unknown)[0]!r} of test {m.test!r} is "
+                                 f"not one of its settings {sorted(set(type(test).model_fields) - {'template'})}")
+            try:
+                type(test).model_validate(test.model_dump() | m.conditions)
+            except ValidationError as exc:
+                raise ValueError(f"measurements: conditions of test {m.test!r}: "
+                                 f"{exc.errors()[0]['msg']} ({exc.errors()[0]['loc'][0]})") from None
             known = responses_of(self.tests[m.test].template)
             if m.response not in known:
                 raise ValueError(f"measurements: response {m.response!r} of test {m.test!r} "
@@ -201,6 +221,14 @@ class Campaign(_Strict):
             elif isinstance(stage, BoxBehnkenStage) and active < 3:
                 raise ValueError(f"{where}: a Box-Behnken design needs at least 3 active factors, "
                                  f"{active} are left")
+            elif isinstance(stage, LoopStage) and not any(isinstance(s, VerifyStage) for s in self.stages[:i]):
+                raise ValueError(f"{where}: needs a verify stage before it (the loop starts from the "
+                                 "verified calibration)")
+            elif isinstance(stage, LoopStage):
+                from .loop.effects import EFFECTS
+                for name in stage.candidates or []:
+                    if name not in EFFECTS:
+                        raise ValueError(f"{where}: candidate {name!r} must be one of {sorted(EFFECTS)}")
             elif isinstance(stage, VerifyStage) and not any(
                     isinstance(s, BoxBehnkenStage) for s in self.stages[:i]):
                 raise ValueError(f"{where}: needs a box_behnken stage before it (its surface gives the point)")

@@ -17,7 +17,6 @@ from .analysis.response_surface import fit_response_surface
 from .analysis.target import solve_target
 from .config import (BoxBehnkenStage, Campaign, PlackettBurmanStage, SteepestAscentStage,
                      VerifyStage)
-from .decks.build import build_run
 from .doe.box_behnken import box_behnken
 from .doe.plackett_burman import plackett_burman, screening_effects
 from .doe.steepest_ascent import ascent_path, best_step
@@ -25,14 +24,13 @@ from .doe.table import design_table
 from .execution.launcher import Launcher
 from .execution.local import LocalExecutor
 from .progress import Progress
+from .runner import Runner, calibration_targets, case_label, case_of
 from .space import FactorSpace
 
 #: seed indices of verification runs start here, apart from design runs
 VERIFY_SEED_BASE = 100_000
 #: seed indices of screening and ascent runs (Box-Behnken runs count from 0)
 SCREENING_SEED_BASE, ASCENT_SEED_BASE = 20_000, 40_000
-#: a retry of a failed run moves its seed index by this much
-RETRY_SEED_STRIDE = 1_000_000
 
 
 @dataclass
@@ -53,84 +51,6 @@ class CampaignResult:
         return int((self.runs["status"] != "done").sum()) if len(self.runs) else 0
 
 
-def calibration_targets(campaign: Campaign) -> list:
-    """The measurements a calibration fits (held-out ones only validate)."""
-    return [m for m in campaign.measurements if not m.held_out]
-
-
-class Runner:
-    """Turns parameter points into finished run rows through the store and an executor."""
-
-    def __init__(self, campaign: Campaign, out: Path, executor, launcher: Launcher,
-                 progress: Progress, run_process=None):
-        self.campaign, self.out, self.executor = campaign, Path(out), executor
-        self.launcher, self.progress, self.run_process = launcher, progress, run_process
-        self.version = launcher.version if run_process is None else "fake"
-
-    def run(self, stage: str, points: pd.DataFrame, seed_indices: list[int],
-            space: FactorSpace) -> pd.DataFrame:
-        """Run every measured test at every row of `points` (`<name>_coded` columns of the
-        active factors of `space`), with the given seed index per row; one row per run,
-        with every calibrated parameter's actual value. A run that fails in a way a seed
-        can cause (engine.retry_on) is run again with a new seed, up to engine.retries times."""
-        tests = sorted({m.test for m in calibration_targets(self.campaign)})
-        jobs = []                                   # (row, values, test, seed index)
-        for (i, point), seed_index in zip(points.iterrows(), seed_indices):
-            coded = [float(point[f"{n}_coded"]) for n in space.names]
-            values = space.values(coded)
-            row = {"stage": stage, "point": int(point.get("point", i)),
-                   "replicate": int(point.get("replicate", 0))}
-            row |= {k: int(point[k]) for k in ("std_order", "run_order") if k in point}
-            row |= values | {f"{n}_coded": c for n, c in zip(space.names, coded)}
-            jobs += [(row | {"test": test}, values, test, seed_index) for test in tests]
-        engine = self.campaign.engine
-        results, first_failure, pending = {}, {}, list(range(len(jobs)))
-        for attempt in range(engine.retries + 1):
-            results |= self._attempt(stage if attempt == 0 else f"{stage} retry {attempt}", jobs, pending, attempt)
-            pending = [i for i in pending if results[i][1]["state"] == "failed"
-                       and results[i][1].get("kind") in engine.retry_on]
-            for i in pending:
-                first_failure.setdefault(i, results[i][1].get("kind"))
-        out = []
-        for i, (row, *_rest) in enumerate(jobs):
-            spec, record = results[i]
-            out.append(row | {"seed": spec.seed} | {f"resp_{k}": v for k, v in record["responses"].items()}
-                       | {"status": record["state"], "failure": record.get("kind"),
-                          "reason": record.get("reason"), "wall_s": record.get("wall_s"),
-                          "key": spec.key, "reused": record.get("reused", False),
-                          "retried_after": first_failure.get(i)})
-        keys = ["stage", "point", "replicate", "test"]
-        # completion order varies between invocations; the fit must not
-        return pd.DataFrame(out).drop_duplicates(subset=keys).sort_values(keys, ignore_index=True)
-
-    def _attempt(self, label: str, jobs: list, which: list[int], attempt: int) -> dict:
-        """Run jobs[i] for i in `which` (seed index moved by RETRY_SEED_STRIDE per attempt);
-        {i: (spec, record)}. Jobs with the same run key run once."""
-        specs, by_key = {}, {}
-        for i in which:
-            _row, values, test, seed_index = jobs[i]
-            spec = build_run(self.campaign, test, values, seed_index + RETRY_SEED_STRIDE * attempt,
-                             self.version, labels={"stage": jobs[i][0]["stage"]})
-            specs.setdefault(spec.key, spec)
-            by_key.setdefault(spec.key, []).append(i)
-        done = {}
-        if not specs:
-            return done
-        with self.progress.stage(label, len(specs)) as advance:
-            for spec, record in self.executor.map(list(specs.values()), self.out, self.launcher,
-                                                  self.campaign.engine.timeout_s, self.run_process):
-                advance(_describe(spec, record))
-                done |= {i: (spec, record) for i in by_key[spec.key]}
-        return done
-
-
-def _describe(spec, record) -> str:
-    resp = record.get("responses", {})
-    what = ", ".join(f"{k}={v:.3g}" for k, v in list(resp.items())[:2]) if resp else record.get("reason")
-    again = " (reused)" if record.get("reused") else ""
-    return f"{spec.test} {spec.key} {record['state']}{again}: {what}"
-
-
 def _replicated(table: pd.DataFrame, replicates: int) -> pd.DataFrame:
     return pd.concat([table.assign(replicate=r) for r in range(replicates)], ignore_index=True)
 
@@ -146,7 +66,7 @@ def design_runs(coded: np.ndarray, space: FactorSpace, replicates: int) -> pd.Da
 def _target_runs(runs: pd.DataFrame, stage: str, m) -> pd.DataFrame:
     """The stage's finished runs of measurement m's test that report its response."""
     col = f"resp_{m.response}"
-    ok = runs[(runs.stage == stage) & (runs.test == m.test) & (runs.status == "done")]
+    ok = runs[(runs.stage == stage) & (runs.case == case_label(case_of(m))) & (runs.status == "done")]
     return ok[ok[col].notna()] if col in ok else ok.assign(**{col: np.nan}).iloc[0:0]
 
 
@@ -299,9 +219,8 @@ def verify(runner: Runner, campaign: Campaign, result: CampaignResult, name: str
         point = pd.DataFrame([{f"{n}_coded": float(c) for n, c in zip(space.names, coded)} | {"point": attempt}])
         runs = runner.run(name, _replicated(point, stage.replicates), seeds, space)
         frames.append(runs)
-        col = f"resp_{m.response}"
-        got = runs[(runs.test == m.test) & (runs.status == "done")]
-        mean = float(got[col].mean()) if col in got and len(got) else float("nan")
+        got = _target_runs(runs, name, m)[f"resp_{m.response}"]
+        mean = float(got.mean()) if len(got) else float("nan")
         error = mean - m.value
         history.append({"attempt": attempt, "coded": [float(c) for c in coded],
                         "values": space.values(coded),
@@ -336,7 +255,7 @@ def calibration(campaign: Campaign, result: CampaignResult, runs: pd.DataFrame, 
         params[n] = entry
     checks = []
     for m in campaign.measurements:
-        got = runs[(runs.test == m.test) & (runs.status == "done")]
+        got = runs[(runs.case == case_label(case_of(m))) & (runs.status == "done")]
         col = f"resp_{m.response}"
         vals = got[col].dropna().to_numpy() if col in got else np.array([])
         mean = float(vals.mean()) if len(vals) else None

@@ -1,0 +1,129 @@
+"""Turns parameter points into finished runs: one row of runs.csv per (point, measurement
+case, seed), through the run store and an executor, with a retry policy for failures that
+a seed can cause."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import pandas as pd
+
+from .config import Campaign
+from .decks.build import build_run
+from .execution.launcher import Launcher
+from .progress import Progress
+from .space import FactorSpace
+
+#: a retry of a failed run moves its seed index by this much
+RETRY_SEED_STRIDE = 1_000_000
+
+
+def calibration_targets(campaign: Campaign) -> list:
+    """The measurements a calibration fits (held-out ones only validate)."""
+    return [m for m in campaign.measurements if not m.held_out]
+
+
+def measurement_cases(measurements) -> list[tuple[str, tuple]]:
+    """Distinct (test, conditions) of the measurements, in their order: what must be run."""
+    return list(dict.fromkeys(case_of(m) for m in measurements))
+
+
+def case_of(m) -> tuple[str, tuple]:
+    return m.test, tuple(sorted(m.conditions.items()))
+
+
+def case_label(case: tuple[str, tuple]) -> str:
+    """'funnel' or 'funnel[plate_radius=0.025]': the `case` column of runs.csv."""
+    test, conditions = case
+    return f"{test}[{','.join(f'{k}={v}' for k, v in conditions)}]" if conditions else test
+
+
+@dataclass(frozen=True)
+class Job:
+    """One run to do: its row of runs.csv, parameter values, case, seed index and any
+    setting it changes (the loop's model switches)."""
+    row: dict
+    values: dict
+    case: tuple
+    seed_index: int
+    settings: dict = field(default_factory=dict)
+
+
+class Runner:
+    """Turns parameter points into finished run rows through the store and an executor."""
+
+    def __init__(self, campaign: Campaign, out: Path, executor, launcher: Launcher,
+                 progress: Progress, run_process=None):
+        self.campaign, self.out, self.executor = campaign, Path(out), executor
+        self.launcher, self.progress, self.run_process = launcher, progress, run_process
+        self.version = launcher.version if run_process is None else "fake"
+
+    def run(self, stage: str, points: pd.DataFrame, seed_indices: list[int],
+            space: FactorSpace, cases: list | None = None) -> pd.DataFrame:
+        """Run every measurement case (default: those of the calibration targets) at every
+        row of `points` (`<name>_coded` columns of the active factors of `space`), with the
+        given seed index per row; one row per run, with every calibrated parameter's value."""
+        cases = cases or measurement_cases(calibration_targets(self.campaign))
+        jobs = []
+        for (i, point), seed_index in zip(points.iterrows(), seed_indices):
+            coded = [float(point[f"{n}_coded"]) for n in space.names]
+            values = space.values(coded)
+            row = {"stage": stage, "point": int(point.get("point", i)),
+                   "replicate": int(point.get("replicate", 0))}
+            row |= {k: int(point[k]) for k in ("std_order", "run_order") if k in point}
+            row |= values | {f"{n}_coded": c for n, c in zip(space.names, coded)}
+            jobs += [Job(row, values, case, seed_index) for case in cases]
+        return self.run_jobs(stage, jobs)
+
+    def run_jobs(self, stage: str, jobs: list["Job"]) -> pd.DataFrame:
+        """Run the jobs (retrying seed-caused failures with new seeds); one row per job."""
+        engine = self.campaign.engine
+        results, first_failure, pending = {}, {}, list(range(len(jobs)))
+        for attempt in range(engine.retries + 1):
+            results |= self._attempt(stage if attempt == 0 else f"{stage} retry {attempt}", jobs, pending, attempt)
+            pending = [i for i in pending if results[i][1]["state"] == "failed"
+                       and results[i][1].get("kind") in engine.retry_on]
+            for i in pending:
+                first_failure.setdefault(i, results[i][1].get("kind"))
+        out = []
+        for i, job in enumerate(jobs):
+            spec, record = results[i]
+            out.append(job.row | {"test": job.case[0], "case": case_label(job.case), "seed": spec.seed}
+                       | {f"resp_{k}": v for k, v in record["responses"].items()}
+                       | {"status": record["state"], "failure": record.get("kind"),
+                          "reason": record.get("reason"), "wall_s": record.get("wall_s"),
+                          "key": spec.key, "reused": record.get("reused", False),
+                          "retried_after": first_failure.get(i)})
+        keys = ["stage", "point", "replicate", "case"]
+        # completion order varies between invocations; the fit must not
+        return pd.DataFrame(out).drop_duplicates(subset=keys).sort_values(keys, ignore_index=True)
+
+    def _attempt(self, label: str, jobs: list, which: list[int], attempt: int) -> dict:
+        """Run jobs[i] for i in `which` (seed index moved by RETRY_SEED_STRIDE per attempt);
+        {i: (spec, record)}. Jobs with the same run key run once."""
+        specs, by_key = {}, {}
+        for i in which:
+            job = jobs[i]
+            test, conditions = job.case
+            spec = build_run(self.campaign, test, job.values, job.seed_index + RETRY_SEED_STRIDE * attempt,
+                             self.version, labels={"stage": job.row["stage"]},
+                             settings_override=dict(conditions) | job.settings or None)
+            specs.setdefault(spec.key, spec)
+            by_key.setdefault(spec.key, []).append(i)
+        done = {}
+        if not specs:
+            return done
+        with self.progress.stage(label, len(specs)) as advance:
+            for spec, record in self.executor.map(list(specs.values()), self.out, self.launcher,
+                                                  self.campaign.engine.timeout_s, self.run_process):
+                advance(_describe(spec, record))
+                done |= {i: (spec, record) for i in by_key[spec.key]}
+        return done
+
+
+def _describe(spec, record) -> str:
+    resp = record.get("responses", {})
+    what = ", ".join(f"{k}={v:.3g}" for k, v in list(resp.items())[:2]) if resp else record.get("reason")
+    again = " (reused)" if record.get("reused") else ""
+    return f"{spec.test} {spec.key} {record['state']}{again}: {what}"

@@ -91,6 +91,85 @@ def fit(table, factors, response, model, target, reduce_terms, out, debug):
         sys.exit(1)
 
 
+@main.command()
+@click.argument("campaign", type=click.Path(dir_okay=False))
+@click.option("--out", type=click.Path(file_okay=False), default=None,
+              help="Folder for design_<stage>.csv (default: out/<campaign name>).")
+@_guard
+def design(campaign, out):
+    """Print and write the design matrix (coded and actual, standard and run order) of
+    CAMPAIGN's first design stage; later stages depend on earlier results."""
+    from .design import stage_designs, write_designs
+    c = load_campaign(campaign)
+    try:
+        designs = stage_designs(c)
+    except ValueError as exc:
+        raise UserError(f"{campaign}: {exc}") from None
+    for d in designs:
+        click.echo(f"{d.stage}: {d.note}")
+        if d.table is not None:
+            click.echo(d.table.to_string(index=False))
+    written = write_designs(designs, Path(out or Path("out") / c.name))
+    if written:
+        click.echo("wrote " + ", ".join(str(p) for p in written))
+
+
+@main.group()
+def measure():
+    """Reduce lab measurements to contact parameters (mean, std, n; SI units).
+    Repeat an option for repeated readings; a single value holds for every repeat."""
+
+
+def _reduce(fn, as_json: bool, **readings):
+    from .measure import text
+    try:
+        r = fn(**readings)
+    except ValueError as exc:
+        raise UserError(str(exc)) from None
+    click.echo(json.dumps(r.as_dict(), indent=2) if as_json else text(r))
+
+
+_JSON = click.option("--json", "as_json", is_flag=True, help="Machine-readable output.")
+
+
+@measure.command()
+@click.option("--angle-deg", multiple=True, type=float, required=True, help="Slip angle, degrees (Eq. 11).")
+@_JSON
+def slip(angle_deg, as_json):
+    """Static friction = tan(slip angle) of a sample on a tilting plate."""
+    from . import measure as m
+    _reduce(m.slip, as_json, angle_deg=angle_deg)
+
+
+@measure.command()
+@click.option("--slope-length-m", multiple=True, type=float, required=True, help="L: release point to the slope's foot, m.")
+@click.option("--slope-angle-deg", multiple=True, type=float, required=True, help="theta, degrees.")
+@click.option("--roll-distance-m", multiple=True, type=float, required=True, help="S: roll on the flat, m.")
+@click.option("--height-m", multiple=True, type=float, help="H, m (checked against L sin theta).")
+@_JSON
+def roll(slope_length_m, slope_angle_deg, roll_distance_m, height_m, as_json):
+    """Rolling friction by Eq. 12, H / (L cos theta + S), of a ball rolled off a slope."""
+    from . import measure as m
+    _reduce(m.roll, as_json, slope_length_m=slope_length_m, slope_angle_deg=slope_angle_deg,
+            roll_distance_m=roll_distance_m, height_m=height_m or None)
+
+
+@measure.command()
+@click.option("--drop-height-m", multiple=True, type=float, required=True, help="H1: drop above the impact point, m.")
+@click.option("--landing-distance-m", multiple=True, type=float, required=True, help="S1: landing beyond the plate's foot, m.")
+@click.option("--plate-length-m", multiple=True, type=float, required=True, help="S2: impact point to the floor along the plate, m.")
+@click.option("--flight-time-s", multiple=True, type=float, required=True, help="t2: rebound to landing, s.")
+@click.option("--plate-angle-deg", multiple=True, type=float, default=(45.0,), show_default=True, help="alpha, degrees.")
+@click.option("--fall-time-s", multiple=True, type=float, help="t1: release to impact, s (checked against sqrt(2 H1 / g)).")
+@_JSON
+def collision(drop_height_m, landing_distance_m, plate_length_m, flight_time_s, plate_angle_deg, fall_time_s, as_json):
+    """Normal restitution and speed ratio of a drop onto an inclined plate (Eqs. 13-16)."""
+    from . import measure as m
+    _reduce(m.collision, as_json, drop_height_m=drop_height_m, landing_distance_m=landing_distance_m,
+            plate_length_m=plate_length_m, flight_time_s=flight_time_s, plate_angle_deg=plate_angle_deg,
+            fall_time_s=fall_time_s or None)
+
+
 def _executor(name: str, scheduler: str | None, jobs: int, mpi_ranks: int):
     """The executor of `run --executor`; a remote scheduler is reached now (exit 2 if not)."""
     if name == "local":

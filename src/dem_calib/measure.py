@@ -1,0 +1,118 @@
+"""`dem-calib measure`: repeated lab readings reduced to contact parameters with their mean,
+standard deviation and count (the formulas are `responses.lab`'s; SI in, SI out).
+
+Each function takes one list per repeated reading (equal lengths, or one value that holds
+for every repeat) and returns a `Reduction`; a reading the formulas refuse raises
+ValueError naming the repeat.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .responses import lab
+
+
+@dataclass(frozen=True)
+class Reduction:
+    """One test's reduction. results: name -> (values per repeat); notes: what the numbers
+    mean; warnings: readings that cannot describe the experiment (with the repeat)."""
+    test: str
+    inputs: dict[str, list[float]]
+    results: dict[str, list[float]]
+    notes: tuple[str, ...] = ()
+    warnings: tuple[str, ...] = field(default=())
+
+    def summary(self) -> dict[str, dict[str, float]]:
+        """name -> {mean, std (sample, 0 for one repeat), n}."""
+        out = {}
+        for name, values in self.results.items():
+            v = np.asarray(values, dtype=float)
+            out[name] = {"mean": float(v.mean()), "std": float(v.std(ddof=1)) if v.size > 1 else 0.0,
+                         "n": int(v.size)}
+        return out
+
+    def as_dict(self) -> dict:
+        return {"test": self.test, "inputs": self.inputs, "summary": self.summary(),
+                "values": self.results, "notes": list(self.notes), "warnings": list(self.warnings)}
+
+
+def _repeats(**readings: list[float] | float | None) -> tuple[int, dict[str, list[float]]]:
+    """Broadcast single readings over the repeats; refuse mismatched counts."""
+    given = {k: ([v] if isinstance(v, (int, float)) else list(v)) for k, v in readings.items() if v is not None}
+    counts = {len(v) for v in given.values() if len(v) != 1}
+    if len(counts) > 1:
+        raise ValueError("repeated readings differ in count: " +
+                         ", ".join(f"{k} {len(v)}" for k, v in given.items()))
+    n = counts.pop() if counts else 1
+    for k, v in given.items():
+        if not v:
+            raise ValueError(f"{k}: no value given")
+        if not all(math.isfinite(x) for x in v):
+            raise ValueError(f"{k}: values must be finite numbers")
+        given[k] = v * n if len(v) == 1 else v
+    return n, given
+
+
+def _each(n: int, fn, what: str):
+    out = []
+    for i in range(n):
+        try:
+            out.append(fn(i))
+        except ValueError as exc:
+            raise ValueError(f"{what} repeat {i + 1}: {exc}") from None
+    return out
+
+
+def slip(angle_deg: list[float]) -> Reduction:
+    """Eq. 11: static friction = tan(slip angle) per repeat."""
+    n, x = _repeats(angle_deg=angle_deg)
+    mu = _each(n, lambda i: lab.static_friction(x["angle_deg"][i]), "slip")
+    return Reduction("slip", x, {"static_friction": mu},
+                     notes=("static_friction = tan(slip angle) (Eq. 11), particle-wall",))
+
+
+def roll(slope_length_m, slope_angle_deg, roll_distance_m, height_m=None) -> Reduction:
+    """Eq. 12: rolling friction H / (L cos theta + S) per repeat (H defaults to L sin theta)."""
+    n, x = _repeats(slope_length_m=slope_length_m, slope_angle_deg=slope_angle_deg,
+                    roll_distance_m=roll_distance_m, height_m=height_m)
+    h = x.get("height_m")
+    mu = _each(n, lambda i: lab.rolling_friction(x["slope_length_m"][i], x["slope_angle_deg"][i],
+                                                 x["roll_distance_m"][i], None if h is None else h[i]), "roll")
+    return Reduction("roll", x, {"rolling_friction_eq12": mu, "roll_distance": x["roll_distance_m"]},
+                     notes=("rolling_friction_eq12 = H / (L cos theta + S) (Eq. 12), particle-wall; "
+                            "it assumes no loss where the slope meets the floor, so it is biased high "
+                            "against simulation: calibrate by matching the simulated roll_distance (S) "
+                            "to the measured one",))
+
+
+def collision(drop_height_m, landing_distance_m, plate_length_m, flight_time_s,
+              plate_angle_deg=45.0, fall_time_s=None) -> Reduction:
+    """Eqs. 13-16 per repeat: normal restitution, speed ratio and tangential ratio."""
+    n, x = _repeats(drop_height_m=drop_height_m, landing_distance_m=landing_distance_m,
+                    plate_length_m=plate_length_m, flight_time_s=flight_time_s,
+                    plate_angle_deg=plate_angle_deg, fall_time_s=fall_time_s)
+    t1 = x.get("fall_time_s")
+    cs = _each(n, lambda i: lab.collision(x["drop_height_m"][i], x["landing_distance_m"][i],
+                                          x["plate_length_m"][i], x["flight_time_s"][i],
+                                          x["plate_angle_deg"][i], None if t1 is None else t1[i]), "collision")
+    warnings = tuple(f"repeat {i + 1}: {w}" if n > 1 else w for i, c in enumerate(cs) for w in c.warnings)
+    results = {"restitution": [c.restitution for c in cs], "speed_ratio": [c.speed_ratio for c in cs],
+               "tangential_ratio": [c.tangential_ratio for c in cs],
+               "impact_speed": [c.impact_speed for c in cs], "rebound_speed": [c.rebound_speed for c in cs]}
+    return Reduction("collision", x, results, warnings=warnings, notes=(
+        "restitution: normal rebound over normal impact speed (LIGGGHTS' coefficientRestitution); "
+        "speed_ratio: |v_rebound| / |v_impact| (the study's coefficient); speeds in m/s",))
+
+
+def text(r: Reduction) -> str:
+    """Human-readable lines: one per result (mean, std, n), then notes and warnings."""
+    lines = [f"{r.test}:"]
+    for name, s in r.summary().items():
+        lines.append(f"  {name}: {s['mean']:.4g}" + (f" +- {s['std']:.2g} (n={s['n']})" if s["n"] > 1 else " (n=1)"))
+    lines += [f"  note: {n}" for n in r.notes]
+    lines += [f"  warning: {w}" for w in r.warnings]
+    return "\n".join(lines)

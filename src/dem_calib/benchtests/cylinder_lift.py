@@ -1,0 +1,158 @@
+"""Cylinder lift: static angle of repose of material slumping out of a lifted tube.
+
+Grains are packed into a vertical tube (`cylinder_radius`, mesh) standing on a circular
+plate and settle into a column; the tube then rises at `lift_speed` (m/s, `fix move/mesh
+linear`) until its lower edge is `clearance` above the column, and the column slumps into a
+heap. Grains that roll off the plate fall to a catch floor. The heap is read by the
+funnel's extractor (`responses.angle_of_repose.heap_angle`, centred on the tube axis):
+
+- `angle_of_repose`, `angle_spread` (degrees): sector free-surface fit and its spread;
+- `height_angle` (degrees): atan(H / R98); `heap_height` H and `r98` (m);
+- `runout`: R98 over the tube radius; `column_height` (m): the settled column before the lift;
+- `particles_on_plate`; `settle_time` (s): from the start of the lift to settled.
+
+The lift speed changes the angles by 7-15 degrees between 0.005 and 0.05 m/s (DESIGN
+section 6): set it to the lab's. The default plate is wide enough for a 10-degree heap of
+the column's volume; a heap that reaches the plate edge fails (`heap_truncated`), since its
+runout would be the plate's. A column that does not slump (strong cohesion) fails as
+`column_stands` rather than having a slope fitted to it. Particle-wall cohesion is not
+modelled (as in the funnel test).
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+from pydantic import Field
+
+from ..decks import meshes
+from ..materials import rayleigh_time, sphere_mass
+from ..responses.angle_of_repose import heap_angle, runout
+from ..responses.dump import read_dump
+from .common import RunFailed, TestSettings, mark_values, marks
+
+RESPONSES = ("angle_of_repose", "angle_spread", "height_angle", "heap_height", "r98", "runout",
+             "column_height", "particles_on_plate", "settle_time")
+SETTINGS = ("cylinder_radius", "cylinder_height", "n_particles", "lift_speed", "plate_radius",
+            "timestep_fraction", "settle_speed", "min_time", "max_time")
+
+PACKING_AT_INSERTION = 0.3   # solid fraction insert/pack reaches in the fill region
+PACKING_SETTLED = 0.55       # solid fraction of the settled column (a low estimate: taller)
+FLATTEST_HEAP_DEG = 10.0     # the default plate holds a cone this flat of the column's volume
+STANDING = (0.8, 1.3)        # heap height over column height above, runout below: not slumped
+
+
+class Settings(TestSettings):
+    """Tube, fill and lift (m, m/s, s). Defaults: a 20 mm tube, 1,500 grains, 0.01 m/s."""
+    template: Literal["cylinder_lift"]
+    cylinder_radius: float = Field(default=0.010, gt=0, description="inner radius of the tube, m")
+    cylinder_height: float | None = Field(default=None, gt=0, description="m; default: the fill region's top")
+    n_particles: int = Field(default=1500, ge=200, le=200_000)
+    lift_speed: float = Field(default=0.01, gt=0, le=2.0, description="m/s")
+    plate_radius: float | None = Field(default=None, gt=0, description="m; default holds a 10-degree heap")
+    clearance: float | None = Field(default=None, gt=0, description="tube edge above the column when the lift stops, m; default 3 grain diameters")
+    timestep_fraction: float = Field(default=0.3, gt=0, le=0.45, description="of the Rayleigh time")
+    settle_speed: float = Field(default=0.005, gt=0, description="mean grain speed counted as settled, m/s")
+    min_time: float = Field(default=0.2, gt=0, description="after the lift, s")
+    max_time: float = Field(default=12.0, gt=0, description="from the start of the lift, s")
+    rolling_model: Literal["epsd2", "cdt"] = "epsd2"
+    n_sectors: int = Field(default=8, ge=2, le=36)
+
+
+def _column_volume(s: Settings, r: float) -> float:
+    return s.n_particles * (4.0 / 3.0) * math.pi * r ** 3 / PACKING_SETTLED
+
+
+def plate_radius(s: Settings, r: float) -> float:
+    """The plate radius (m): the setting, or 1.3 R of a FLATTEST_HEAP_DEG cone holding the
+    settled column's volume, at least 3 tube radii."""
+    if s.plate_radius is not None:
+        return s.plate_radius
+    cone = (3.0 * _column_volume(s, r) / (math.pi * math.tan(math.radians(FLATTEST_HEAP_DEG)))) ** (1 / 3)
+    return max(3.0 * s.cylinder_radius, 1.3 * cone)
+
+
+def build(s: Settings, material, contact, seeds: tuple[int, int, int]) -> tuple[dict, dict[str, str]]:
+    """Deck context and mesh files for one cylinder lift."""
+    r = material.radius
+    if s.cylinder_radius < 4.0 * 2.0 * r:
+        raise ValueError(f"cylinder radius {s.cylinder_radius} m is under 4 grain diameters")
+    dt = s.timestep_fraction * rayleigh_time(r, material.density, material.shear_modulus, material.poisson)
+    fill_radius = s.cylinder_radius - r          # all_in keeps centres a further radius inside
+    fill_bottom = 0.0
+    fill_volume = s.n_particles * (4.0 / 3.0) * math.pi * r ** 3 / PACKING_AT_INSERTION
+    fill_top = fill_bottom + 2.0 * r + fill_volume / (math.pi * (fill_radius - r) ** 2)
+    tube_h = s.cylinder_height if s.cylinder_height is not None else fill_top + 2.0 * r
+    if tube_h < fill_top:
+        raise ValueError(f"cylinder height {tube_h} m is under the {fill_top:.4g} m that "
+                         f"insertion of {s.n_particles} grains needs")
+    plate = plate_radius(s, r)
+    if plate < s.cylinder_radius + 2.0 * r:
+        raise ValueError(f"plate radius {plate} m must exceed the cylinder radius by a grain diameter")
+    clearance = s.clearance if s.clearance is not None else 6.0 * r
+    catch = 1.15 * plate
+    chunk = max(1, int(0.05 / dt))
+    ctx = contact.context() | {
+        "rolling_model": s.rolling_model,
+        "box_half": 1.1 * catch, "floor_z": -0.02,
+        # the tube rises by at most its own height plus the clearance
+        "box_top": 2.0 * tube_h + clearance + 4.0 * r, "skin": r, "timestep": dt,
+        "catch_radius": catch, "n_particles": s.n_particles, "density": material.density, "radius": r,
+        "seed": seeds[0], "seed_template": seeds[1], "seed_distribution": seeds[2],
+        "fill_radius": fill_radius, "fill_bottom": fill_bottom, "fill_top": fill_top,
+        "check_every": 1000, "thermo_every": 2000, "chunk_steps": chunk,
+        "lift_chunk_steps": max(1, min(chunk, int(2.0 * r / s.lift_speed / dt))),
+        "min_fill_time": 0.2, "max_fill_time": 2.0, "lift_speed": s.lift_speed, "clearance": clearance,
+        "min_time": s.min_time, "max_time": s.max_time,
+        "ke_threshold": s.n_particles * 0.5 * sphere_mass(r, material.density) * s.settle_speed ** 2,
+    }
+    files = {"plate.stl": meshes.to_stl(meshes.disk(plate, 0.0), "plate"),
+             "tube.stl": meshes.to_stl(meshes.frustum(s.cylinder_radius, s.cylinder_radius, 0.0, tube_h), "tube")}
+    return ctx, files
+
+
+def heap_of(run_dir: Path, s: Settings):
+    """The heap readings (HeapAngle) of a finished run, for the parser and the report."""
+    atoms = read_dump(run_dir / "final.dump").atoms
+    rad = atoms.radius.to_numpy()
+    return heap_angle(atoms.x.to_numpy(), atoms.y.to_numpy(), atoms.z.to_numpy(), rad, base_z=0.0,
+                      base_radius=plate_radius(s, float(rad.max())), n_sectors=s.n_sectors,
+                      axis=(0.0, 0.0))
+
+
+def _check_slumped(atoms, s: Settings, column_height: float) -> None:
+    """A column still standing (most of its height left, little runout) fails: no slope to fit."""
+    on = atoms[atoms.z >= 0.0]
+    if len(on) == 0:
+        raise RunFailed("heap_lost", "no grain is left on the plate")
+    reach = runout(float(np.quantile(np.hypot(on.x, on.y), 0.98)), s.cylinder_radius)
+    top = float((on.z + on.radius).nlargest(3).median())
+    if top > STANDING[0] * column_height and reach < STANDING[1]:
+        raise RunFailed("column_stands", f"the column did not slump: {top * 1e3:.1f} mm of a "
+                        f"{column_height * 1e3:.1f} mm column stand, runout {reach:.2f} tube radii")
+
+
+def parse(run_dir: Path, s: Settings) -> dict[str, float]:
+    """Responses from the final dump; a short fill, an unsettled heap, a heap reaching the
+    plate edge and a column that stands fail."""
+    m = marks(run_dir)
+    if "final" not in m or "column" not in m:
+        raise RunFailed("missing_output", "the deck did not reach its final print")
+    final, column = mark_values(m["final"]), mark_values(m["column"])
+    inserted = mark_values(m.get("inserted", ["atoms", "0"]))["atoms"]
+    if inserted < 0.95 * s.n_particles:
+        raise RunFailed("short_insertion", f"inserted {inserted:.0f} of {s.n_particles} grains")
+    if final["settled"] < 1:
+        raise RunFailed("not_settled", f"kinetic energy still {final['ke']:.3g} J at {final['time']:.2f} s")
+    _check_slumped(read_dump(run_dir / "final.dump").atoms, s, column["height"])
+    heap = heap_of(run_dir, s)
+    if heap.truncated:
+        raise RunFailed("heap_truncated", f"the heap reaches the plate edge (r98 {heap.r98 * 1e3:.1f} mm); "
+                        "use a larger plate_radius")
+    return {"angle_of_repose": heap.angle_deg, "angle_spread": heap.angle_std_deg,
+            "height_angle": heap.height_angle_deg, "heap_height": heap.height, "r98": heap.r98,
+            "runout": runout(heap.r98, s.cylinder_radius), "column_height": column["height"],
+            "particles_on_plate": float(heap.n_particles), "settle_time": final["time"] - final["start"]}

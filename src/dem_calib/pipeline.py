@@ -15,14 +15,15 @@ import pandas as pd
 
 from .analysis.response_surface import fit_response_surface
 from .analysis.target import solve_target
-from .config import (BoxBehnkenStage, Campaign, PlackettBurmanStage, SteepestAscentStage,
-                     VerifyStage)
+from .config import (BoxBehnkenStage, Campaign, LoopStage, PlackettBurmanStage,
+                     SteepestAscentStage, VerifyStage)
 from .doe.box_behnken import box_behnken
 from .doe.plackett_burman import plackett_burman, screening_effects
 from .doe.steepest_ascent import ascent_path, best_step
 from .doe.table import design_table
 from .execution.launcher import Launcher
 from .execution.local import LocalExecutor
+from .loop.stage import close_loop
 from .progress import Progress
 from .runner import Runner, calibration_targets, case_label, case_of
 from .space import FactorSpace
@@ -44,6 +45,7 @@ class CampaignResult:
     space: FactorSpace | None = None                  # the factor space of `solution`
     screening: dict = field(default_factory=dict)     # stage -> effects table (Pareto order)
     ascent: dict = field(default_factory=dict)        # stage -> path table with mean responses
+    loop: dict = field(default_factory=dict)          # loop.json of the loop stage
     calibration: dict = field(default_factory=dict)
 
     @property
@@ -169,8 +171,10 @@ def run_campaign(campaign: Campaign, out: Path, jobs: int | None = None, progres
             result.surfaces |= fit_stage(runs, campaign, name, space)
             result.solution, result.space = _solve(result, campaign, name, space, progress), space
         elif result.solution is None:
-            progress.log(f"{name}: no fitted design stage before it; nothing to verify")
+            progress.log(f"{name}: no fitted design stage before it; nothing to {stage.kind}")
             continue
+        elif isinstance(stage, LoopStage):
+            runs, result.loop = close_loop(runner, campaign, result, name, stage, progress)
         else:
             runs = verify(runner, campaign, result, name, stage, progress)
         frames.append(runs)
@@ -209,7 +213,7 @@ def verify(runner: Runner, campaign: Campaign, result: CampaignResult, name: str
     """Simulate the solution with seed replicates; while the mean misses the measurement
     by more than the tolerance, take up to `stage.refine` corrective steps along the
     surface's gradient (a Newton step on the simulator, the surface giving the slope),
-    each verified with fresh seeds. The last attempt is the calibration."""
+    each verified with fresh seeds. The attempt nearest the measurement is the calibration."""
     m = calibration_targets(campaign)[0]
     surface, space = _surface_of(result, m), result.space
     coded = np.asarray(result.solution.point, dtype=float)
@@ -235,8 +239,11 @@ def verify(runner: Runner, campaign: Campaign, result: CampaignResult, name: str
         progress.log(f"{name}: mean {mean:.2f} misses {m.value} by {error:+.2f}; "
                      f"corrective step {attempt + 1} to coded {np.round(coded, 3).tolist()}")
     all_runs = pd.concat(frames, ignore_index=True)
-    result.calibration = calibration(campaign, result, all_runs[all_runs.point == history[-1]["attempt"]],
-                                     coded, stage) | {"refinement": history}
+    # seed noise can make a corrective step worse: the attempt nearest the measurement wins
+    best = min(history, key=lambda h: abs(h["error"]) if np.isfinite(h["error"]) else np.inf)
+    result.calibration = calibration(campaign, result, all_runs[all_runs.point == best["attempt"]],
+                                     np.asarray(best["coded"]), stage) | {"refinement": history,
+                                                                          "chosen_attempt": best["attempt"]}
     return all_runs
 
 

@@ -14,6 +14,7 @@ from matplotlib.backends.backend_pdf import PdfPages  # noqa: E402
 
 from ..benchtests import bench_test  # noqa: E402
 from .heap_plot import plot_heap_profile  # noqa: E402
+from .loop_plot import residual_plot  # noqa: E402
 from .surface_plots import (contour_plot, normal_probability_plot, pareto_chart,  # noqa: E402
                             predicted_vs_actual, residuals_vs_run_order, surface_3d_plot)
 
@@ -107,8 +108,32 @@ def write_report(result) -> Path:
                         residuals_vs_run_order(surface)):
                 pdf.savefig(fig)
                 plt.close(fig)
+        if result.loop:
+            _loop_pages(pdf, result.loop)
         _heap_pages(pdf, result)
     return path
+
+
+def _loop_pages(pdf: PdfPages, loop: dict) -> None:
+    """The loop's verdict, every candidate's score and the residuals before and after."""
+    m = loop["misfit"]
+    lines = [f"misfit of the calibrated model: chi2 = {m['statistic']:.2f} on {m['df']} df, p = {m['p']:.3g} "
+             f"(alpha {loop['alpha']})", f"conclusion: {loop.get('conclusion', '')}", "",
+             "candidate effects (score = misfit explained - 2 per added parameter):"]
+    lines += [f"  {c['name']:14s} {c['parameter']:28s} explains {c['explained']:8.2f} of {c['chi2_declared_only']:.2f}"
+              f"  p = {c['p']:.3g}  score {c['score']:8.2f}" for c in loop["candidates"]]
+    lines += ["", "parameters before -> after:"]
+    lines += [f"  {k:30s} {loop['parameters_before'].get(k, '-')} -> {v}" for k, v in loop["parameters_after"].items()]
+    for when in ("before", "after"):
+        e = loop[f"error_{when}"]
+        lines += ["", f"error {when}: RMS {e['rms_percent']:.2f}% (scaled {e['rms_z']:.2f}) on the calibration set"
+                  + (f", RMS {e['rms_percent_held_out']:.2f}% held out" if e["rms_percent_held_out"] is not None else "")]
+        lines += [f"  {p['test']}.{p['response']} {p['conditions']}: measured {p['measured']:.4g}, simulated "
+                  f"{p['simulated']}, error {p['error_percent'] if p['error_percent'] is None else round(p['error_percent'], 2)}%"
+                  for p in e["per_measurement"]]
+    _text_page(pdf, "Closing the loop", lines)
+    fig = residual_plot(loop)
+    pdf.savefig(fig)
 
 
 def _heap_pages(pdf: PdfPages, result) -> None:

@@ -21,8 +21,8 @@ def write_tables(result) -> list[Path]:
         path = out / f"anova_{stage}_{response}.csv"
         surface.anova.to_csv(path, index=False)
         written.append(path)
-    if result.calibration:
-        path = out / "calibration.json"
-        write_json(path, result.calibration)
-        written.append(path)
+    for name, data in (("calibration.json", result.calibration), ("loop.json", result.loop)):
+        if data:
+            written.append(out / name)
+            write_json(written[-1], data)
     return written

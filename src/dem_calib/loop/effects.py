@@ -1,0 +1,103 @@
+"""Candidate effects a calibrated model may lack, each a change to the decks with one
+parameter and a plausible range.
+
+An effect is a parameter `<pair>.<property>` that the campaign holds fixed (so the
+calibration could not move it), or a test setting switched to another model. `probe` is
+the value at which its sensitivity is simulated; `bounds` limit the attribution's step.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+#: cohesion energy density of moist soils in SJKR, J/m3 (prototypes: 20-60 kJ/m3 at 9 % water)
+COHESION_RANGE_J_M3 = (0.0, 60_000.0)
+#: particle-wall friction coefficients that soils on steel or plastic show
+WALL_FRICTION_RANGE = (0.2, 1.0)
+
+
+@dataclass(frozen=True)
+class Candidate:
+    """One effect applied to one campaign: a parameter key (or a setting), its value in
+    the calibrated model, the probe value and the bounds of the value it may take."""
+    effect: str
+    key: str               # '<pair>.<property>' or 'setting:<name>'
+    current: float
+    probe: float
+    bounds: tuple[float, float]
+    description: str
+
+    @property
+    def is_setting(self) -> bool:
+        return self.key.startswith("setting:")
+
+
+def _material_pairs(campaign, tests):
+    pairs = set()
+    for t in tests:
+        s = campaign.tests[t]
+        pairs.add((s.material, s.material, s.wall))
+    return sorted(pairs)
+
+
+def _pair_name(campaign, a: str, b: str) -> str | None:
+    for name in (f"{a}-{b}", f"{b}-{a}"):
+        if name in campaign.interactions:
+            return name
+    return None
+
+
+def cohesion(campaign, tests) -> list[Candidate]:
+    """Cohesion between grains (SJKR energy density): moisture holds grains together."""
+    out = []
+    for material, _, _ in _material_pairs(campaign, tests):
+        pair = _pair_name(campaign, material, material)
+        key = f"{pair}.cohesion"
+        if pair is None or key in campaign.parameters:
+            continue
+        current = campaign.interactions[pair].cohesion
+        lo, hi = COHESION_RANGE_J_M3
+        probe = current + 0.5 * (hi - lo) if current + 0.5 * (hi - lo) <= hi else current - 0.5 * (hi - lo)
+        out.append(Candidate("cohesion", key, current, probe, (lo, hi),
+                             "cohesion between grains (SJKR cohesion energy density, J/m3)"))
+    return out
+
+
+def wall_friction(campaign, tests) -> list[Candidate]:
+    """Particle-wall static friction other than the value assumed."""
+    out = []
+    for material, _, wall in _material_pairs(campaign, tests):
+        pair = _pair_name(campaign, material, wall)
+        key = f"{pair}.static_friction"
+        if pair is None or key in campaign.parameters:
+            continue
+        current = campaign.interactions[pair].static_friction
+        lo, hi = WALL_FRICTION_RANGE
+        probe = current + 0.3 if current + 0.3 <= hi else current - 0.3
+        out.append(Candidate("wall_friction", key, current, probe, (min(lo, current), max(hi, current)),
+                             "particle-wall static friction differs from the assumed value"))
+    return out
+
+
+def rolling_model(campaign, tests) -> list[Candidate]:
+    """The other rolling-resistance model (epsd2 <-> cdt): a switch, taken whole or not."""
+    models = {campaign.tests[t].model_dump().get("rolling_model") for t in tests}
+    if len(models) != 1 or None in models:
+        return []
+    (current,) = models
+    return [Candidate("rolling_model", "setting:rolling_model", 0.0, 1.0, (0.0, 1.0),
+                      f"rolling resistance by {'cdt' if current == 'epsd2' else 'epsd2'} "
+                      f"instead of {current}")]
+
+
+#: effect name -> function(campaign, tests) -> candidates that apply
+EFFECTS = {"cohesion": cohesion, "wall_friction": wall_friction, "rolling_model": rolling_model}
+
+
+def candidates(campaign, tests, names=None) -> list[Candidate]:
+    """Every candidate of the named effects (default all) that applies to these tests."""
+    return [c for name in (names or EFFECTS) for c in EFFECTS[name](campaign, tests)]
+
+
+def other_rolling_model(current: str) -> str:
+    return "cdt" if current == "epsd2" else "epsd2"

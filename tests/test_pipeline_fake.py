@@ -177,3 +177,32 @@ def test_run_failing_with_one_seed_is_retried_with_another(tmp_path):
     again = []
     _run(campaign, tmp_path / "out", functools.partial(fake_liggghts_run, calls=again))
     assert again == []
+
+
+LOOPED = CAMPAIGN.replace(
+    "  - {test: funnel, response: angle_of_repose, value: 38.0, std: 1.0, n: 20}\n",
+    "  - {test: funnel, response: angle_of_repose, value: 38.0, std: 1.0, n: 20}\n"
+    "  - {test: funnel, response: angle_of_repose, value: 38.0, std: 1.0, n: 20, plate_radius: 0.025}\n").replace(
+    "{kind: verify, replicates: 2, tolerance: 1.0}", "{kind: verify, replicates: 2, tolerance: 1.0, refine: 2}\n"
+    "  - {kind: loop, replicates: 3}")
+
+
+def test_loop_adds_nothing_when_the_model_fits_every_case(tmp_path):
+    """The fake's angle is exactly a function of the declared friction values, the same at
+    both plate sizes: after calibration the loop must find no misfit and add nothing."""
+    campaign = load_campaign(write_campaign(tmp_path, LOOPED))
+    result = _run(campaign, tmp_path / "out", fake_liggghts_run)
+    loop = result.loop
+    assert loop["misfit"]["df"] == 1 and loop["misfit"]["p"] > 0.05
+    assert loop["chosen"] is None and loop["candidates"] == []
+    assert loop["parameters_after"] == loop["parameters_before"]
+    assert set(result.runs.case) == {"funnel", "funnel[plate_radius=0.025]"}
+    assert {p.name for p in write_tables(result)} >= {"loop.json", "calibration.json"}
+    write_report(result)
+
+
+def test_diagnose_needs_a_campaign_folder(tmp_path):
+    from click.testing import CliRunner
+    from dem_calib.cli import main
+    result = CliRunner().invoke(main, ["diagnose", str(tmp_path)])
+    assert result.exit_code == 2 and "no campaign.json" in result.output and "Traceback" not in result.output

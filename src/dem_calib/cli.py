@@ -199,12 +199,6 @@ def _executor(name: str, scheduler: str | None, jobs: int, mpi_ranks: int):
 @_guard
 def run(campaign, out, jobs, executor_name, scheduler):
     """Run every stage of CAMPAIGN; re-running resumes and skips finished runs."""
-    from .pipeline import run_campaign
-    from .progress import Progress
-    from .report.pdf import write_report
-    from .report.tables import write_tables
-    from .execution.store import RunStore
-    from .execution.dask import StoreNotShared
     if scheduler is not None and executor_name != "dask":
         raise UserError("--scheduler needs --executor dask")
     if scheduler is not None and jobs is not None:
@@ -215,13 +209,25 @@ def run(campaign, out, jobs, executor_name, scheduler):
         raise UserError(f"--scheduler {scheduler!r}: expected an address like tcp://host:8786 "
                         "or a scheduler file")
     c = load_campaign(campaign)
-    out = Path(out or Path("out") / c.name)
+    executor = _executor(executor_name, scheduler, jobs or c.engine.jobs, c.engine.mpi_ranks)
+    _run_and_report(c, Path(out or Path("out") / c.name), jobs, executor)
+
+
+def _run_and_report(c, out: Path, jobs, executor) -> None:
+    """Run campaign `c` into `out` (resuming), write its tables and report; exit 1 when
+    runs failed or the target was missed."""
+    from .execution.dask import StoreNotShared
+    from .execution.store import RunStore, write_json
+    from .pipeline import run_campaign
+    from .progress import Progress
+    from .report.pdf import write_report
+    from .report.tables import write_tables
     out.mkdir(parents=True, exist_ok=True)
     signal.signal(signal.SIGTERM, _interrupt)
     progress = Progress()
-    executor = _executor(executor_name, scheduler, jobs or c.engine.jobs, c.engine.mpi_ranks)
     try:
         with RunStore(out).lock():
+            write_json(out / "campaign.json", c.model_dump(mode="json"))  # what `diagnose` reads
             result = run_campaign(c, out, jobs=jobs, progress=progress, executor=executor)
     except KeyboardInterrupt:
         progress.log("interrupted: finished runs are kept; run the same command again to resume")
@@ -236,9 +242,30 @@ def run(campaign, out, jobs, executor_name, scheduler):
         progress.log(f"verification {check['test']}.{check['response']}: measured {check['measured']}, "
                      f"simulated {check['simulated_mean']} +- {check['simulated_std']} (n={check['n']}), "
                      f"met={check['met']}")
+    if result.loop:
+        progress.log(f"loop: {result.loop.get('conclusion')}")
     progress.log("wrote " + ", ".join(str(p) for p in written))
     if result.failed or not cal.get("met", False):
         sys.exit(1)
+
+
+@main.command()
+@click.argument("folder", type=click.Path(file_okay=False))
+@click.option("--jobs", type=click.IntRange(1), default=None, help="Runs at once (default: engine.jobs).")
+@_guard
+def diagnose(folder, jobs):
+    """Close the loop on the finished campaign in FOLDER: misfit, candidate effects,
+    loop.json. Every finished run is reused; a loop stage is added if the campaign had none."""
+    from .config import Campaign, LoopStage
+    from .execution.local import LocalExecutor
+    from .execution.store import read_json
+    data = read_json(Path(folder) / "campaign.json")
+    if not data:
+        raise UserError(f"{folder}: no campaign.json here; is it the --out folder of a dem-calib run?")
+    c = Campaign.model_validate(data)
+    if not any(isinstance(s, LoopStage) for s in c.stages):
+        c = c.model_copy(update={"stages": [*c.stages, LoopStage(kind="loop")]})
+    _run_and_report(c, Path(folder), jobs, LocalExecutor(jobs or c.engine.jobs))
 
 
 @main.command()

@@ -21,8 +21,12 @@ from .effects import candidates as effect_candidates, other_rolling_model
 
 #: seed indices of the loop's runs: base and probes share them, checks get fresh ones
 LOOP_SEED_BASE, CHECK_SEED_BASE = 200_000, 300_000
-#: probe step of a declared parameter, as a fraction of its range
-PROBE_FRACTION = 0.25
+#: probe step of a declared parameter, as a fraction of its range (large: the difference
+#: of two noisy means must stand out of the seed noise)
+PROBE_FRACTION = 0.5
+#: a declared parameter whose simulated effect stays under this many standard errors on
+#: every measurement is held: its noisy sensitivity would only fit noise
+MIN_EFFECT_Z = 2.0
 
 
 def _stats(runs: pd.DataFrame, point: int, measurements) -> pd.DataFrame:
@@ -118,8 +122,13 @@ class Loop:
                 points.append((pid, self.theta | {c.key: c.probe}, {}, f"probe {c.effect}"))
         probes = self.simulate(points, LOOP_SEED_BASE)
         sens = np.column_stack([p["mean"].to_numpy() - base["mean"].to_numpy() for p in probes])
+        noise = np.column_stack([np.sqrt((base["std"].to_numpy() ** 2 + p["std"].to_numpy() ** 2) / p["n"].to_numpy())
+                                 for p in probes])
         ok = usable & np.all(np.isfinite(sens), axis=1)
         k = len(self.declared)
+        acts = [bool(np.nanmax(np.abs(sens[ok, j]) / noise[ok, j]) >= MIN_EFFECT_Z) for j in range(k)]
+        out["declared_sensitive"] = dict(zip(self.declared, acts))
+        sens[:, :k] = np.where(acts, sens[:, :k], 0.0)   # a held parameter does not move
         declared_bounds = [tuple(sorted(((lo - self.theta[n]) / steps[n], (hi - self.theta[n]) / steps[n])))
                            for n, (lo, hi) in ((n, self.bounds[n]) for n in self.declared)]
         for j, c in enumerate(cands):

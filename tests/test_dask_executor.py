@@ -24,6 +24,7 @@ from dem_calib.execution.dask import DaskExecutor
 from dem_calib.execution.launcher import Launcher
 from dem_calib.execution.store import RunStore
 from fake_liggghts import fake_liggghts_run
+from processes import liggghts_in
 
 distributed = pytest.importorskip("distributed")
 
@@ -172,17 +173,6 @@ def _alive(pid: int) -> bool:
         return False
 
 
-def _liggghts_in(folder: Path) -> list[str]:
-    pids = []
-    for pid in subprocess.run(["pgrep", "-x", "liggghts"], capture_output=True, text=True).stdout.split():
-        try:
-            if os.readlink(f"/proc/{pid}/cwd").startswith(str(folder)):
-                pids.append(pid)
-        except OSError:
-            pass
-    return pids
-
-
 @liggghts
 @needs_liggghts
 def test_campaign_on_dask_scheduler_equals_local_run(tmp_path, dask_processes, local_reference):
@@ -196,7 +186,7 @@ def test_campaign_on_dask_scheduler_equals_local_run(tmp_path, dask_processes, l
     runs = pd.read_csv(tmp_path / "out" / "runs.csv")
     assert len(runs) == 14 and not runs.reused.any()
     _assert_same_runs(runs, local_reference)
-    assert _liggghts_in(tmp_path) == []
+    assert liggghts_in(tmp_path) == []
 
 
 @liggghts
@@ -234,4 +224,4 @@ def test_campaign_survives_a_killed_worker(tmp_path, dask_processes, local_refer
     _assert_same_runs(runs, local_reference)
     after = _finished(out / "runs")
     assert all(after[key] == mtime for key, mtime in before.items())   # no finished run ran again
-    assert _liggghts_in(tmp_path) == []
+    assert liggghts_in(tmp_path) == []

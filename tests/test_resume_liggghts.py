@@ -2,7 +2,6 @@
 run, and leaves no LIGGGHTS process behind. Real binary, tiny heaps."""
 
 import json
-import os
 import shutil
 import signal
 import subprocess
@@ -13,6 +12,7 @@ import pandas as pd
 import pytest
 
 from campaign_text import CAMPAIGN, write_campaign
+from processes import liggghts_in
 
 pytestmark = [pytest.mark.liggghts,
               pytest.mark.skipif(shutil.which("liggghts") is None, reason="needs Debian's liggghts")]
@@ -29,18 +29,6 @@ def _finished(runs_dir):
     return out
 
 
-def _liggghts_in(folder):
-    """pids of LIGGGHTS processes whose working directory is under `folder`."""
-    pids = []
-    for pid in subprocess.run(["pgrep", "-x", "liggghts"], capture_output=True, text=True).stdout.split():
-        try:
-            if os.readlink(f"/proc/{pid}/cwd").startswith(str(folder)):
-                pids.append(pid)
-        except OSError:
-            pass
-    return pids
-
-
 def test_killed_campaign_resumes_without_rerunning(tmp_path):
     path = write_campaign(tmp_path, TINY)
     out = tmp_path / "out"
@@ -54,7 +42,7 @@ def test_killed_campaign_resumes_without_rerunning(tmp_path):
     before = _finished(out / "runs")
     assert 3 <= len(before) < 15
     time.sleep(0.5)
-    assert _liggghts_in(tmp_path) == []  # the runs died with their driver
+    assert liggghts_in(tmp_path) == []  # the runs died with their driver
 
     result = subprocess.run(cmd, capture_output=True, text=True, timeout=900)
     assert result.returncode in (0, 1), result.stderr

@@ -47,36 +47,33 @@ def _pair_name(campaign, a: str, b: str) -> str | None:
     return None
 
 
-def cohesion(campaign, tests) -> list[Candidate]:
-    """Cohesion between grains (SJKR energy density): moisture holds grains together."""
+def _held_pair_value(campaign, tests, effect, prop, partner, bounds, probe_step, description):
+    """Candidates for a pair property the campaign holds fixed: the test material against
+    `partner(test settings)`, probed `probe_step` away (inward when that would leave bounds)."""
     out = []
-    for material, _, _ in _material_pairs(campaign, tests):
-        pair = _pair_name(campaign, material, material)
-        key = f"{pair}.cohesion"
+    for material, _, wall in _material_pairs(campaign, tests):
+        pair = _pair_name(campaign, material, partner(material, wall))
+        key = f"{pair}.{prop}"
         if pair is None or key in campaign.parameters:
             continue
-        current = campaign.interactions[pair].cohesion
-        lo, hi = COHESION_RANGE_J_M3
-        probe = current + 0.5 * (hi - lo) if current + 0.5 * (hi - lo) <= hi else current - 0.5 * (hi - lo)
-        out.append(Candidate("cohesion", key, current, probe, (lo, hi),
-                             "cohesion between grains (SJKR cohesion energy density, J/m3)"))
+        current = getattr(campaign.interactions[pair], prop)
+        lo, hi = min(bounds[0], current), max(bounds[1], current)
+        probe = current + probe_step if current + probe_step <= hi else current - probe_step
+        out.append(Candidate(effect, key, current, probe, (lo, hi), description))
     return out
+
+
+def cohesion(campaign, tests) -> list[Candidate]:
+    """Cohesion between grains (SJKR energy density): moisture holds grains together."""
+    lo, hi = COHESION_RANGE_J_M3
+    return _held_pair_value(campaign, tests, "cohesion", "cohesion", lambda m, w: m, COHESION_RANGE_J_M3,
+                            0.5 * (hi - lo), "cohesion between grains (SJKR cohesion energy density, J/m3)")
 
 
 def wall_friction(campaign, tests) -> list[Candidate]:
     """Particle-wall static friction other than the value assumed."""
-    out = []
-    for material, _, wall in _material_pairs(campaign, tests):
-        pair = _pair_name(campaign, material, wall)
-        key = f"{pair}.static_friction"
-        if pair is None or key in campaign.parameters:
-            continue
-        current = campaign.interactions[pair].static_friction
-        lo, hi = WALL_FRICTION_RANGE
-        probe = current + 0.3 if current + 0.3 <= hi else current - 0.3
-        out.append(Candidate("wall_friction", key, current, probe, (min(lo, current), max(hi, current)),
-                             "particle-wall static friction differs from the assumed value"))
-    return out
+    return _held_pair_value(campaign, tests, "wall_friction", "static_friction", lambda m, w: w,
+                            WALL_FRICTION_RANGE, 0.3, "particle-wall static friction differs from the assumed value")
 
 
 def rolling_model(campaign, tests) -> list[Candidate]:

@@ -26,6 +26,7 @@ def residual_plot(loop: dict) -> Figure:
     ax.axvspan(-2, 2, color="0.9", zorder=0)
     ax.axvline(0, color="k", linewidth=1)
     ax.set_yticks(y, [_label(p) for p in before], fontsize=7)
+    ax.invert_yaxis()  # the campaign's order, top down
     ax.set(xlabel="scaled residual (measured - simulated) / noise",
            title=f"misfit chi2 = {loop['misfit']['statistic']:.1f} on {loop['misfit']['df']} df, "
                  f"p = {loop['misfit']['p']:.3g}")

@@ -129,7 +129,7 @@ def _loop_pages(pdf: PdfPages, loop: dict) -> None:
         lines += ["", f"error {when}: RMS {e['rms_percent']:.2f}% (scaled {e['rms_z']:.2f}) on the calibration set"
                   + (f", RMS {e['rms_percent_held_out']:.2f}% held out" if e["rms_percent_held_out"] is not None else "")]
         lines += [f"  {p['test']}.{p['response']} {p['conditions']}: measured {p['measured']:.4g}, simulated "
-                  f"{p['simulated']}, error {p['error_percent'] if p['error_percent'] is None else round(p['error_percent'], 2)}%"
+                  + ("-" if p["simulated"] is None else f"{p['simulated']:.4g}, error {p['error_percent']:+.2f}%")
                   for p in e["per_measurement"]]
     _text_page(pdf, "Closing the loop", lines)
     fig = residual_plot(loop)

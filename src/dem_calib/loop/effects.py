@@ -31,6 +31,13 @@ class Candidate:
     def is_setting(self) -> bool:
         return self.key.startswith("setting:")
 
+    def step_bounds(self) -> tuple[float, float]:
+        """Its bounds in probe steps (value = current + step x (probe - current))."""
+        if self.is_setting:
+            return 0.0, 1.0
+        span = self.probe - self.current
+        return tuple(sorted(((self.bounds[0] - self.current) / span, (self.bounds[1] - self.current) / span)))
+
 
 def _material_pairs(campaign, tests):
     pairs = set()

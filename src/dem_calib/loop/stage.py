@@ -132,10 +132,8 @@ class Loop:
         declared_bounds = [tuple(sorted(((lo - self.theta[n]) / steps[n], (hi - self.theta[n]) / steps[n])))
                            for n, (lo, hi) in ((n, self.bounds[n]) for n in self.declared)]
         for j, c in enumerate(cands):
-            span = c.probe - c.current
-            cb = (0.0, 1.0) if c.is_setting else tuple(sorted(((c.bounds[0] - c.current) / span,
-                                                               (c.bounds[1] - c.current) / span)))
-            s = score(r[ok], sigma[ok], sens[ok, :k], declared_bounds, sens[ok, k + j], cb, fixed_step=c.is_setting)
+            s = score(r[ok], sigma[ok], sens[ok, :k], declared_bounds, sens[ok, k + j], c.step_bounds(),
+                      fixed_step=c.is_setting)
             out["candidates"].append({"name": c.effect, "parameter": c.key, "description": c.description,
                                       "current": c.current, "probe": c.probe, **s})
         out["candidates"].sort(key=lambda d: -d["score"])
@@ -152,19 +150,17 @@ class Loop:
         out["chosen"] = best["name"]
         self.progress.log(f"{self.name}: {best['name']} explains {best['explained']:.1f} of "
                           f"chi2 {best['chi2_declared_only']:.1f} (score {best['score']:.1f})")
-        out |= self.extend(best, cands, steps, sens[:, :k], sens[:, k + [c.key for c in cands].index(best['parameter'])],
-                           r, sigma, usable, declared_bounds, before)
+        j = next(j for j, c in enumerate(cands) if c.key == best["parameter"])
+        out |= self.extend(best, cands[j], steps, sens[:, :k], sens[:, k + j], usable, declared_bounds, before)
         return pd.concat(self.frames, ignore_index=True), out
 
-    def extend(self, best, cands, steps, sens_d, sens_c, r, sigma, usable, declared_bounds, before) -> dict:
+    def extend(self, best, cand, steps, sens_d, sens_c, usable, declared_bounds, before) -> dict:
         """Gauss-Newton steps with the chosen effect, each checked by simulation (fresh seeds);
         the step with the smallest misfit is the result."""
-        cand = next(c for c in cands if c.key == best["parameter"])
         switch = cand.is_setting
         cols = sens_d if switch else np.column_stack([sens_d, sens_c])
         span = cand.probe - cand.current
-        bounds = declared_bounds + ([] if switch else [tuple(sorted(((cand.bounds[0] - cand.current) / span,
-                                                                     (cand.bounds[1] - cand.current) / span)))])
+        bounds = declared_bounds + ([] if switch else [cand.step_bounds()])
         x = np.array(best["declared_steps"] + ([] if switch else [best["step"]]))
         current_model = self.campaign.tests[self.measurements[0].test].model_dump().get("rolling_model")
         settings = {"rolling_model": other_rolling_model(current_model)} if switch else {}

@@ -1,5 +1,6 @@
 # Demo: the reference study's soil-soil calibration (Fang et al. 2025, Section 3.2) on a
-# small funnel heap, sized to finish in about 15 minutes on 2 cores (21 LIGGGHTS runs).
+# small funnel heap, sized to finish in about 7 minutes on 2 cores (21 LIGGGHTS runs; 379 s measured
+# from a clean clone, set-up included).
 # Same factors as the study's Box-Behnken (restitution, static and rolling friction).
 #
 # What differs from the study, and why (all measured on LIGGGHTS 3.8.0 here):

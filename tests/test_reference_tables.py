@@ -1,6 +1,6 @@
 """Reproduce the reference study's ANOVA tables from its own run tables.
 
-Fang et al. 2025, Agronomy 15, 955 (/work/shared/reference/fang-2025-agronomy-15-955.txt):
+Fang et al. 2025, Agronomy 15, 955 (the reference study of this project):
 Table 3 from Table 2 (film: A = restitution 0.2/0.4/0.6, B = rolling friction 0.4/0.6/0.8,
 11 runs) and Table 6 from Table 5 (soil: Box-Behnken, 3 factors, 17 runs, coded). Where the
 paper is consistent the tests compare term by term; where a published number does not

@@ -206,3 +206,11 @@ def test_diagnose_needs_a_campaign_folder(tmp_path):
     from dem_calib.cli import main
     result = CliRunner().invoke(main, ["diagnose", str(tmp_path)])
     assert result.exit_code == 2 and "no campaign.json" in result.output and "Traceback" not in result.output
+
+
+def test_diagnose_refuses_a_damaged_campaign_json(tmp_path):
+    from click.testing import CliRunner
+    from dem_calib.cli import main
+    (tmp_path / "campaign.json").write_text('{"name": "x", "materials": {}}')
+    result = CliRunner().invoke(main, ["diagnose", str(tmp_path)])
+    assert result.exit_code == 2 and "campaign.json" in result.output and "Traceback" not in result.output

@@ -11,6 +11,7 @@ import sys
 from pathlib import Path
 
 import click
+from pydantic import ValidationError
 
 from .config import CampaignError, load_campaign
 from .decks.render import DeckError
@@ -262,7 +263,12 @@ def diagnose(folder, jobs):
     data = read_json(Path(folder) / "campaign.json")
     if not data:
         raise UserError(f"{folder}: no campaign.json here; is it the --out folder of a dem-calib run?")
-    c = Campaign.model_validate(data)
+    try:
+        c = Campaign.model_validate(data)
+    except ValidationError as exc:
+        err = exc.errors()[0]
+        raise UserError(f"{Path(folder) / 'campaign.json'}: {'.'.join(map(str, err['loc']))}: {err['msg']} "
+                        "(the file is written by `dem-calib run`; run the campaign again)") from None
     if not any(isinstance(s, LoopStage) for s in c.stages):
         c = c.model_copy(update={"stages": [*c.stages, LoopStage(kind="loop")]})
     _run_and_report(c, Path(folder), jobs, LocalExecutor(jobs or c.engine.jobs))

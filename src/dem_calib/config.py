@@ -17,6 +17,7 @@ from ruamel.yaml.constructor import DuplicateKeyError
 from ruamel.yaml.error import MarkedYAMLError
 
 from .benchtests import SETTINGS_MODELS, responses_of
+from .loop.effects import EFFECTS
 from .materials import MIN_RESTITUTION
 
 PROPERTIES = ("restitution", "static_friction", "rolling_friction", "cohesion")
@@ -225,7 +226,6 @@ class Campaign(_Strict):
                 raise ValueError(f"{where}: needs a verify stage before it (the loop starts from the "
                                  "verified calibration)")
             elif isinstance(stage, LoopStage):
-                from .loop.effects import EFFECTS
                 for name in stage.candidates or []:
                     if name not in EFFECTS:
                         raise ValueError(f"{where}: candidate {name!r} must be one of {sorted(EFFECTS)}")

@@ -60,11 +60,11 @@ class Runner:
         self.version = launcher.version if run_process is None else "fake"
 
     def run(self, stage: str, points: pd.DataFrame, seed_indices: list[int],
-            space: FactorSpace, cases: list | None = None) -> pd.DataFrame:
-        """Run every measurement case (default: those of the calibration targets) at every
+            space: FactorSpace) -> pd.DataFrame:
+        """Run every measurement case of the calibration targets at every
         row of `points` (`<name>_coded` columns of the active factors of `space`), with the
         given seed index per row; one row per run, with every calibrated parameter's value."""
-        cases = cases or measurement_cases(calibration_targets(self.campaign))
+        cases = measurement_cases(calibration_targets(self.campaign))
         jobs = []
         for (i, point), seed_index in zip(points.iterrows(), seed_indices):
             coded = [float(point[f"{n}_coded"]) for n in space.names]

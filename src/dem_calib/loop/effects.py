@@ -8,7 +8,7 @@ the value at which its sensitivity is simulated; `bounds` limit the attribution'
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 #: cohesion energy density of moist soils in SJKR, J/m3 (prototypes: 20-60 kJ/m3 at 9 % water)
 COHESION_RANGE_J_M3 = (0.0, 60_000.0)
@@ -26,6 +26,7 @@ class Candidate:
     probe: float
     bounds: tuple[float, float]
     description: str
+    settings: dict = field(default_factory=dict)   # the test settings a switch changes
 
     @property
     def is_setting(self) -> bool:
@@ -40,11 +41,8 @@ class Candidate:
 
 
 def _material_pairs(campaign, tests):
-    pairs = set()
-    for t in tests:
-        s = campaign.tests[t]
-        pairs.add((s.material, s.material, s.wall))
-    return sorted(pairs)
+    """(particle material, wall material) of each test."""
+    return sorted({(campaign.tests[t].material, campaign.tests[t].wall) for t in tests})
 
 
 def _pair_name(campaign, a: str, b: str) -> str | None:
@@ -58,7 +56,7 @@ def _held_pair_value(campaign, tests, effect, prop, partner, bounds, probe_step,
     """Candidates for a pair property the campaign holds fixed: the test material against
     `partner(test settings)`, probed `probe_step` away (inward when that would leave bounds)."""
     out = []
-    for material, _, wall in _material_pairs(campaign, tests):
+    for material, wall in _material_pairs(campaign, tests):
         pair = _pair_name(campaign, material, partner(material, wall))
         key = f"{pair}.{prop}"
         if pair is None or key in campaign.parameters:
@@ -89,9 +87,9 @@ def rolling_model(campaign, tests) -> list[Candidate]:
     if len(models) != 1 or None in models:
         return []
     (current,) = models
+    other = "cdt" if current == "epsd2" else "epsd2"
     return [Candidate("rolling_model", "setting:rolling_model", 0.0, 1.0, (0.0, 1.0),
-                      f"rolling resistance by {'cdt' if current == 'epsd2' else 'epsd2'} "
-                      f"instead of {current}")]
+                      f"rolling resistance by {other} instead of {current}", {"rolling_model": other})]
 
 
 #: effect name -> function(campaign, tests) -> candidates that apply
@@ -101,7 +99,3 @@ EFFECTS = {"cohesion": cohesion, "wall_friction": wall_friction, "rolling_model"
 def candidates(campaign, tests, names=None) -> list[Candidate]:
     """Every candidate of the named effects (default all) that applies to these tests."""
     return [c for name in (names or EFFECTS) for c in EFFECTS[name](campaign, tests)]
-
-
-def other_rolling_model(current: str) -> str:
-    return "cdt" if current == "epsd2" else "epsd2"

@@ -17,7 +17,7 @@ import pandas as pd
 
 from ..runner import Job, case_label, case_of, measurement_cases
 from .attribution import combined_sigma, misfit, score, stats_within
-from .effects import candidates as effect_candidates, other_rolling_model
+from .effects import candidates as effect_candidates
 
 #: seed indices of the loop's runs: base and probes share them, checks get fresh ones
 LOOP_SEED_BASE, CHECK_SEED_BASE = 200_000, 300_000
@@ -70,7 +70,7 @@ class Loop:
         self.measurements = list(campaign.measurements)
         self.cases = measurement_cases(self.measurements)
         self.theta = {k: p["value"] for k, p in result.calibration["parameters"].items()}
-        self.declared = [n for n in result.space.names]
+        self.declared = list(result.space.names)
         self.bounds = {n: (min(campaign.parameters[n].low, lo), max(campaign.parameters[n].high, hi))
                        for n, lo, hi in zip(result.space.names, result.space.lows, result.space.highs)}
         self.frames = []
@@ -86,6 +86,12 @@ class Loop:
         self.frames.append(runs)
         return [_stats(runs, pid, self.measurements) for pid, *_ in points]
 
+    def residuals(self, sim: pd.DataFrame) -> tuple[np.ndarray, np.ndarray]:
+        """(measured - simulated mean, its standard error) per measurement."""
+        ms = self.measurements
+        sigma = combined_sigma([m.std for m in ms], [m.n or 1 for m in ms], sim["std"], sim["n"])
+        return np.array([m.value for m in ms]) - sim["mean"].to_numpy(), sigma
+
     def probe_step(self, n: str) -> float:
         lo, hi = self.bounds[n]
         h = PROBE_FRACTION * (hi - lo)
@@ -94,8 +100,7 @@ class Loop:
     def run(self) -> tuple[pd.DataFrame, dict]:
         ms, fit = self.measurements, self.fit_mask
         (base,) = self.simulate([(0, self.theta, {}, "calibrated")], LOOP_SEED_BASE)
-        sigma = combined_sigma([m.std for m in ms], [m.n or 1 for m in ms], base["std"], base["n"])
-        r = np.array([m.value for m in ms]) - base["mean"].to_numpy()
+        r, sigma = self.residuals(base)
         usable = fit & np.isfinite(r) & np.isfinite(sigma)
         test = misfit((r / sigma)[usable], fitted=1)
         before = _errors(ms, base, sigma)
@@ -115,11 +120,8 @@ class Loop:
                   for j, n in enumerate(self.declared)]
         for j, c in enumerate(cands):
             pid = 1 + len(self.declared) + j
-            if c.is_setting:
-                current = self.campaign.tests[tests[0]].model_dump()["rolling_model"]
-                points.append((pid, self.theta, {"rolling_model": other_rolling_model(current)}, f"probe {c.effect}"))
-            else:
-                points.append((pid, self.theta | {c.key: c.probe}, {}, f"probe {c.effect}"))
+            values = self.theta if c.is_setting else self.theta | {c.key: c.probe}
+            points.append((pid, values, c.settings, f"probe {c.effect}"))
         probes = self.simulate(points, LOOP_SEED_BASE)
         sens = np.column_stack([p["mean"].to_numpy() - base["mean"].to_numpy() for p in probes])
         noise = np.column_stack([np.sqrt((base["std"].to_numpy() ** 2 + p["std"].to_numpy() ** 2) / p["n"].to_numpy())
@@ -162,22 +164,17 @@ class Loop:
         span = cand.probe - cand.current
         bounds = declared_bounds + ([] if switch else [cand.step_bounds()])
         x = np.array(best["declared_steps"] + ([] if switch else [best["step"]]))
-        current_model = self.campaign.tests[self.measurements[0].test].model_dump().get("rolling_model")
-        settings = {"rolling_model": other_rolling_model(current_model)} if switch else {}
         history = []
         for i in range(self.stage.steps):
             values = dict(self.theta) | {n: float(f"{self.theta[n] + xi * steps[n]:.6g}")
                                          for n, xi in zip(self.declared, x)}
             if not switch:
                 values[cand.key] = float(f"{cand.current + x[-1] * span:.6g}")
-            (after,) = self.simulate([(100 + i, values, settings, f"with {cand.effect}")], CHECK_SEED_BASE + 1000 * i)
-            sigma_after = combined_sigma([m.std for m in self.measurements], [m.n or 1 for m in self.measurements],
-                                         after["std"], after["n"])
-            r_after = np.array([m.value for m in self.measurements]) - after["mean"].to_numpy()
+            (after,) = self.simulate([(100 + i, values, cand.settings, f"with {cand.effect}")], CHECK_SEED_BASE + 1000 * i)
+            r_after, sigma_after = self.residuals(after)
             ok = usable & np.isfinite(r_after) & np.isfinite(sigma_after) & np.all(np.isfinite(cols), axis=1)
             test = misfit((r_after / sigma_after)[ok], fitted=2)
-            history.append({"step": i + 1, "parameters": values | ({"setting:rolling_model": settings["rolling_model"]}
-                                                                   if switch else {}),
+            history.append({"step": i + 1, "parameters": values | {f"setting:{k}": v for k, v in cand.settings.items()},
                             "misfit": test, "error": _errors(self.measurements, after, sigma_after)})
             if test["p"] >= self.stage.alpha:
                 break

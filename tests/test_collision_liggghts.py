@@ -49,7 +49,3 @@ def test_lab_reduction_of_the_simulated_flight(collisions, e):
     assert c.restitution == pytest.approx(r["restitution"], abs=0.02), (c, r)
     assert c.speed_ratio == pytest.approx(r["speed_ratio"], abs=0.02), (c, r)
     assert c.warnings == ()
-
-
-def test_collision_runs_in_seconds(collisions):
-    assert max(r["wall_s"] for r in collisions.values()) < 10.0

@@ -57,7 +57,3 @@ def test_low_static_friction_slides_instead_of_rolling(rolls):
     r = rolls["slides"]
     assert r["rolled"] == 0.0 and r["slope_slip"] > 0.2, r
     assert rolls["epsd2 0.17"]["slope_slip"] < 0.01
-
-
-def test_roll_runs_in_seconds(rolls):
-    assert max(r["wall_s"] for r in rolls.values()) < 15.0

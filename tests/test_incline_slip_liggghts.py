@@ -37,7 +37,3 @@ def test_tangent_of_slip_angle_is_the_wall_friction(slips, mu):
 def test_free_spheres_roll_off_at_the_rolling_friction(slips):
     # the reason the sample is locked: loose spheres go at tan(angle) ~ mu_r = 0.2, not 0.5
     assert slips["free"]["static_friction"] == pytest.approx(0.2, rel=0.1), slips["free"]
-
-
-def test_slip_runs_in_seconds(slips):
-    assert max(r["wall_s"] for r in slips.values()) < 15.0

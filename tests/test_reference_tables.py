@@ -70,6 +70,8 @@ Text, film (Section 3.1)
     43.54 deg at the calibrated A = 0.4, B = 0.57.
 """
 
+from pathlib import Path
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -78,23 +80,18 @@ from scipy import stats
 from dem_calib.analysis import fit_response_surface, solve_target
 from dem_calib.doe import box_behnken, central_composite, to_coded
 
-# Table 2: restitution, rolling friction, stacking angle.
-TABLE2 = np.array([
-    [0.2, 0.4, 36.81], [0.2, 0.8, 45.65], [0.4, 0.8, 46.71], [0.4, 0.6, 44.68],
-    [0.4, 0.8, 46.88], [0.4, 0.6, 44.49], [0.4, 0.6, 44.53], [0.4, 0.6, 44.85],
-    [0.6, 0.4, 35.88], [0.6, 0.6, 48.73], [0.6, 0.6, 49.90]])
+DATA = Path(__file__).parents[1] / "campaigns" / "data"
+# Table 2: restitution, rolling friction, stacking angle (campaigns/data/fang2025-table2.csv).
+TABLE2 = pd.read_csv(DATA / "fang2025-table2.csv")[["restitution", "rolling_friction", "angle_deg"]].to_numpy()
 # Table 3: term -> (sum of squares, df, F, p as printed; None = blank, 0.0001 = "<0.0001").
 TABLE3 = {
     "Model": (191.73, 5, 40.55, 0.0001), "A": (10.44, 1, 29.57, 0.0004),
     "B": (45.64, 1, 155.90, 0.0001), "AB": (10.73, 1, 108.66, 0.0004),
     "A^2": (15.05, 1, 24.07, 0.0002), "B^2": (36.67, 1, None, 0.0001),
     "Pure error": (0.7792, 5, None, None), "Cor total": (192.51, 10, None, None)}
-# Table 5: coded A (restitution), B (static friction), C (rolling friction), angle.
-TABLE5 = np.array([
-    [-1, -1, 0, 43.13], [1, -1, 0, 42.42], [-1, 1, 0, 41.84], [1, 1, 0, 39.98],
-    [-1, 0, -1, 38.55], [1, 0, -1, 41.13], [-1, 0, 1, 43.71], [1, 0, 1, 44.57],
-    [0, -1, -1, 43.85], [0, 1, -1, 38.12], [0, -1, 1, 40.27], [0, 1, 1, 42.71],
-    *[[0, 0, 0, 44.71]] * 5])
+# Table 5: coded A (restitution), B (static friction), C (rolling friction), angle
+# (campaigns/data/fang2025-table5.csv, which also holds Table 4's actual values).
+TABLE5 = pd.read_csv(DATA / "fang2025-table5.csv")[["A", "B", "C", "angle_deg"]].to_numpy(dtype=float)
 TABLE6 = {
     "Model": (62.39, 9, 51.31, 0.0001), "A": (3.29, 1, 24.35, 0.0017),
     "B": (45.03, 1, 333.29, 0.0001), "C": (7.24, 1, 53.58, 0.0002),

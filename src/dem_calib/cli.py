@@ -216,6 +216,36 @@ def kinematics(forward_speed, rpm, radius, teeth, depth, penetration, rotation, 
         sys.exit(1)
 
 
+@main.command()
+@click.argument("study", type=click.Path(dir_okay=False))
+@click.argument("outputs", nargs=-1, metavar="[NAME=]OUT_DIR...")
+@click.option("--out", type=click.Path(file_okay=False), required=True,
+              help="Folder for replication.csv and replication.pdf.")
+@_guard
+def replicate(study, outputs, out):
+    """Set a study's published values (STUDY.yaml) beside dem-calib's outputs: campaign
+    folders (named by their campaign) and `simulate` folders (named by their test, or
+    NAME=DIR); write OUT/replication.csv and OUT/replication.pdf. Values of outputs not
+    given are left empty."""
+    from .report.replication import replicate as replicate_study
+    names, folders = [], []
+    for arg in outputs:
+        name, sep, folder = arg.partition("=")
+        named = sep and name and not Path(arg).exists()
+        names.append(name if named else None)
+        folders.append(folder if named else arg)
+    try:
+        table, written, missing = replicate_study(study, folders, names, Path(out))
+    except OSError as exc:
+        raise UserError(f"--out {out}: {exc.strerror or exc}") from None
+    shown = table[table.group.isin(["replication", "validation"])]
+    click.echo(shown[["quantity", "study", "dem_calib", "difference_percent"]].to_string(
+        index=False, na_rep="-", float_format=lambda v: f"{v:.4g}"))
+    if missing:
+        click.echo("outputs not given (their values are empty): " + ", ".join(missing))
+    click.echo("wrote " + ", ".join(str(p) for p in written))
+
+
 def _executor(name: str, scheduler: str | None, jobs: int, mpi_ranks: int):
     """The executor of `run --executor`; a remote scheduler is reached now (exit 2 if not)."""
     if name == "local":

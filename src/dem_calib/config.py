@@ -283,13 +283,14 @@ def _line_of(doc: Any, loc: tuple) -> int | None:
     return line
 
 
-def load_campaign(path: str | Path) -> Campaign:
-    """Read and validate a campaign file; raise CampaignError with file, line and field."""
+def read_yaml(path: str | Path, what: str = "campaign file") -> tuple[Any, dict]:
+    """The YAML document of `path` (ruamel nodes, which know their lines) and its plain
+    data; unreadable files and syntax errors raise CampaignError."""
     path = Path(path)
     try:
         text = path.read_text()
     except OSError as exc:
-        raise CampaignError(path, None, "", f"cannot read campaign file: {exc.strerror}") from None
+        raise CampaignError(path, None, "", f"cannot read {what}: {exc.strerror}") from None
     try:
         doc = _yaml().load(text)
     except DuplicateKeyError as exc:
@@ -301,8 +302,19 @@ def load_campaign(path: str | Path) -> Campaign:
         raise CampaignError(path, mark.line + 1 if mark else None, "",
                             f"YAML syntax error: {exc.problem or exc.context}") from None
     if not isinstance(doc, dict):
-        raise CampaignError(path, 1, "", "the campaign file is empty or not a mapping of sections")
-    data = _plain(doc)
+        raise CampaignError(path, 1, "", f"the {what} is empty or not a mapping of sections")
+    return doc, _plain(doc)
+
+
+def field_error(path: str | Path, doc: Any, loc: tuple, message: str) -> CampaignError:
+    """A CampaignError at the YAML line of field `loc` (a pydantic error location)."""
+    return CampaignError(path, _line_of(doc, loc), ".".join(str(p) for p in loc), message)
+
+
+def load_campaign(path: str | Path) -> Campaign:
+    """Read and validate a campaign file; raise CampaignError with file, line and field."""
+    path = Path(path)
+    doc, data = read_yaml(path)
     if isinstance(data.get("measurements"), str):
         data["measurements"] = read_measurements(path.parent / data["measurements"])
     try:
@@ -312,8 +324,7 @@ def load_campaign(path: str | Path) -> Campaign:
         loc = tuple(err["loc"])
         msg = err["msg"].removeprefix("Value error, ")
         loc, msg = _model_level(msg, loc, data)
-        field = ".".join(str(p) for p in loc)
-        raise CampaignError(path, _line_of(doc, loc), field, msg) from None
+        raise field_error(path, doc, loc, msg) from None
 
 
 def _model_level(msg: str, loc: tuple, data: dict) -> tuple[tuple, str]:

@@ -40,13 +40,15 @@ def _text_page(pdf: PdfPages, title: str, lines: list[str]) -> None:
     plt.close(fig)
 
 
-def _table_page(pdf: PdfPages, title: str, frame, max_rows: int = 45) -> None:
+def _table_page(pdf: PdfPages, title: str, frame, max_rows: int = 45, col_widths=None) -> None:
+    """The first `max_rows` rows of `frame` as a table; `col_widths` in fractions of the page."""
     fig, ax = plt.subplots(figsize=A4)
     ax.axis("off")
     ax.set_title(title, fontsize=12, loc="left")
     shown = frame.head(max_rows)
     cells = [[f"{v:.4g}" if isinstance(v, float) else str(v) for v in row] for row in shown.to_numpy()]
-    table = ax.table(cellText=cells, colLabels=list(shown.columns), loc="upper center", cellLoc="right")
+    table = ax.table(cellText=cells, colLabels=list(shown.columns), loc="upper center", cellLoc="right",
+                     colWidths=col_widths)
     table.auto_set_font_size(False)
     table.set_fontsize(6.5)
     table.scale(1.0, 1.15)

@@ -59,7 +59,7 @@ def _funnel_context(tmp_path):
 
 @pytest.mark.parametrize("key,bad", [("rolling_model", "epsd2\nshell touch PWNED"),
                                      ("timestep", "1e-5\nshell touch PWNED"),
-                                     ("radius", float("nan")), ("n_particles", float("inf"))])
+                                     ("template_radii", [float("nan")]), ("n_particles", float("inf"))])
 def test_renderer_takes_only_numbers_and_allowed_words(tmp_path, key, bad):
     context = _funnel_context(tmp_path)
     render("funnel", context)  # the real context renders

@@ -43,7 +43,12 @@ def prime_seed(index: int) -> int:
     The first prime at or above 10,007 + 300 index: prime gaps stay below 300 under 1e8,
     so different indices never share a seed.
     """
-    candidate = 10_007 + 300 * index
+    return next_prime(10_006 + 300 * index)
+
+
+def next_prime(n: int) -> int:
+    """The first prime above n."""
+    candidate = n + 1
     while not _is_prime(candidate):
         candidate += 1
     return candidate

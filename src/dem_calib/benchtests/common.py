@@ -7,9 +7,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict
+from pydantic import BaseModel, ConfigDict, Field
 
-from ..materials import HARD_LIMIT_PA, SOFT_LIMIT_PA, youngs_modulus
+from ..materials import HARD_LIMIT_PA, SOFT_LIMIT_PA, next_prime, youngs_modulus
 
 
 class TestSettings(BaseModel):
@@ -17,6 +17,52 @@ class TestSettings(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
     material: str
     wall: str = "steel"
+
+
+#: the size-distribution setting of the sphere tests (see `size_classes`)
+RADIUS_SPREAD = Field(default=0.0, ge=0.0, lt=0.5, description=(
+    "relative spread s of three sphere sizes r(1-s), r, r(1+s), a third of the grains each; 0: one size"))
+
+
+@dataclass(frozen=True)
+class SizeClasses:
+    """The sphere sizes of a deck: radii (m) and the fraction of the grains of each."""
+    radius: float                       # the material's radius, m: the mean and median grain
+    radii: tuple[float, ...]
+    number_fractions: tuple[float, ...]
+
+    @property
+    def mass_fractions(self) -> tuple[float, ...]:
+        """What `particledistribution/discrete` takes: the fraction of the mass in each size."""
+        m = [x * r ** 3 for x, r in zip(self.number_fractions, self.radii)]
+        return tuple(v / sum(m) for v in m)
+
+    @property
+    def mean_volume_factor(self) -> float:
+        """Mean grain volume (and mass) over that of a grain of `radius`: 1 + 2 s^2."""
+        return sum(x * (r / self.radius) ** 3 for x, r in zip(self.number_fractions, self.radii))
+
+    def context(self, seed_template: int) -> dict:
+        """Deck values: one `particletemplate/sphere` per size, each with its own prime seed
+        (the first is `seed_template`, the others the primes after it)."""
+        seeds = [seed_template]
+        while len(seeds) < len(self.radii):
+            seeds.append(next_prime(seeds[-1]))
+        return {"template_radii": list(self.radii), "template_fractions": list(self.mass_fractions),
+                "template_seeds": seeds}
+
+
+def size_classes(radius: float, spread: float) -> SizeClasses:
+    """One size at spread 0; else r(1-s), r, r(1+s) with equal NUMBER fractions.
+
+    Equal numbers keep the material's radius the mean and the median grain, and keep a
+    test's `n_particles` a count of grains; the mean grain volume, so the total mass, grows
+    by 1 + 2 s^2 (1.22 at s = 1/3). LIGGGHTS' discrete distribution takes mass fractions:
+    (1-s)^3 : 1 : (1+s)^3, normalised.
+    """
+    if spread == 0:
+        return SizeClasses(radius, (radius,), (1.0,))
+    return SizeClasses(radius, (radius * (1.0 - spread), radius, radius * (1.0 + spread)), (1 / 3,) * 3)
 
 
 class RunFailed(Exception):

@@ -33,19 +33,19 @@ from pathlib import Path
 from typing import Literal
 
 import numpy as np
-from pydantic import Field, model_serializer
+from pydantic import Field, model_serializer, model_validator
 
 from ..decks import meshes
 from ..materials import rayleigh_time, sphere_mass
 from ..responses.angle_of_repose import heap_angle, runout
 from ..responses.dump import read_dump
 from . import flake as flakes
-from .common import RunFailed, TestSettings, mark_values, marks
+from .common import RADIUS_SPREAD, RunFailed, TestSettings, mark_values, marks, size_classes
 
 RESPONSES = ("angle_of_repose", "angle_spread", "height_angle", "heap_height", "r98", "runout",
              "column_height", "particles_on_plate", "settle_time")
 SETTINGS = ("cylinder_radius", "cylinder_height", "n_particles", "lift_speed", "plate_radius",
-            "timestep_fraction", "settle_speed", "min_time", "max_time", "flake")
+            "timestep_fraction", "settle_speed", "min_time", "max_time", "flake", "radius_spread")
 
 PACKING_AT_INSERTION = 0.3   # solid fraction insert/pack reaches in the fill region
 PACKING_SETTLED = 0.55       # solid fraction of the settled column (a low estimate: taller)
@@ -71,25 +71,36 @@ class Settings(TestSettings):
     rolling_model: Literal["epsd2", "cdt"] = "epsd2"
     n_sectors: int = Field(default=8, ge=2, le=36)
     flake: flakes.Flake | None = Field(default=None, description="film flakes instead of spheres")
+    radius_spread: float = RADIUS_SPREAD
+
+    @model_validator(mode="after")
+    def _flakes_have_one_size(self):
+        if self.flake is not None and self.radius_spread != 0:
+            raise ValueError("radius_spread is for sphere grains: film flakes are built of one sphere size")
+        return self
 
     @model_serializer(mode="wrap")
     def _sphere_runs_keep_their_keys(self, handler):
-        """A sphere test dumps no `flake` field: its run keys stay what they were before flakes."""
+        """A sphere test dumps no `flake` field, one size no `radius_spread`: their run keys
+        stay what they were before flakes and sizes."""
         out = handler(self)
         if self.flake is None:
             out.pop("flake", None)
+        if self.radius_spread == 0:
+            out.pop("radius_spread", None)
         return out
 
 
 def _column_volume(s: Settings, r: float) -> float:
     if s.flake is not None:
         return s.n_particles * flakes.box_volume(s.flake, r) / FLAKE_PACKING_SETTLED
-    return s.n_particles * (4.0 / 3.0) * math.pi * r ** 3 / PACKING_SETTLED
+    return (s.n_particles * (4.0 / 3.0) * math.pi * r ** 3 * size_classes(r, s.radius_spread).mean_volume_factor
+            / PACKING_SETTLED)
 
 
 def plate_radius(s: Settings, r: float) -> float:
     """The plate radius (m): the setting, or 1.3 R of a FLATTEST_HEAP_DEG cone holding the
-    settled column's volume, at least 3 tube radii."""
+    settled column's volume, at least 3 tube radii; r is the material's radius."""
     if s.plate_radius is not None:
         return s.plate_radius
     cone = (3.0 * _column_volume(s, r) / (math.pi * math.tan(math.radians(FLATTEST_HEAP_DEG)))) ** (1 / 3)
@@ -110,14 +121,19 @@ class Particles:
 
 
 def particles(s: Settings, material) -> Particles:
-    """Spheres of the material's radius, or flakes of them with the film's mass."""
+    """Spheres of the material's radius (or of three sizes about it, `common.size_classes`:
+    the smallest sets the timestep, the largest the margin, the mass is the mean grain's),
+    or flakes of them with the film's mass."""
     r, f = material.radius, s.flake
     if f is None:
-        if s.cylinder_radius < 4.0 * 2.0 * r:
+        sizes = size_classes(r, s.radius_spread)
+        r_max, r_min = max(sizes.radii), min(sizes.radii)
+        if s.cylinder_radius < 4.0 * 2.0 * r:       # mean grains: a spread must not refuse a deck that ran
             raise ValueError(f"cylinder radius {s.cylinder_radius} m is under 4 grain diameters")
-        dt = s.timestep_fraction * rayleigh_time(r, material.density, material.shear_modulus, material.poisson)
-        return Particles(dt, r, s.n_particles * (4.0 / 3.0) * math.pi * r ** 3 / PACKING_AT_INSERTION,
-                         sphere_mass(r, material.density), 6.0 * r, {"flake": False})
+        dt = s.timestep_fraction * rayleigh_time(r_min, material.density, material.shear_modulus, material.poisson)
+        fill = s.n_particles * (4.0 / 3.0) * math.pi * r ** 3 * sizes.mean_volume_factor / PACKING_AT_INSERTION
+        return Particles(dt, r_max, fill, sphere_mass(r, material.density) * sizes.mean_volume_factor,
+                         6.0 * r, {"flake": False})
     if s.cylinder_radius < 2.0 * f.side:
         raise ValueError(f"cylinder radius {s.cylinder_radius} m is under 2 flake sides")
     dt = s.timestep_fraction * flakes.flake_rayleigh_time(f, r, material.density, material.shear_modulus,
@@ -148,7 +164,7 @@ def build(s: Settings, material, contact, seeds: tuple[int, int, int]) -> tuple[
     clearance = s.clearance if s.clearance is not None else shape.clearance
     catch = 1.15 * plate
     chunk = max(1, int(0.05 / dt))
-    ctx = contact.context() | shape.context | {
+    ctx = contact.context() | size_classes(r, s.radius_spread).context(seeds[1]) | shape.context | {
         "rolling_model": s.rolling_model,
         "box_half": 1.1 * catch, "floor_z": -0.02,
         # the tube rises by at most its own height plus the clearance
@@ -171,8 +187,9 @@ def heap_of(run_dir: Path, s: Settings):
     """The heap readings (HeapAngle) of a finished run, for the parser and the report."""
     atoms = read_dump(run_dir / "final.dump").atoms
     rad = atoms.radius.to_numpy()
+    r = float(rad.max()) / (1.0 + s.radius_spread)     # the material's radius: the largest is r(1+s)
     return heap_angle(atoms.x.to_numpy(), atoms.y.to_numpy(), atoms.z.to_numpy(), rad, base_z=0.0,
-                      base_radius=plate_radius(s, float(rad.max())), n_sectors=s.n_sectors,
+                      base_radius=plate_radius(s, r), n_sectors=s.n_sectors,
                       axis=(0.0, 0.0))
 
 

@@ -11,19 +11,19 @@ import math
 from pathlib import Path
 from typing import Literal
 
-from pydantic import Field
+from pydantic import Field, model_serializer
 
 from ..decks import meshes
 from ..materials import rayleigh_time, sphere_mass
 from ..responses.angle_of_repose import heap_angle
 from ..responses.dump import read_dump
-from .common import RunFailed, TestSettings, mark_values, marks
+from .common import RADIUS_SPREAD, RunFailed, TestSettings, mark_values, marks, size_classes
 
 RESPONSES = ("angle_of_repose", "angle_spread", "heap_height", "r98", "height_angle",
              "particles_on_plate")
 SETTINGS = ("plate_radius", "n_particles", "outlet_radius", "funnel_top_radius",
             "funnel_half_angle_deg", "outlet_height", "timestep_fraction", "settle_speed",
-            "min_time", "max_time")
+            "min_time", "max_time", "radius_spread")
 
 PACKING_AT_INSERTION = 0.3  # solid fraction insert/pack reaches in the fill region
 
@@ -43,32 +43,46 @@ class Settings(TestSettings):
     max_time: float = Field(default=6.0, gt=0)
     rolling_model: Literal["epsd2", "cdt"] = "epsd2"
     n_sectors: int = Field(default=8, ge=2, le=36)
+    radius_spread: float = RADIUS_SPREAD
+
+    @model_serializer(mode="wrap")
+    def _one_size_keeps_its_keys(self, handler):
+        """One size dumps no `radius_spread`: its run keys stay what they were before sizes."""
+        out = handler(self)
+        if self.radius_spread == 0:
+            out.pop("radius_spread", None)
+        return out
 
 
 def build(s: Settings, material, contact, seeds: tuple[int, int, int]) -> tuple[dict, dict[str, str]]:
-    """Deck context and mesh files for one funnel run."""
-    r = material.radius
-    if 2.0 * r * 4 > 2.0 * s.outlet_radius:
+    """Deck context and mesh files for one funnel run. With a radius spread the timestep
+    is the smallest grain's, the margins the largest grain's, and the fill region holds
+    the larger mean volume (`common.size_classes`)."""
+    sizes = size_classes(material.radius, s.radius_spread)
+    r_max, r_min = max(sizes.radii), min(sizes.radii)
+    if 2.0 * material.radius * 4 > 2.0 * s.outlet_radius:     # mean grains, as for one size
         raise ValueError(f"funnel outlet radius {s.outlet_radius} m is under 4 grain diameters: it would jam")
-    dt = s.timestep_fraction * rayleigh_time(r, material.density, material.shear_modulus, material.poisson)
+    dt = s.timestep_fraction * rayleigh_time(r_min, material.density, material.shear_modulus, material.poisson)
     outlet_h = _outlet_height(s)
     cone_h = (s.funnel_top_radius - s.outlet_radius) / math.tan(math.radians(s.funnel_half_angle_deg))
-    fill_radius = s.funnel_top_radius - 2.0 * r
-    fill_bottom = outlet_h + cone_h + 2.0 * r
-    fill_volume = s.n_particles * (4.0 / 3.0) * math.pi * r ** 3 / PACKING_AT_INSERTION
-    # all_in keeps centres one radius inside every face: the region is 2 r taller than the packing
-    fill_top = fill_bottom + 2.0 * r + fill_volume / (math.pi * (fill_radius - r) ** 2)
-    ctx = contact.context() | {
+    fill_radius = s.funnel_top_radius - 2.0 * r_max
+    fill_bottom = outlet_h + cone_h + 2.0 * r_max
+    fill_volume = (s.n_particles * (4.0 / 3.0) * math.pi * material.radius ** 3 * sizes.mean_volume_factor
+                   / PACKING_AT_INSERTION)
+    # all_in keeps centres one radius inside every face: the region is 2 r_max taller than the packing
+    fill_top = fill_bottom + 2.0 * r_max + fill_volume / (math.pi * (fill_radius - r_max) ** 2)
+    ctx = contact.context() | sizes.context(seeds[1]) | {
         "rolling_model": s.rolling_model,
         "box_half": 1.8 * max(s.plate_radius, s.funnel_top_radius), "floor_z": -0.02,
-        "box_top": fill_top + 4.0 * r, "skin": r, "timestep": dt,
+        "box_top": fill_top + 4.0 * r_max, "skin": r_max, "timestep": dt,
         "catch_radius": 1.7 * max(s.plate_radius, s.funnel_top_radius),
-        "n_particles": s.n_particles, "density": material.density, "radius": r,
-        "seed": seeds[0], "seed_template": seeds[1], "seed_distribution": seeds[2],
+        "n_particles": s.n_particles, "density": material.density,
+        "seed": seeds[0], "seed_distribution": seeds[2],
         "fill_radius": fill_radius, "fill_bottom": fill_bottom, "fill_top": fill_top,
         "check_every": 1000, "thermo_every": 2000, "chunk_steps": max(1, int(0.05 / dt)),
         "min_time": s.min_time, "max_time": s.max_time,
-        "ke_threshold": s.n_particles * 0.5 * sphere_mass(r, material.density) * s.settle_speed ** 2,
+        "ke_threshold": (s.n_particles * 0.5 * sphere_mass(material.radius, material.density)
+                         * sizes.mean_volume_factor * s.settle_speed ** 2),
     }
     files = {"plate.stl": meshes.to_stl(meshes.disk(s.plate_radius, 0.0), "plate"),
              "funnel.stl": meshes.to_stl(meshes.frustum(s.outlet_radius, s.funnel_top_radius,

@@ -17,6 +17,9 @@ from dataclasses import dataclass, field
 COHESION_RANGE_J_M3 = (0.0, 60_000.0)
 #: particle-wall friction coefficients that soils on steel or plastic show
 WALL_FRICTION_RANGE = (0.2, 1.0)
+#: the size distribution's radius spread: r(1-s)..r(1+s) spans a factor 2 in diameter at 1/3,
+#: as the study's soil band 0.5-1 mm that holds over 70 % of it (Section 2.3)
+SIZE_SPREAD = 1.0 / 3.0
 
 
 @dataclass(frozen=True)
@@ -104,8 +107,20 @@ def rolling_model(campaign, tests) -> list[Candidate]:
                       f"rolling resistance by {other} instead of {current}", {"rolling_model": other})]
 
 
+def size_distribution(campaign, tests) -> list[Candidate]:
+    """Three sphere sizes instead of one (`radius_spread`, a third of the grains each): a
+    switch, when every test is of one sphere size."""
+    specs = [campaign.tests[t] for t in tests]
+    if any(getattr(t, "radius_spread", None) != 0 or getattr(t, "flake", None) is not None for t in specs):
+        return []
+    return [Candidate("size_distribution", "setting:radius_spread", 0.0, 1.0, (0.0, 1.0),
+                      f"three grain sizes, radius x {1 - SIZE_SPREAD:.2f} / 1 / {1 + SIZE_SPREAD:.2f} in equal numbers, "
+                      "instead of one", {"radius_spread": SIZE_SPREAD})]
+
+
 #: effect name -> function(campaign, tests) -> candidates that apply
-EFFECTS = {"cohesion": cohesion, "wall_friction": wall_friction, "rolling_model": rolling_model}
+EFFECTS = {"cohesion": cohesion, "wall_friction": wall_friction, "rolling_model": rolling_model,
+           "size_distribution": size_distribution}
 
 
 def candidates(campaign, tests, names=None) -> list[Candidate]:

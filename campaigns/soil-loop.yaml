@@ -40,5 +40,5 @@ measurements:
 stages:
   - {kind: box_behnken, centre_points: 1}
   - {kind: verify, replicates: 2, tolerance: 1.0, refine: 2}
-  - {kind: loop, replicates: 3, steps: 3}
+  - {kind: loop, replicates: 3, steps: 4}
 engine: {executable: liggghts, mpi_ranks: 1, timeout_s: 300, jobs: 2}

@@ -24,10 +24,17 @@ def _pp_value(deck: str, name: str) -> float:
     return float(re.search(rf"{name} peratomtypepair 2 (\S+)", deck).group(1))
 
 
+def fake_cohesion_deg(cohesion_j_m3: float, n_particles: int) -> float:
+    """What cohesion adds to the fake's heap angle (degrees): more on smaller heaps, so
+    that two heap sizes tell cohesion from friction."""
+    return cohesion_j_m3 / 10_000 * (1500 / n_particles) ** 2
+
+
 def fake_liggghts_run(run_dir: Path, timeout_s: float, calls: list | None = None,
-                      verify_bias: float = 0.0) -> Outcome:
+                      verify_bias: float = 0.0, cohesive: bool = False) -> Outcome:
     """`verify_bias` (degrees) is added to runs with verification seeds, so that the
-    design's surface is off by that much where the verification runs."""
+    design's surface is off by that much where the verification runs. With `cohesive`,
+    particle-particle cohesion in the deck adds `fake_cohesion_deg`."""
     deck = (run_dir / "in.deck").read_text()
     for line in re.findall(r"property/global \w+ \w+ (.*)", deck):
         try:
@@ -37,6 +44,8 @@ def fake_liggghts_run(run_dir: Path, timeout_s: float, calls: list | None = None
             return Outcome(1, 0.01, False)
     n = int(re.search(r"particles_in_region (\d+)", deck).group(1))
     angle = fake_angle(_pp_value(deck, "coefficientFriction"), _pp_value(deck, "coefficientRollingFriction"))
+    cohesion = re.search(r"cohesionEnergyDensity peratomtypepair 2 (\S+)", deck)
+    angle += fake_cohesion_deg(float(cohesion.group(1)), n) if cohesive and cohesion else 0.0
     seed = int(re.search(r"insert/pack seed (\d+)", deck).group(1))
     if seed > prime_seed(VERIFY_SEED_BASE * 3 - 1):
         angle += verify_bias

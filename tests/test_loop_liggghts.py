@@ -39,7 +39,7 @@ measurements:
 stages:
   - {{kind: box_behnken, centre_points: 1}}
   - {{kind: verify, replicates: 2, tolerance: 1.0, refine: 2}}
-  - {{kind: loop, replicates: 3, steps: 3}}
+  - {{kind: loop, replicates: 3, steps: 4}}
 engine: {{jobs: 2, timeout_s: 300}}
 """
 SMALL = {"plate_radius": 0.015, "n_particles": 1000}
@@ -95,7 +95,8 @@ def _loop(store, name, cohesion, wall, seed):
 
 def test_hidden_cohesion_is_found_and_cuts_the_misfit(store):
     """Moist soil, 50,000 J/m3: heaps steeper than friction alone reaches. The loop must
-    see the misfit, choose cohesion far ahead of the others, and cut the misfit. (At
+    see the misfit, choose cohesion far ahead of the others, and after recalibrating with
+    cohesion among the factors bring the misfit down to the noise. (At
     30,000 J/m3 these small heaps do not tell cohesion from a different friction: the loop
     then says the declared parameters explain the misfit and adds nothing.)"""
     loop = _loop(store, "cohesion", 50000, 0.5, seed=1)
@@ -104,8 +105,8 @@ def test_hidden_cohesion_is_found_and_cuts_the_misfit(store):
     first, second = loop["candidates"][:2]                # sorted by score
     assert first["name"] == "cohesion" and first["score"] > 2 * second["score"]
     assert 10_000 < loop["parameters_after"]["soil-soil.cohesion"] <= 60_000
-    assert loop["misfit_after"]["statistic"] < 0.1 * loop["misfit"]["statistic"]
-    assert loop["error_after"]["rms_percent"] < 0.5 * loop["error_before"]["rms_percent"]
+    assert loop["misfit_after"]["p"] > 0.05                 # within the noise
+    assert loop["error_after"]["rms_percent"] < 0.2 * loop["error_before"]["rms_percent"]
 
 
 def test_no_hidden_effect_adds_nothing(store):

@@ -18,7 +18,7 @@ from dem_calib.report.pdf import write_report
 from dem_calib.report.tables import write_tables
 from dem_calib.materials import prime_seed
 from dem_calib.runner import RETRY_SEED_STRIDE
-from fake_liggghts import fake_angle, fake_crash, fake_liggghts_run
+from fake_liggghts import fake_angle, fake_cohesion_deg, fake_crash, fake_liggghts_run
 
 
 def _run(campaign, out, run_process):
@@ -215,3 +215,39 @@ def test_diagnose_refuses_a_damaged_campaign_json(tmp_path):
     (tmp_path / "campaign.json").write_text('{"name": "x", "materials": {}}')
     result = CliRunner().invoke(main, ["diagnose", str(tmp_path)])
     assert result.exit_code == 2 and "campaign.json" in result.output and "Traceback" not in result.output
+
+
+def test_loop_recalibrates_with_the_missing_cohesion(tmp_path):
+    """The fake's heaps carry a cohesion the campaign does not declare, larger on the
+    smaller heap: friction alone cannot fit both heap sizes. The loop must choose
+    cohesion, recalibrate with it among the factors (a design in the extended space, the
+    earlier runs reused) and recover the hidden value, the misfit then within the noise."""
+    truth_mu, truth_mur, truth_cohesion = 0.75, 0.5, 40_000
+    angles = {n: fake_angle(truth_mu, truth_mur) + fake_cohesion_deg(truth_cohesion, n) for n in (1500, 1000)}
+    text = CAMPAIGN.replace("cohesion: 50000", "cohesion: 0").replace(
+        "  - {test: funnel, response: angle_of_repose, value: 38.0, std: 1.0, n: 20}\n",
+        f"  - {{test: funnel, response: angle_of_repose, value: {angles[1500]:.4f}, std: 1.0, n: 20}}\n"
+        f"  - {{test: funnel, response: angle_of_repose, value: {angles[1000]:.4f}, std: 1.0, n: 20, "
+        "n_particles: 1000}\n").replace(
+        "{kind: verify, replicates: 2, tolerance: 1.0}", "{kind: verify, replicates: 2, tolerance: 1.0}\n"
+        "  - {kind: loop, replicates: 6, candidates: [cohesion, wall_friction]}")
+    campaign = load_campaign(write_campaign(tmp_path, text))
+    calls = []
+    result = _run(campaign, tmp_path / "out", functools.partial(fake_liggghts_run, calls=calls, cohesive=True))
+    loop = result.loop
+    assert loop["misfit"]["p"] < 1e-3 and loop["chosen"] == "cohesion"
+    assert loop["declared_sensitive"]["soil-soil.restitution"] is False      # the fake ignores it
+    recal = loop["recalibration"]
+    assert set(recal["factors"]) == {"soil-soil.static_friction", "soil-soil.rolling_friction", "soil-soil.cohesion"}
+    assert recal["design_points"] == 13
+    # the 13 design runs per case, and for the calibrated heap the Box-Behnken's 13 + the loop's earlier runs
+    assert recal["surfaces"]["0:funnel.angle_of_repose"]["runs"] > recal["surfaces"]["1:funnel[n_particles=1000].angle_of_repose"]["runs"] >= 13
+    after = loop["parameters_after"]
+    assert after["soil-soil.cohesion"] == pytest.approx(truth_cohesion, rel=0.15)
+    assert after["soil-soil.restitution"] == loop["parameters_before"]["soil-soil.restitution"]   # held
+    assert loop["misfit_after"]["p"] > 0.05
+    assert loop["error_after"]["rms_percent"] < 0.3 * loop["error_before"]["rms_percent"]
+    write_report(result)
+    again = []
+    _run(campaign, tmp_path / "out", functools.partial(fake_liggghts_run, calls=again, cohesive=True))
+    assert again == []                                                        # every run reused

@@ -127,7 +127,8 @@ class LoopStage(_Strict):
     replicates: int = Field(default=3, ge=2, description="seed replicates per measurement case")
     alpha: float = Field(default=0.05, gt=0, lt=1, description="significance of misfit and of an effect")
     candidates: list[str] | None = Field(default=None, description="effect names; default every one that applies")
-    steps: int = Field(default=3, ge=1, le=8, description="checked Gauss-Newton steps in the extended space")
+    steps: int = Field(default=4, ge=1, le=8, description="checks of the recalibration: its solution, then "
+                                                         "Gauss-Newton corrective steps while the misfit is significant")
 
 
 Stage = Annotated[Union[PlackettBurmanStage, SteepestAscentStage, BoxBehnkenStage, VerifyStage, LoopStage],

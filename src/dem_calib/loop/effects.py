@@ -40,6 +40,11 @@ class Candidate:
         return "switch" if self.is_setting else ("higher" if self.probe > self.current else "lower")
 
     @property
+    def label(self) -> str:
+        """'cohesion (higher)' or 'rolling_model': names its runs in runs.csv."""
+        return self.effect if self.is_setting else f"{self.effect} ({self.direction})"
+
+    @property
     def is_setting(self) -> bool:
         return self.key.startswith("setting:")
 

@@ -5,9 +5,11 @@
 3. If it is significant, simulate the sensitivity of every declared parameter and of
    every candidate effect (same seeds as step 1), and score each candidate by the misfit a
    bounded Gauss-Newton step explains with the declared parameters free to move too.
-4. Add the winner, step in the extended space (Gauss-Newton on all measurements, which
-   reuses every run of steps 1 and 3 instead of a new design), verify with fresh seeds, and
-   report the error before and after, on the calibration and the held-out measurements.
+4. Add the winner and recalibrate with its parameter among the factors: a quadratic design
+   in the extended space, surfaces fitted to it and to every earlier run that lies in that
+   space, all measurements solved jointly; check by simulation with fresh seeds (with
+   corrective Gauss-Newton steps while the misfit stays significant), and report the error
+   before and after, on the calibration and the held-out measurements.
 """
 
 from __future__ import annotations
@@ -15,12 +17,22 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from scipy.optimize import lsq_linear
+
+from ..analysis.response_surface import fit_response_surface
+from ..analysis.target import solve_targets
+from ..doe.box_behnken import box_behnken
+from ..doe.central_composite import central_composite
+from ..doe.coding import to_coded
 from ..runner import Job, calibration_targets, case_label, case_of, measurement_cases
+from ..space import FactorSpace
 from .attribution import combined_sigma, misfit, score, stats_within
 from .effects import candidates as effect_candidates
 
 #: seed indices of the loop's runs: base and probes share them, checks get fresh ones
-LOOP_SEED_BASE, CHECK_SEED_BASE = 200_000, 300_000
+LOOP_SEED_BASE, CHECK_SEED_BASE, DESIGN_SEED_BASE = 200_000, 300_000, 400_000
+#: point ids of the recalibration design's runs
+DESIGN_POINT_BASE = 1000
 #: probe step of a declared parameter, as a fraction of its range (large: the difference
 #: of two noisy means must stand out of the seed noise)
 PROBE_FRACTION = 0.5
@@ -30,6 +42,15 @@ MIN_EFFECT_Z = 2.0
 #: ... where the standard error is at least this fraction of the residual's: a deck with
 #: no random numbers has no seed noise, and a trace of an effect on it is not one
 MIN_EFFECT_OF_SIGMA = 0.1
+
+
+def extended_design(k: int) -> np.ndarray:
+    """Coded quadratic design for k factors: Box-Behnken with one centre point (k >= 3),
+    the face-centred central composite (k = 2), three levels (k = 1). One centre point is
+    enough: earlier runs near the calibrated point add replicates."""
+    if k >= 3:
+        return box_behnken(k, 1)
+    return central_composite(2, 1) if k == 2 else np.array([[-1.0], [0.0], [1.0]])
 
 
 def _stats(runs: pd.DataFrame, point: int, measurements) -> pd.DataFrame:
@@ -76,6 +97,7 @@ class Loop:
         self.declared = list(result.space.names)
         self.bounds = {n: (min(campaign.parameters[n].low, lo), max(campaign.parameters[n].high, hi))
                        for n, lo, hi in zip(result.space.names, result.space.lows, result.space.highs)}
+        self.previous = result.runs       # every earlier stage's runs, reused by the recalibration
         self.frames = []
         self.fit_mask = np.array([not m.held_out for m in self.measurements])
 
@@ -126,7 +148,7 @@ class Loop:
         for j, c in enumerate(cands):
             pid = 1 + len(self.declared) + j
             values = self.theta if c.is_setting else self.theta | {c.key: c.probe}
-            points.append((pid, values, c.settings, f"probe {c.effect}"))
+            points.append((pid, values, c.settings, f"probe {c.label}"))
         probes = self.simulate(points, LOOP_SEED_BASE)
         sens = np.column_stack([p["mean"].to_numpy() - base["mean"].to_numpy() for p in probes])
         noise = np.column_stack([np.sqrt((base["std"].to_numpy() ** 2 + p["std"].to_numpy() ** 2) / p["n"].to_numpy())
@@ -136,17 +158,21 @@ class Loop:
         floor = np.fmax(noise[ok], MIN_EFFECT_OF_SIGMA * sigma[ok, None])
         acts = [bool(np.nanmax(np.abs(sens[ok, j]) / floor[:, j]) >= MIN_EFFECT_Z) for j in range(k)]
         out["declared_sensitive"] = dict(zip(self.declared, acts))
-        sens[:, :k] = np.where(acts, sens[:, :k], 0.0)   # a held parameter does not move
-        declared_bounds = [tuple(sorted(((lo - self.theta[n]) / steps[n], (hi - self.theta[n]) / steps[n])))
-                           for n, (lo, hi) in ((n, self.bounds[n]) for n in self.declared)]
+        moving = [j for j in range(k) if acts[j]]      # a held parameter does not move
+        names = [self.declared[j] for j in moving]
+        bounds = [tuple(sorted(((lo - self.theta[n]) / steps[n], (hi - self.theta[n]) / steps[n])))
+                  for n, (lo, hi) in ((n, self.bounds[n]) for n in names)]
+        scored = []
         for j, c in enumerate(cands):
-            s = score(r[ok], sigma[ok], sens[ok, :k], declared_bounds, sens[ok, k + j], c.step_bounds(),
+            s = score(r[ok], sigma[ok], sens[np.ix_(ok, moving)], bounds, sens[ok, k + j], c.step_bounds(),
                       fixed_step=c.is_setting)
-            out["candidates"].append({"name": c.effect, "parameter": c.key, "direction": c.direction,
-                                      "description": c.description, "current": c.current, "probe": c.probe,
-                                      "index": j, **s})
-        out["candidates"].sort(key=lambda d: -d["score"])
-        best = next((d for d in out["candidates"] if d["p"] < self.stage.alpha and d["score"] > 0), None)
+            for key in ("declared_steps", "declared_steps_without"):
+                s[key] = dict(zip(names, s[key]))
+            scored.append(({"name": c.effect, "parameter": c.key, "direction": c.direction,
+                            "description": c.description, "current": c.current, "probe": c.probe, **s}, c))
+        scored.sort(key=lambda d: -d[0]["score"])
+        out["candidates"] = [d for d, _ in scored]
+        best = next(((d, c) for d, c in scored if d["p"] < self.stage.alpha and d["score"] > 0), None)
         if best is None:
             declared_only = out["candidates"][0]["chi2_declared_only"] if out["candidates"] else None
             out["conclusion"] = ("the misfit is significant but no candidate effect explains it beyond its "
@@ -156,61 +182,120 @@ class Loop:
                                      "with more measurements than parameters" if declared_only is not None
                                      and stats_within(declared_only, test["df"], self.stage.alpha) else ""))
             return pd.concat(self.frames, ignore_index=True), out
-        out["chosen"] = best["name"]
-        self.progress.log(f"{self.name}: {best['name']} explains {best['explained']:.1f} of "
-                          f"chi2 {best['chi2_declared_only']:.1f} (score {best['score']:.1f})")
-        j = best["index"]
-        out |= self.extend(best, cands[j], steps, sens[:, :k], sens[:, k + j], r, usable, declared_bounds, before)
+        (d, cand) = best
+        out["chosen"] = d["name"]
+        self.progress.log(f"{self.name}: {cand.label} explains {d['explained']:.1f} of "
+                          f"chi2 {d['chi2_declared_only']:.1f} (score {d['score']:.1f})")
+        self.sigma0 = sigma
+        out |= self.recalibrate(cand, acts, before)
         return pd.concat(self.frames, ignore_index=True), out
 
-    def extend(self, best, cand, steps, sens_d, sens_c, r0, usable, declared_bounds, before) -> dict:
-        """Damped Gauss-Newton steps with the chosen effect, each checked by simulation
-        (fresh seeds); the checked point with the smallest misfit is the result.
+    def pool(self, cand) -> pd.DataFrame:
+        """Every finished run that is a point of the extended model (declared parameters
+        plus `cand`): the earlier stages' and the loop's own runs at the effect's current
+        value (a parameter effect only), its probe, its design and its checks."""
+        runs = pd.concat([self.previous, *self.frames], ignore_index=True)
+        effect = runs["effect"] if "effect" in runs else pd.Series(np.nan, index=runs.index)
+        mine = {f"probe {cand.label}", f"design with {cand.label}", f"with {cand.label}"}
+        same_model = {"calibrated", *(f"probe {n}" for n in self.declared)}
+        keep = effect.isin(mine) | (False if cand.is_setting else effect.isin(same_model) | effect.isna())
+        runs = runs[keep & (runs.status == "done")].copy()
+        if not cand.is_setting:
+            runs[cand.key] = runs[cand.key].fillna(cand.current) if cand.key in runs else cand.current
+        return runs
 
-        Heap responses are far from linear in a missing effect (cohesion and rolling
-        friction compound), so the slopes are updated from every check (Broyden's rank-one
-        update: no extra runs), a step that makes the misfit worse is halved from the best
-        point so far, and the step stays inside the parameters' bounds."""
-        switch = cand.is_setting
-        cols = (sens_d if switch else np.column_stack([sens_d, sens_c])).copy()
-        span = cand.probe - cand.current
-        bounds = declared_bounds + ([] if switch else [cand.step_bounds()])
-        lo, hi = (np.array(b, float) for b in zip(*bounds))
-        ok0 = usable & np.all(np.isfinite(cols), axis=1)
-        # the calibrated point is the first 'best' (a switch is another model: no baseline)
-        x_best, r_best, chi2_best = np.zeros(len(bounds)), r0, np.inf if switch else best["chi2_start"]
-        x = np.array(best["declared_steps"] + ([] if switch else [best["step"]]))
-        history = []
+    def fit_surfaces(self, cand, space: FactorSpace) -> dict:
+        """Quadratic surface of every calibration measurement over the extended space,
+        fitted to every run in `pool` that lies inside it; {index: surface}."""
+        pool, names = self.pool(cand), list(space.names)
+        coded = pd.DataFrame(to_coded(pool[names].to_numpy(float), space.lows, space.highs), columns=names,
+                             index=pool.index)
+        inside = (coded.abs() <= 1 + 1e-6).all(axis=1)
+        need = (len(names) + 1) * (len(names) + 2) // 2 + 2
+        surfaces = {}
+        for i, m in enumerate(self.measurements):
+            col = f"resp_{m.response}"
+            if m.held_out or col not in pool:
+                continue
+            at = inside & (pool.case == case_label(case_of(m))) & pool[col].notna()
+            if at.sum() >= need:
+                surfaces[i] = fit_response_surface(coded[at], pool.loc[at, col].to_numpy(), "quadratic", names)
+        return surfaces
+
+    def recalibrate(self, cand, acts, before) -> dict:
+        """Recalibrate with the chosen effect among the factors, then check by simulation.
+
+        The extended space holds the declared parameters that move the readings and the
+        effect's parameter over their ranges (a model switch: the declared ones with the
+        switch applied). A quadratic design (`extended_design`) is run there for every
+        calibration measurement, every measurement's quadratic surface is fitted to those
+        runs plus every earlier run that lies in the space, and the parameters that fit
+        all measurements jointly (least squares scaled by their noise) are solved on the
+        surfaces. The solution is simulated with fresh seeds; while the misfit stays
+        significant, a Gauss-Newton step (the simulated residual over the slopes of the
+        surfaces refitted with the checks) is simulated in turn; a step that makes the
+        misfit worse is halved back. The checked point with the smallest misfit is the
+        result."""
+        moving = [n for n, a in zip(self.declared, acts) if a]
+        names = moving + ([] if cand.is_setting else [cand.key])
+        ranges = [self.bounds[n] for n in moving] + ([] if cand.is_setting else [cand.bounds])
+        space = FactorSpace(tuple(names), *(np.array(b, float) for b in zip(*ranges))) if names else None
+        out = {"factors": {n: list(map(float, r)) for n, r in zip(names, ranges)}, "settings": cand.settings}
+        x = np.zeros(0)
+        if names:
+            fit_cases = measurement_cases([m for m in self.measurements if not m.held_out])
+            design = extended_design(len(names))
+            jobs = []
+            for i, c in enumerate(design):
+                values = self.theta | dict(zip(names, space.actual(c)))
+                row = {"stage": self.name, "point": DESIGN_POINT_BASE + i, "replicate": 0,
+                       "effect": f"design with {cand.label}"} | values
+                jobs += [Job(row, values, case, DESIGN_SEED_BASE + i, cand.settings) for case in fit_cases]
+            self.frames.append(self.runner.run_jobs(self.name, jobs))
+            surfaces = self.fit_surfaces(cand, space)
+            out |= {"design_points": len(design),
+                    "surfaces": {self._label(i): {"runs": len(s.y), "r2": s.r2, "pred_r2": s.pred_r2}
+                                 for i, s in surfaces.items()}}
+            if surfaces:
+                sol = solve_targets({self._label(i): s for i, s in surfaces.items()},
+                                    {self._label(i): self.measurements[i].value for i in surfaces},
+                                    scales={self._label(i): float(self.sigma0[i]) for i in surfaces})
+                x = np.asarray(sol.point, float)
+                out |= {"solved": dict(zip(names, map(float, space.actual(x)))), "predicted": sol.predicted}
+        fitted = max(self.fitted, len(names))
+        history, x_best, chi2_best = [], x, np.inf
         for i in range(self.stage.steps):
-            values = dict(self.theta) | {n: float(f"{self.theta[n] + xi * steps[n]:.6g}")
-                                         for n, xi in zip(self.declared, x)}
-            if not switch:
-                values[cand.key] = float(f"{cand.current + x[-1] * span:.6g}")
-            (after,) = self.simulate([(100 + i, values, cand.settings, f"with {cand.effect}")], CHECK_SEED_BASE + 1000 * i)
-            r_after, sigma_after = self.residuals(after)
-            ok = ok0 & np.isfinite(r_after) & np.isfinite(sigma_after)
-            test = misfit((r_after / sigma_after)[ok], fitted=self.fitted + 1)
+            values = dict(self.theta) | (dict(zip(names, map(float, space.actual(x)))) if names else {})
+            (after,) = self.simulate([(100 + i, values, cand.settings, f"with {cand.label}")], CHECK_SEED_BASE + 1000 * i)
+            r, sigma = self.residuals(after)
+            ok = self.fit_mask & np.isfinite(r) & np.isfinite(sigma)
+            test = misfit((r / sigma)[ok], fitted=fitted)
             history.append({"step": i + 1, "parameters": values | {f"setting:{k}": v for k, v in cand.settings.items()},
-                            "misfit": test, "error": _errors(self.measurements, after, sigma_after)})
-            if test["p"] >= self.stage.alpha or i == self.stage.steps - 1:
+                            "misfit": test, "error": _errors(self.measurements, after, sigma)})
+            self.progress.log(f"{self.name}: with {cand.label}, check {i + 1}: misfit chi2 = "
+                              f"{test['statistic']:.1f} on {test['df']} df, p = {test['p']:.3g}")
+            if test["p"] >= self.stage.alpha or i == self.stage.steps - 1 or not names:
                 break
-            if i > 0 or not switch:   # the switch's first check is its own baseline
-                dx = x - x_best
-                seen = ok & np.isfinite(r_best)
-                # the simulated change r_best - r_after against the predicted cols @ dx
-                cols[seen] += np.outer((r_best - r_after)[seen] - cols[seen] @ dx, dx) / float(dx @ dx or 1.0)
-            if test["statistic"] < chi2_best:
-                x_best, r_best, chi2_best = x, r_after, test["statistic"]
-                s = score(r_after[ok], sigma_after[ok], cols[ok], list(zip(lo - x, hi - x)))
-                x = x + np.array(s["declared_steps_without"])
-            else:
-                x = x_best + 0.5 * (x - x_best)     # worse: back off toward the best point
+            if test["statistic"] >= chi2_best:       # worse: back off toward the best point
+                x = x_best + 0.5 * (x - x_best)
+                continue
+            x_best, chi2_best = x, test["statistic"]
+            surfaces = self.fit_surfaces(cand, space)
+            rows = [j for j in surfaces if ok[j]]
+            if not rows:
+                break
+            slopes = np.array([surfaces[j].gradient(x) / sigma[j] for j in rows])
+            x = x + lsq_linear(slopes, (r / sigma)[rows], bounds=(-1 - x, 1 - x)).x
         chosen = min(history, key=lambda h: h["misfit"]["statistic"])
         return {"parameters_after": chosen["parameters"], "error_after": chosen["error"],
-                "misfit_after": chosen["misfit"], "steps": history,
+                "misfit_after": chosen["misfit"], "recalibration": out, "steps": history,
                 "conclusion": f"{cand.effect} added ({cand.description}); RMS error "
                               f"{before['rms_percent']:.2f}% -> {chosen['error']['rms_percent']:.2f}% "
                               f"on the calibration measurements"}
+
+    def _label(self, i: int) -> str:
+        m = self.measurements[i]
+        return f"{i}:{case_label(case_of(m))}.{m.response}"
 
 
 def close_loop(runner, campaign, result, name, stage, progress) -> tuple[pd.DataFrame, dict]:

@@ -124,6 +124,14 @@ def _loop_pages(pdf: PdfPages, loop: dict) -> None:
              "candidate effects (score = misfit explained - 2 per added parameter):"]
     lines += [f"  {c['name']:14s} {c['parameter']:28s} explains {c['explained']:8.2f} of {c['chi2_declared_only']:.2f}"
               f"  p = {c['p']:.3g}  score {c['score']:8.2f}" for c in loop["candidates"]]
+    recal = loop.get("recalibration")
+    if recal:
+        lines += ["", f"recalibrated with {loop['chosen']} among the factors: "
+                  + ", ".join(f"{n} {lo:g}..{hi:g}" for n, (lo, hi) in recal["factors"].items())
+                  + f"; {recal.get('design_points', 0)} design points"]
+        lines += [f"  surface {k}: {v['runs']} runs, R2 {v['r2']:.3f}" for k, v in recal.get("surfaces", {}).items()]
+        lines += [f"  check {h['step']}: chi2 = {h['misfit']['statistic']:.2f} on {h['misfit']['df']} df, "
+                  f"p = {h['misfit']['p']:.3g}" for h in loop["steps"]]
     lines += ["", "parameters before -> after:"]
     lines += [f"  {k:30s} {loop['parameters_before'].get(k, '-')} -> {v}" for k, v in loop["parameters_after"].items()]
     for when in ("before", "after"):

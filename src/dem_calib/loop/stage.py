@@ -158,13 +158,13 @@ class Loop:
         floor = np.fmax(noise[ok], MIN_EFFECT_OF_SIGMA * sigma[ok, None])
         acts = [bool(np.nanmax(np.abs(sens[ok, j]) / floor[:, j]) >= MIN_EFFECT_Z) for j in range(k)]
         out["declared_sensitive"] = dict(zip(self.declared, acts))
-        moving = [j for j in range(k) if acts[j]]      # a held parameter does not move
-        names = [self.declared[j] for j in moving]
+        free = [j for j in range(k) if acts[j]]      # a held parameter does not move
+        names = [self.declared[j] for j in free]
         bounds = [tuple(sorted(((lo - self.theta[n]) / steps[n], (hi - self.theta[n]) / steps[n])))
                   for n, (lo, hi) in ((n, self.bounds[n]) for n in names)]
         scored = []
         for j, c in enumerate(cands):
-            s = score(r[ok], sigma[ok], sens[np.ix_(ok, moving)], bounds, sens[ok, k + j], c.step_bounds(),
+            s = score(r[ok], sigma[ok], sens[np.ix_(ok, free)], bounds, sens[ok, k + j], c.step_bounds(),
                       fixed_step=c.is_setting)
             for key in ("declared_steps", "declared_steps_without"):
                 s[key] = dict(zip(names, s[key]))
@@ -186,8 +186,7 @@ class Loop:
         out["chosen"] = d["name"]
         self.progress.log(f"{self.name}: {cand.label} explains {d['explained']:.1f} of "
                           f"chi2 {d['chi2_declared_only']:.1f} (score {d['score']:.1f})")
-        self.sigma0 = sigma
-        out |= self.recalibrate(cand, acts, before)
+        out |= self.recalibrate(cand, names, sigma, before)
         return pd.concat(self.frames, ignore_index=True), out
 
     def pool(self, cand) -> pd.DataFrame:
@@ -218,11 +217,12 @@ class Loop:
             if m.held_out or col not in pool:
                 continue
             at = inside & (pool.case == case_label(case_of(m))) & pool[col].notna()
-            if at.sum() >= need:
-                surfaces[i] = fit_response_surface(coded[at], pool.loc[at, col].to_numpy(), "quadratic", names)
+            y = pool.loc[at, col].to_numpy()
+            if len(y) >= need and np.ptp(y) > 0:     # a reading no factor moves has no surface
+                surfaces[i] = fit_response_surface(coded[at], y, "quadratic", names)
         return surfaces
 
-    def recalibrate(self, cand, acts, before) -> dict:
+    def recalibrate(self, cand, moving: list[str], sigma0: np.ndarray, before) -> dict:
         """Recalibrate with the chosen effect among the factors, then check by simulation.
 
         The extended space holds the declared parameters that move the readings and the
@@ -236,7 +236,6 @@ class Loop:
         surfaces refitted with the checks) is simulated in turn; a step that makes the
         misfit worse is halved back. The checked point with the smallest misfit is the
         result."""
-        moving = [n for n, a in zip(self.declared, acts) if a]
         names = moving + ([] if cand.is_setting else [cand.key])
         ranges = [self.bounds[n] for n in moving] + ([] if cand.is_setting else [cand.bounds])
         space = FactorSpace(tuple(names), *(np.array(b, float) for b in zip(*ranges))) if names else None
@@ -259,7 +258,7 @@ class Loop:
             if surfaces:
                 sol = solve_targets({self._label(i): s for i, s in surfaces.items()},
                                     {self._label(i): self.measurements[i].value for i in surfaces},
-                                    scales={self._label(i): float(self.sigma0[i]) for i in surfaces})
+                                    scales={self._label(i): float(sigma0[i]) for i in surfaces})
                 x = np.asarray(sol.point, float)
                 out |= {"solved": dict(zip(names, map(float, space.actual(x)))), "predicted": sol.predicted}
         fitted = max(self.fitted, len(names))

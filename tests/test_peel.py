@@ -60,6 +60,30 @@ def test_grain_counts_fill_the_bed_to_the_burial_depth(campaign):
     assert volume / (0.030 * 0.036) == pytest.approx(0.005 + 0.009, rel=0.01)
 
 
+def _deck_value(deck, before):
+    return float(deck.split(before)[1].split()[0])
+
+
+def test_coarse_grains_fill_the_same_bed_with_fewer_larger_grains(campaign):
+    fine = build_run(campaign, "peel", {}, 0, "test").files["in.deck"]
+    coarse = build_run(campaign, "peel", {}, 0, "test", settings_override={"grain_radius": 2 * R}).files["in.deck"]
+    assert _deck_value(coarse, "radius constant") == pytest.approx(2 * R)
+    # the Rayleigh time grows with the radius; the same bed volume holds 1/8 the grains
+    assert _deck_value(coarse, "timestep") == pytest.approx(2 * _deck_value(fine, "timestep"))
+    n = [int(d.split("variable ncover equal ")[1].split("-")[0]) for d in (fine, coarse)]
+    assert n[1] == pytest.approx(n[0] / 8, rel=0.01)
+    assert _box(coarse)[0] == pytest.approx(_box(fine)[0])
+    with pytest.raises(ValueError, match="grain diameter"):
+        build_run(campaign, "peel", {}, 0, "test", settings_override={"grain_radius": 2 * R, "burial_depth": 0.003})
+
+
+def test_the_material_radius_keeps_the_deck_and_run_key(campaign):
+    default = build_run(campaign, "peel", {}, 0, "test")
+    explicit = build_run(campaign, "peel", {}, 0, "test", settings_override={"grain_radius": R})
+    assert "grain_radius" not in default.settings
+    assert explicit.files == default.files
+
+
 def test_vertical_pull_lifts_the_strip_inside_the_box(campaign):
     spec = build_run(campaign, "peel", {}, 0, "test", settings_override={"pull_angle_deg": 90, "pull_distance": 0.02})
     deck = spec.files["in.deck"]

@@ -40,7 +40,7 @@ from pathlib import Path
 from typing import Literal
 
 import numpy as np
-from pydantic import Field
+from pydantic import Field, model_serializer
 
 from ..decks import meshes
 from ..materials import rayleigh_time, sphere_mass
@@ -51,7 +51,7 @@ RESPONSES = ("peel_force", "peel_force_mean", "normal_load", "resting_load", "co
              "cover_depth")
 SETTINGS = ("strip_length", "strip_width", "burial_depth", "base_depth", "pull_speed",
             "pull_angle_deg", "pull_distance", "bed_margin", "sample_distance",
-            "timestep_fraction", "settle_speed", "max_settle_time")
+            "timestep_fraction", "settle_speed", "max_settle_time", "grain_radius")
 
 G = 9.81
 PACKING_AT_INSERTION = 0.3   # solid fraction insert/pack reaches in a fill region
@@ -78,6 +78,17 @@ class Settings(TestSettings):
     settle_speed: float = Field(default=0.005, gt=0, description="mean grain speed counted as settled, m/s")
     max_settle_time: float = Field(default=1.5, gt=0, description="for the base and for the cover, s")
     rolling_model: Literal["epsd2", "cdt"] = "epsd2"
+    grain_radius: float | None = Field(default=None, gt=0, description=(
+        "soil grain radius, m; default the material's. Coarser grains (coarse-graining) make a "
+        "lab-size strip affordable: the peel force follows the cover's weight, not the grain size"))
+
+    @model_serializer(mode="wrap")
+    def _material_radius_keeps_its_keys(self, handler):
+        """The material's radius dumps no `grain_radius`: its run keys stay what they were."""
+        out = handler(self)
+        if self.grain_radius is None:
+            out.pop("grain_radius", None)
+        return out
 
 
 def _direction(s: Settings) -> np.ndarray:
@@ -94,7 +105,7 @@ def strip_corner(s: Settings) -> tuple[float, float, float]:
 
 def build(s: Settings, material, contact, seeds: tuple[int, int, int]) -> tuple[dict, dict[str, str]]:
     """Deck context and the strip mesh for one peel."""
-    r = material.radius
+    r = s.grain_radius or material.radius
     if min(s.burial_depth, s.base_depth) < 2.0 * r:
         raise ValueError(f"burial and base depths must be at least a grain diameter ({2 * r} m)")
     if min(s.strip_length, s.strip_width) < 4.0 * r:

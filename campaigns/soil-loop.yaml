@@ -11,12 +11,18 @@
 # parameters. The calibration fits the angle, as a lab calibrates; the other readings are
 # `target: false`, checked by the loop. Replace them with lab data of the same shape.
 #
-# About 110 LIGGGHTS runs of 3-10 s: 5 minutes on 2 cores. Expected (as the same case in
-# tests/test_loop_liggghts.py): the angle unreachable without cohesion, a significant
-# misfit, cohesion chosen far ahead of wall friction and the rolling model, and the misfit
-# cut several-fold, though not to the noise: the heaps are far from linear in cohesion.
-# At 30,000 J/m3 these small heaps cannot tell cohesion from a different friction: the
-# loop then says the declared parameters explain the misfit and adds nothing.
+# What it gave here (LIGGGHTS 3.8.0, 2 cores: 123 runs of 3-10 s, 6.3 minutes): the angle is
+# unreachable without cohesion; misfit chi2 2030 on 4 df; scores cohesion 1986, a rougher
+# plate (wall friction higher) 1648, the rolling model and the size distribution negative.
+# Recalibrated with cohesion among the factors (Box-Behnken over restitution, rolling
+# friction and cohesion, 13 points per plate; static friction held, its probe moved no
+# reading): cohesion 54,700 J/m3, e 0.53, mu_r 0.21 (truth 50,000, 0.5, 0.3); misfit 7.4
+# on 2 df (p 0.024), RMS error 17.4 % -> 2.3 %, RMS scaled residual 20.1 -> 1.2. With only
+# heap readings a rougher plate nearly explains the data too: tests/test_loop_liggghts.py
+# adds the slip angle on the plate, which drops wall friction to 516 and brings the
+# misfit to the noise (3.7 on 3 df). At 30,000 J/m3 these small heaps cannot tell
+# cohesion from a different friction: the loop then says the declared parameters explain
+# the misfit and adds nothing.
 name: soil-loop
 description: Does the declared soil model fit every heap? The loop finds the missing cohesion.
 materials:

@@ -1,0 +1,59 @@
+# The reference study's validation runs (Fang et al. 2025, Sections 3.3-3.4): the film
+# peel at a lab-size strip and the film-picking pass, for `dem-calib simulate`; the test
+# names are the ones campaigns/fang2025-study.yaml reads (`peel`, `picking`):
+#   dem-calib simulate campaigns/fang2025-validation.yaml --test peel --seed 0 --out out/peel-0
+#   dem-calib simulate campaigns/fang2025-validation.yaml --test picking --seed 0 --out out/picking-0
+# Materials and contacts are the study's, as in reference-materials.yaml (EDEM convention).
+#
+# The peel (Section 3.4): the study gives only the pull speed, 0.01 m/s; not the film's
+# size, its burial depth, nor whether 0.37 N is the peak or the mean. Drawn along its
+# plane the strip resists with about the soil-film friction times its cover's weight
+# (README, the peel test), so the force measures strip area x depth, not the contacts:
+# 100 x 40 mm under 20 mm is chosen so that mu x W is about the measured 0.37 N (0.55 x
+# cover weight; the bed weighs about 8,450 N/m3 over the strip, so W is about 0.67 N).
+# It checks that the DEM force is friction times cover, not that the study's size is met.
+# The bed is periodic: only the soil beside the strip (2 x bed_margin wide, sliding on the
+# base) holds the cover back, so the margins must satisfy soil-soil mu x 2 x bed_margin >
+# soil-film mu x strip_width, or the cover rides along with the strip and the force falls
+# short of mu x W. Measured (seed 0, 1): 100 x 80 mm under 10 mm with the default 8 mm
+# margins, 0.116 / 0.122 N = 0.30 mu W; 100 x 40 under 20 mm, 8 mm margins, 0.255 / 0.257 N
+# = 0.69 mu W; hence bed_margin 20 mm here.
+# Grains: the soil material's 1 mm radius (2 mm grains, as the study's own EDEM coupling
+# used, Section 3.3), 2-4 times the measured 0.5-1 mm: about 24,000 grains, where the
+# measured sizes would need about 20 times as many and a 2.7 times shorter timestep (about
+# 50 times the cost). The cover's weight, which sets the force, does not depend on the
+# grain size; the strip's grain-scale roughness and the cover's surface do.
+# Measured here (LIGGGHTS 3.8.0, one process each, 5 mm pull): 24,350 grains, 112-114 s a
+# run; see the `peel` line below.
+#
+# The picking pass (Sections 3.3-3.4): the default film_picking model, 1:5 Froude-scaled,
+# 4 mm grains, 16 film pieces (bench/film_picking.md gives its size and what the scale
+# changes).
+name: fang2025-validation
+description: The study's validation runs - the film peel at a lab-size strip and the film-picking pass
+rolling_friction_convention: edem
+materials:
+  soil: {density: 1610, poisson: 0.36, shear_modulus: 1.0e6, radius: 0.001}      # Section 2.3
+  film: {density: 915, poisson: 0.21, shear_modulus: 1.12e6, radius: 0.0007}     # Section 2.3
+  steel: {density: 7850, poisson: 0.30, shear_modulus: 7.9e10}                   # 65Mn, the elastic tooth
+interactions:
+  soil-steel: {restitution: 0.43, static_friction: 0.50, rolling_friction: 0.31}   # 2.4.1
+  soil-film: {restitution: 0.50, static_friction: 0.55, rolling_friction: 0.46}    # 2.4.2
+  film-steel: {restitution: 0.50, static_friction: 0.45, rolling_friction: 0.40}   # 2.4.3
+  film-film: {restitution: 0.40, static_friction: 0.52, rolling_friction: 0.57}    # 3.1
+  soil-soil: {restitution: 0.52, static_friction: 0.74, rolling_friction: 0.22}    # 3.2
+tests:
+  # expected peak: 0.55 x W, W about 0.67 N -> about 0.37 N. Seeds 0, 1: W 0.659 / 0.664 N,
+  # peak 0.345 / 0.366 N (0.95 / 1.00 mu W; 0.355 +- 0.015 N against the lab's 0.37 N),
+  # mean over the pull 0.290 / 0.293 N
+  peel: {template: peel, material: soil, wall: film, strip_length: 0.100, strip_width: 0.040,
+         burial_depth: 0.020, bed_margin: 0.020, pull_speed: 0.01, grain_radius: 0.001}
+  # seeds 0, 1 (60.6 / 61.1 s): torque_mean 123.3 / 120.4 N m full size (the study 5-6),
+  # torque_peak 238 / 172 N m, pick_rate 1.00 / 1.00 (the study 0.90 simulated, 0.92 lab)
+  picking: {template: film_picking, material: soil, wall: steel, film: film}
+measurements:
+  - {test: peel, response: peel_force, value: 0.37}      # 3.4: five lab pulls
+  - {test: picking, response: pick_rate, value: 0.92}    # 3.4: ten lab tests
+parameters: {}                 # nothing is calibrated here
+stages: []
+engine: {executable: liggghts, mpi_ranks: 1, timeout_s: 1800, jobs: 1}

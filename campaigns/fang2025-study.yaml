@@ -325,10 +325,11 @@ validation:
     source: {kind: simulated, output: peel, response: peel_force}
     note: >-
       The study gives neither the film strip's size nor its burial depth, nor whether the
-      force is the peak or the mean. dem-calib's strip (30 x 20 mm under 9 mm of soil by
-      default) is drawn along its plane at the study's 0.01 m/s; its peak is about the
-      soil-film friction times the cover's weight, so it scales with the strip's area and
-      depth: set them to the lab's.
+      force is the peak or the mean. dem-calib's strip is drawn along its plane at the
+      study's 0.01 m/s; its peak is about the soil-film friction times the cover's weight,
+      so it scales with the strip's area and depth: fang2025-validation.yaml's 100 x 40 mm
+      under 20 mm is chosen to make mu x W about 0.37 N (2 mm grains, 24,000 of them), so
+      the row checks friction times cover, not the study's unstated size.
   - quantity: film peel force, experiment
     section: "3.4"
     unit: N

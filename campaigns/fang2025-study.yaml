@@ -114,7 +114,7 @@ replication:
     section: "2.3"
     unit: deg
     study: 43.6
-    source: {kind: verification, output: fang2025-soil, test: funnel, response: angle_of_repose, value: measured}
+    source: {kind: verification, output: fang2025-soil, test: funnel, response: height_angle, value: measured}
     note: >-
       Section 2.3: the mean of five funnel heaps read in four directions is 43.6 deg, the
       lab's value. dem-calib calibrates to it.
@@ -122,7 +122,7 @@ replication:
     section: "3.2"
     unit: deg
     study: 42.42
-    source: {kind: verification, output: fang2025-soil, test: funnel, response: angle_of_repose, value: measured}
+    source: {kind: verification, output: fang2025-soil, test: funnel, response: height_angle, value: measured}
     note: >-
       The study is inconsistent here. Section 3.2 and the abstract call 43.6 deg the
       simulation and 42.42 deg the experiment, while Section 2.3 reports 43.6 deg as
@@ -132,17 +132,19 @@ replication:
     section: "3.2"
     unit: deg
     study: 43.6
-    source: {kind: verification, output: fang2025-soil, test: funnel, response: angle_of_repose}
+    source: {kind: verification, output: fang2025-soil, test: funnel, response: height_angle}
     note: >-
       The study reports one EDEM heap at its optimum (no seed replicates); dem-calib's is the
       mean of its verification seeds in LIGGGHTS. Geometry differs: the study gives neither
       its funnel nor its plate size (dem-calib's are in the campaign), and the 0.5-1 mm
-      grains are simulated larger in both codes.
+      grains are simulated larger in both codes. dem-calib reads the funnel method's
+      fixed-base cone angle atan(H / R98), whose seed spread on this heap is a quarter of the
+      sector slope fit's; the slope at the same point is in the campaign's runs.csv.
   - quantity: soil angle error, simulation vs experiment
     section: "3.2"
     unit: "%"
     study: 2.7
-    source: {kind: verification, output: fang2025-soil, test: funnel, response: angle_of_repose, value: abs_error_percent}
+    source: {kind: verification, output: fang2025-soil, test: funnel, response: height_angle, value: abs_error_percent}
     note: >-
       The study's 2.7 % is (43.6 - 42.42) / 42.42 = 2.78 %: its simulated optimum against
       its own simulated run 2. Against the measured 43.6 deg its simulation has no error.

@@ -56,7 +56,7 @@ def outputs(tmp_path):
          "soil-soil.static_friction": {"value": 0.8, "convention": None},
          "soil-soil.rolling_friction": {"value": 0.5, "convention": "liggghts", "value_liggghts": 0.5}},
         {"soil-steel": {"restitution": 0.4, "static_friction": 0.49, "rolling_friction": 0.17, "cohesion": 0.0}},
-        [_check("funnel", "angle_of_repose", 43.6, [40.0, 42.0, 41.0])])
+        [_check("funnel", "height_angle", 43.6, [40.0, 42.0, 41.0])])
     picks = [_result(tmp_path / f"pick{i}", "picking", "done", torque_mean=t, pick_rate=r)
              for i, (t, r) in enumerate([(120.0, 1.0), (130.0, 0.875)])]
     failed = _result(tmp_path / "pick-failed", "picking", "failed", torque_mean=1e6, pick_rate=0.0)

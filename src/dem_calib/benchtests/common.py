@@ -7,7 +7,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field
+from typing import ClassVar
+
+from pydantic import BaseModel, ConfigDict, Field, model_serializer
 
 from ..materials import HARD_LIMIT_PA, SOFT_LIMIT_PA, next_prime, youngs_modulus
 
@@ -17,6 +19,18 @@ class TestSettings(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
     material: str
     wall: str = "steel"
+    #: settings added after runs were first keyed, with the value that means "as before":
+    #: at that value they are left out of the dump, so of the run key, and campaigns from
+    #: before keep their finished runs
+    KEYLESS_DEFAULTS: ClassVar[dict] = {}
+
+    @model_serializer(mode="wrap")
+    def _earlier_runs_keep_their_keys(self, handler):
+        out = handler(self)
+        for name, value in self.KEYLESS_DEFAULTS.items():
+            if out.get(name, value) == value:
+                out.pop(name, None)
+        return out
 
 
 #: the size-distribution setting of the sphere tests (see `size_classes`)

@@ -30,10 +30,10 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Literal
+from typing import ClassVar, Literal
 
 import numpy as np
-from pydantic import Field, model_serializer, model_validator
+from pydantic import Field, model_validator
 
 from ..decks import meshes
 from ..materials import rayleigh_time, sphere_mass
@@ -72,23 +72,13 @@ class Settings(TestSettings):
     n_sectors: int = Field(default=8, ge=2, le=36)
     flake: flakes.Flake | None = Field(default=None, description="film flakes instead of spheres")
     radius_spread: float = RADIUS_SPREAD
+    KEYLESS_DEFAULTS: ClassVar[dict] = {"flake": None, "radius_spread": 0.0}
 
     @model_validator(mode="after")
     def _flakes_have_one_size(self):
         if self.flake is not None and self.radius_spread != 0:
             raise ValueError("radius_spread is for sphere grains: film flakes are built of one sphere size")
         return self
-
-    @model_serializer(mode="wrap")
-    def _sphere_runs_keep_their_keys(self, handler):
-        """A sphere test dumps no `flake` field, one size no `radius_spread`: their run keys
-        stay what they were before flakes and sizes."""
-        out = handler(self)
-        if self.flake is None:
-            out.pop("flake", None)
-        if self.radius_spread == 0:
-            out.pop("radius_spread", None)
-        return out
 
 
 def _column_volume(s: Settings, r: float) -> float:

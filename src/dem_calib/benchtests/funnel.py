@@ -9,9 +9,9 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Literal
+from typing import ClassVar, Literal
 
-from pydantic import Field, model_serializer
+from pydantic import Field
 
 from ..decks import meshes
 from ..materials import rayleigh_time, sphere_mass
@@ -44,14 +44,7 @@ class Settings(TestSettings):
     rolling_model: Literal["epsd2", "cdt"] = "epsd2"
     n_sectors: int = Field(default=8, ge=2, le=36)
     radius_spread: float = RADIUS_SPREAD
-
-    @model_serializer(mode="wrap")
-    def _one_size_keeps_its_keys(self, handler):
-        """One size dumps no `radius_spread`: its run keys stay what they were before sizes."""
-        out = handler(self)
-        if self.radius_spread == 0:
-            out.pop("radius_spread", None)
-        return out
+    KEYLESS_DEFAULTS: ClassVar[dict] = {"radius_spread": 0.0}
 
 
 def build(s: Settings, material, contact, seeds: tuple[int, int, int]) -> tuple[dict, dict[str, str]]:

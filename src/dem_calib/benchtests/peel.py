@@ -37,10 +37,10 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Literal
+from typing import ClassVar, Literal
 
 import numpy as np
-from pydantic import Field, model_serializer
+from pydantic import Field
 
 from ..decks import meshes
 from ..materials import rayleigh_time, sphere_mass
@@ -81,14 +81,7 @@ class Settings(TestSettings):
     grain_radius: float | None = Field(default=None, gt=0, description=(
         "soil grain radius, m; default the material's. Coarser grains (coarse-graining) make a "
         "lab-size strip affordable: the peel force follows the cover's weight, not the grain size"))
-
-    @model_serializer(mode="wrap")
-    def _material_radius_keeps_its_keys(self, handler):
-        """The material's radius dumps no `grain_radius`: its run keys stay what they were."""
-        out = handler(self)
-        if self.grain_radius is None:
-            out.pop("grain_radius", None)
-        return out
+    KEYLESS_DEFAULTS: ClassVar[dict] = {"grain_radius": None}
 
 
 def _direction(s: Settings) -> np.ndarray:

@@ -1,0 +1,56 @@
+"""Run keys of every shipped campaign: every test and measurement case at the centre and
+the corners of the declared ranges, two seeds, and every design point of the first design
+stage. A change that keeps these keeps every finished campaign folder reusable (the key
+hashes the rendered deck, the meshes, the settings, the seed and the LIGGGHTS version)."""
+
+from pathlib import Path
+
+from dem_calib.config import load_campaign
+from dem_calib.decks.build import build_run
+from dem_calib.design import stage_designs
+from dem_calib.runner import case_label, case_of
+from dem_calib.space import FactorSpace
+
+CAMPAIGNS = Path(__file__).resolve().parents[1] / "campaigns"
+VERSION = "LIGGGHTS-PUBLIC 3.8.0, compiled (fixed for the key record)"
+
+
+def campaign_files() -> list[Path]:
+    return sorted(p for p in CAMPAIGNS.glob("*.yaml") if p.name != "fang2025-study.yaml")
+
+
+def keys_of(path: Path) -> dict[str, str]:
+    """label -> run key for one campaign file."""
+    c = load_campaign(path)
+    space = FactorSpace.of(c)
+    cases = {("test", (t, ())) for t in c.tests} | {("case", case_of(m)) for m in c.measurements}
+    out = {}
+    for _, (test, conditions) in sorted(cases, key=str):
+        for corner in (-1.0, 0.0, 1.0):
+            values = space.values([corner] * len(space.names))
+            for seed in (0, 1):
+                try:
+                    spec = build_run(c, test, values, seed, VERSION, settings_override=dict(conditions) or None)
+                except ValueError as exc:       # a corner the test's geometry refuses
+                    out[f"{case_label((test, conditions))} corner {corner:+g} seed {seed}"] = f"refused: {exc}"
+                    continue
+                out[f"{case_label((test, conditions))} corner {corner:+g} seed {seed}"] = spec.key
+    for d in stage_designs(c)[:1]:
+        if d.table is None:
+            continue
+        for i, row in d.table.iterrows():
+            values = space.values([row[f"{n}_coded"] for n in space.names])
+            for case in {case_of(m) for m in c.measurements}:
+                spec = build_run(c, case[0], values, int(i), VERSION, settings_override=dict(case[1]) or None)
+                out[f"{d.stage} row {i} {case_label(case)}"] = spec.key
+    return out
+
+
+def all_keys() -> dict[str, dict[str, str]]:
+    return {p.name: keys_of(p) for p in campaign_files()}
+
+
+if __name__ == "__main__":
+    import json
+    import sys
+    json.dump(all_keys(), sys.stdout, indent=1, sort_keys=True)

@@ -19,7 +19,7 @@ from common import header, load  # noqa: E402
 
 from dem_calib.benchtests import bench_test  # noqa: E402
 from dem_calib.benchtests.common import RunFailed  # noqa: E402
-from dem_calib.decks.build import build_run  # noqa: E402
+from dem_calib.build import build_run  # noqa: E402
 from dem_calib.execution.launcher import Launcher, classify_failure  # noqa: E402
 from dem_calib.execution.store import RunStore  # noqa: E402
 
@@ -41,11 +41,11 @@ def one_run(campaign, store: RunStore, launcher: Launcher, values: dict, seed_in
     t["liggghts"] = outcome.wall_s
     t0 = time.perf_counter()
     failure = classify_failure(run_dir, outcome)
-    module = bench_test(spec.template)
+    test = bench_test(spec.template)
     responses = {}
     if failure is None:
         try:
-            responses = module.parse(run_dir, module.Settings.model_validate(spec.settings))
+            responses = test.parse(run_dir, test.Settings.model_validate(spec.settings))
         except RunFailed as exc:
             failure = (exc.kind, exc.reason)
     t["classify_parse"] = time.perf_counter() - t0

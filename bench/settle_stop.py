@@ -4,7 +4,7 @@ accuracy of the response.
 Three parameter points (low, middle and high friction) x 2 seeds, each run (a) as
 dem-calib runs it, stopping at the first 0.05 s chunk after `min_time` with the mean grain
 speed under `settle_speed`, and (b) for fixed lengths (settle_speed 1e-9 m/s, so only
-`max_time` ends it). Every heap is read the same way (funnel.heap_of on the final dump).
+`max_time` ends it). Every heap is read the same way (the funnel test's heap reader on the final dump).
 Accuracy is the error against the longest fixed run of the same point and seed (the
 settled heap). The equal-accuracy fixed length is the shortest one whose worst error is
 no larger than settle-stop's; in a real campaign it must cover the slowest heap of the
@@ -23,9 +23,9 @@ import pandas as pd
 sys.path.insert(0, str(Path(__file__).parent))
 from common import header, load  # noqa: E402
 
-from dem_calib.benchtests import funnel  # noqa: E402
+from dem_calib.benchtests import bench_test  # noqa: E402
 from dem_calib.benchtests.common import mark_values, marks  # noqa: E402
-from dem_calib.decks.build import build_run  # noqa: E402
+from dem_calib.build import build_run  # noqa: E402
 from dem_calib.execution.launcher import Launcher  # noqa: E402
 from dem_calib.execution.local import LocalExecutor  # noqa: E402
 
@@ -53,7 +53,8 @@ def main() -> None:
         for spec, record in LocalExecutor(2).map(specs, root, launcher, 900):
             run_dir = root / "runs" / spec.key
             final = mark_values(marks(run_dir)["final"])
-            heap = funnel.heap_of(run_dir, funnel.Settings.model_validate(spec.settings))
+            funnel = bench_test("funnel")
+            heap = funnel.heap(run_dir, funnel.Settings.model_validate(spec.settings))
             rows.append(spec.labels | {"sim_s": final["time"], "wall_s": record["wall_s"],
                                        "angle": heap.angle_deg, "height_angle": heap.height_angle_deg})
     report(pd.DataFrame(rows))

@@ -6,7 +6,7 @@ hashes the rendered deck, the meshes, the settings, the seed and the LIGGGHTS ve
 from pathlib import Path
 
 from dem_calib.config import load_campaign
-from dem_calib.decks.build import build_run
+from dem_calib.build import build_run
 from dem_calib.design import stage_designs
 from dem_calib.runner import case_label, case_of
 from dem_calib.space import FactorSpace

@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 
 from campaign_text import CAMPAIGN, write_campaign
-from dem_calib.benchtests import cylinder_lift
+from dem_calib.benchtests import bench_test, cylinder_lift
 from dem_calib.benchtests.common import RunFailed
 from dem_calib.config import load_campaign
-from dem_calib.decks.build import build_run
+from dem_calib.build import build_run
 from dem_calib.decks.render import lint
 from synthetic import BASE_Z, dump_text, make_heap
 
@@ -71,7 +71,7 @@ def _settings(campaign, **kw):
 def test_parser_reads_a_synthetic_heap(tmp_path, campaign):
     x, y, z = make_heap(30.0, r_foot=0.03)
     s = _settings(campaign, n_particles=len(x))
-    r = cylinder_lift.parse(_run_dir(tmp_path, x, y, z), s)
+    r = bench_test("cylinder_lift").parse(_run_dir(tmp_path, x, y, z), s)
     assert r["angle_of_repose"] == pytest.approx(30.0, abs=2.0)
     assert r["runout"] == pytest.approx(r["r98"] / 0.01) and 2.2 < r["runout"] < 3.0
     assert r["particles_on_plate"] == len(x) and r["settle_time"] == pytest.approx(1.2)
@@ -85,7 +85,7 @@ def test_standing_column_fails(tmp_path, campaign):
     x, y, z = X[keep] + rng.uniform(-1e-4, 1e-4, keep.sum()), Y[keep], Z[keep] + BASE_Z
     s = _settings(campaign, n_particles=len(x))
     with pytest.raises(RunFailed) as err:
-        cylinder_lift.parse(_run_dir(tmp_path, x, y, z, column_height=0.04), s)
+        bench_test("cylinder_lift").parse(_run_dir(tmp_path, x, y, z, column_height=0.04), s)
     assert err.value.kind == "column_stands", err.value
 
 
@@ -94,7 +94,7 @@ def test_parser_failure_classes(tmp_path, campaign, change, kind):
     x, y, z = make_heap(30.0, r_foot=0.03)
     s = _settings(campaign, n_particles=len(x))
     with pytest.raises(RunFailed) as err:
-        cylinder_lift.parse(_run_dir(tmp_path, x, y, z, **change), s)
+        bench_test("cylinder_lift").parse(_run_dir(tmp_path, x, y, z, **change), s)
     assert err.value.kind == kind
 
 
@@ -102,5 +102,5 @@ def test_heap_reaching_the_plate_edge_fails(tmp_path, campaign):
     x, y, z = make_heap(30.0, r_foot=0.03, base_radius=0.025)
     s = _settings(campaign, n_particles=len(x), plate_radius=0.025)
     with pytest.raises(RunFailed) as err:
-        cylinder_lift.parse(_run_dir(tmp_path, x, y, z), s)
+        bench_test("cylinder_lift").parse(_run_dir(tmp_path, x, y, z), s)
     assert err.value.kind == "heap_truncated"

@@ -6,7 +6,7 @@ import shutil
 import pytest
 
 from campaign_text import CAMPAIGN, write_campaign
-from dem_calib.benchtests import cylinder_lift
+from dem_calib.benchtests import bench_test
 from dem_calib.config import load_campaign
 from real_runs import run_points
 
@@ -63,5 +63,5 @@ def test_settled_heap_keeps_its_grains(heaps):
         assert 0.2 < r["settle_time"] < 12.0, (name, r)
         # the runout is R98 over the tube radius, and the report's heap matches the parser's
         assert r["runout"] == pytest.approx(r["r98"] / 0.01)
-        heap = cylinder_lift.heap_of(run_dir, settings)
+        heap = bench_test("cylinder_lift").heap(run_dir, settings)
         assert heap.angle_deg == pytest.approx(r["angle_of_repose"]) and not heap.truncated

@@ -19,7 +19,7 @@ import pytest
 
 from campaign_text import CAMPAIGN, write_campaign
 from dem_calib.config import load_campaign
-from dem_calib.decks.build import build_run
+from dem_calib.build import build_run
 from dem_calib.execution.dask import DaskExecutor
 from dem_calib.execution.launcher import Launcher
 from dem_calib.execution.store import RunStore

@@ -7,7 +7,7 @@ from click.testing import CliRunner
 from campaign_text import CAMPAIGN, write_campaign
 from dem_calib.cli import main
 from dem_calib.config import load_campaign
-from dem_calib.decks.build import build_run
+from dem_calib.build import build_run
 from dem_calib.decks.render import DeckError, lint, render
 
 PAYLOADS = ['"x\\nshell touch PWNED"', '"${shell touch PWNED}"', '"{{ 7*7 }}"',
@@ -49,12 +49,10 @@ def test_free_text_never_reaches_the_deck(tmp_path):
 
 
 def _funnel_context(tmp_path):
-    from dem_calib.benchtests import funnel
-    from dem_calib.benchtests.common import contact
+    from dem_calib.benchtests import bench_test
+    from dem_calib.build import deck_inputs
     c = load_campaign(write_campaign(tmp_path))
-    pp, pw = c.pair_values()["soil-soil"], c.pair_values()["soil-steel"]
-    table = contact(c.materials["soil"], c.materials["steel"], pp, pw)
-    return funnel.build(c.tests["funnel"], c.materials["soil"], table, (10007, 10009, 10037))[0]
+    return bench_test("funnel").build(c.tests["funnel"], deck_inputs(c, c.tests["funnel"], {}, 0))[0]
 
 
 @pytest.mark.parametrize("key,bad", [("rolling_model", "epsd2\nshell touch PWNED"),

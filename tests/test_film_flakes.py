@@ -9,11 +9,11 @@ import pytest
 from click.testing import CliRunner
 
 from campaign_text import write_campaign
-from dem_calib.benchtests import cylinder_lift, flake
+from dem_calib.benchtests import bench_test, cylinder_lift, flake
 from dem_calib.benchtests.common import RunFailed
 from dem_calib.cli import main
 from dem_calib.config import load_campaign
-from dem_calib.decks.build import build_run
+from dem_calib.build import build_run
 from dem_calib.decks.render import lint
 from dem_calib.materials import rayleigh_time
 from synthetic import BASE_Z, dump_text, make_heap
@@ -134,11 +134,11 @@ def test_parser_counts_flakes_not_spheres(tmp_path, campaign):
     keep = len(x) // 9 * 9
     x, y, z = x[:keep], y[:keep], z[:keep]
     s = campaign.tests["lift"].model_copy(update={"n_particles": keep // 9})
-    r = cylinder_lift.parse(_run_dir(tmp_path, x, y, z, keep), s)
+    r = bench_test("cylinder_lift").parse(_run_dir(tmp_path, x, y, z, keep), s)
     assert r["particles_on_plate"] == keep // 9
     assert r["angle_of_repose"] == pytest.approx(30.0, abs=2.0)
     with pytest.raises(RunFailed) as err:        # 90 % of the flakes' spheres inserted
-        cylinder_lift.parse(_run_dir(tmp_path, x, y, z, int(0.9 * keep)), s)
+        bench_test("cylinder_lift").parse(_run_dir(tmp_path, x, y, z, int(0.9 * keep)), s)
     assert err.value.kind == "short_insertion" and "flakes" in err.value.reason
 
 

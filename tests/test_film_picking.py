@@ -10,7 +10,7 @@ from campaign_text import write_campaign
 from dem_calib import kinematics
 from dem_calib.benchtests import film_picking
 from dem_calib.config import load_campaign
-from dem_calib.decks.build import build_run
+from dem_calib.build import build_run
 from dem_calib.decks.render import lint
 from test_film_picking_liggghts import PICKING
 

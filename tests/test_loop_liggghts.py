@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from dem_calib.config import load_campaign
-from dem_calib.decks.build import build_run
+from dem_calib.build import build_run
 from dem_calib.execution.launcher import Launcher
 from dem_calib.execution.local import LocalExecutor
 from dem_calib.pipeline import run_campaign

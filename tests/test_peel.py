@@ -6,11 +6,11 @@ import pytest
 from click.testing import CliRunner
 
 from campaign_text import write_campaign
-from dem_calib.benchtests import peel
+from dem_calib.benchtests import bench_test, peel
 from dem_calib.benchtests.common import RunFailed
 from dem_calib.cli import main
 from dem_calib.config import CampaignError, load_campaign
-from dem_calib.decks.build import build_run
+from dem_calib.build import build_run, deck_inputs
 from dem_calib.decks.render import DeckError, lint, render
 from dem_calib.materials import sphere_mass
 from wall_campaign import PEEL_CAMPAIGN
@@ -100,10 +100,8 @@ def test_build_refuses_a_pull_that_takes_the_strip_out_of_the_bed(campaign):
 
 
 def test_peel_deck_takes_only_numbers_and_words(campaign):
-    from dem_calib.benchtests.common import contact
-    soil, film = campaign.materials["soil"], campaign.materials["film"]
-    table = contact(soil, film, campaign.pair_values()["soil-soil"], campaign.pair_values()["soil-film"])
-    ctx = peel.build(campaign.tests["peel"], soil, table, (10007, 10009, 10037))[0]
+    s = campaign.tests["peel"]
+    ctx = bench_test("peel").build(s, deck_inputs(campaign, s, {}, 0))[0]
     render("peel", ctx)
     for key, bad in (("rolling_model", "epsd2\nshell touch PWNED"), ("strip_z", float("nan"))):
         with pytest.raises(DeckError):
@@ -157,7 +155,7 @@ def test_parser_reads_a_horizontal_pull(tmp_path, campaign):
     drag = np.where(pulling, 0.03 * (1 - np.exp(-(t - 0.3) / 0.05)), 0.0)
     drag[np.argmin(np.abs(t - 0.45))] = 0.032
     fz = np.where(pulling, -0.045, -0.05)
-    r = peel.parse(_run_dir(tmp_path, -drag, fz, t), campaign.tests["peel"])
+    r = bench_test("peel").parse(_run_dir(tmp_path, -drag, fz, t), campaign.tests["peel"])
     assert r["peel_force"] == pytest.approx(0.032)
     assert 0.025 < r["peel_force_mean"] < 0.03
     assert r["resting_load"] == pytest.approx(0.05) and r["normal_load"] == pytest.approx(0.045)
@@ -171,7 +169,7 @@ def test_parser_reads_a_vertical_pull(tmp_path, campaign):
     _bed_dump(tmp_path / "bed.dump")
     t = np.arange(0.01, 0.8, 0.02)
     fz = np.where(t > 0.3, -0.07, -0.05)
-    r = peel.parse(_run_dir(tmp_path, np.zeros_like(t), fz, t), _settings(campaign, pull_angle_deg=90.0))
+    r = bench_test("peel").parse(_run_dir(tmp_path, np.zeros_like(t), fz, t), _settings(campaign, pull_angle_deg=90.0))
     assert r["peel_force"] == pytest.approx(0.07) and r["peel_force_mean"] == pytest.approx(0.07)
 
 
@@ -184,5 +182,5 @@ def test_parser_failure_classes(tmp_path, campaign, change, kind):
     if change == "no_force":
         (tmp_path / "force.txt").unlink()
     with pytest.raises(RunFailed) as err:
-        peel.parse(tmp_path, campaign.tests["peel"])
+        bench_test("peel").parse(tmp_path, campaign.tests["peel"])
     assert err.value.kind == kind

@@ -8,7 +8,7 @@ import pytest
 
 from campaign_text import CAMPAIGN, write_campaign
 from dem_calib.config import CampaignError, load_campaign
-from dem_calib.decks.build import build_run
+from dem_calib.build import build_run
 from dem_calib.loop.effects import SIZE_SPREAD, candidates
 
 LIFT = CAMPAIGN.replace("n_particles: 1500}\n", "n_particles: 1500}\n  lift: {template: cylinder_lift, "

@@ -7,10 +7,10 @@ import numpy as np
 import pytest
 
 from campaign_text import write_campaign
-from dem_calib.benchtests import collision, incline_roll, incline_slip
+from dem_calib.benchtests import bench_test, collision
 from dem_calib.benchtests.common import RunFailed
 from dem_calib.config import load_campaign
-from dem_calib.decks.build import build_run
+from dem_calib.build import build_run, deck_inputs
 from dem_calib.decks.render import DeckError, lint, render
 from dem_calib.responses import lab
 from wall_campaign import WALL_CAMPAIGN
@@ -39,10 +39,9 @@ def test_decks_carry_the_wall_values_and_are_lint_clean(campaign, test, key, lin
 
 def test_collision_timestep_resolves_the_contact(campaign):
     s = campaign.tests["collision"]
-    soil, steel = campaign.materials["soil"], campaign.materials["steel"]
-    from dem_calib.benchtests.common import contact
-    table = contact(soil, steel, campaign.pair_values()["soil-soil"], campaign.pair_values()["soil-steel"])
-    ctx, files = collision.build(s, soil, table, (10007, 10009, 10037))
+    inputs = deck_inputs(campaign, s, {}, 0)
+    table = inputs.contact()
+    ctx, files = bench_test("collision").build(s, inputs)
     t_c = collision.hertz_contact_time(R, 1610, table.youngs, table.poisson, math.sqrt(2 * G * 0.2) * math.cos(math.pi / 4))
     assert 1e-4 < t_c < 5e-4                      # soft soil on steel: a fraction of a millisecond
     assert ctx["timestep"] <= t_c / 60 * 1.0001
@@ -52,11 +51,9 @@ def test_collision_timestep_resolves_the_contact(campaign):
 @pytest.mark.parametrize("key,bad", [("rolling_model", "epsd2\nshell touch PWNED"), ("timestep", "1e-5\nshell x"),
                                      ("radius", float("nan"))])
 def test_wall_decks_take_only_numbers_and_words(campaign, key, bad):
-    from dem_calib.benchtests.common import contact
-    soil, steel = campaign.materials["soil"], campaign.materials["steel"]
-    table = contact(soil, steel, campaign.pair_values()["soil-soil"], campaign.pair_values()["soil-steel"])
-    for name, module in (("collision", collision), ("roll", incline_roll), ("slip", incline_slip)):
-        ctx = module.build(campaign.tests[name], soil, table, (10007, 10009, 10037))[0]
+    for name in ("collision", "roll", "slip"):
+        s = campaign.tests[name]
+        ctx = bench_test(s.template).build(s, deck_inputs(campaign, s, {}, 0))[0]
         with pytest.raises(DeckError):
             render(campaign.tests[name].template, ctx | {key: bad})
 
@@ -88,7 +85,7 @@ def test_collision_parser_reads_a_synthetic_rebound(tmp_path, campaign):
         c = c + v * dt
         t += dt
     _write(tmp_path, rows, "t x z vx vy vz omegay", [f"particle radius {R}", "final time 0.004 atoms 1"])
-    r = collision.parse(tmp_path, campaign.tests["collision"])
+    r = bench_test("collision").parse(tmp_path, campaign.tests["collision"])
     assert r["restitution"] == pytest.approx(e, rel=0.02)
     assert r["tangential_ratio"] == pytest.approx(kt, rel=0.02)
     s1, t2, clears = lab.collision_landing(e, kt, 0.2, 0.17)
@@ -101,7 +98,7 @@ def test_collision_parser_refuses_a_particle_that_never_arrives(tmp_path, campai
     rows = [[i * 1e-5, 0.0, 0.01 - i * 1e-6, 0.0, 0.0, -0.1, 0.0] for i in range(50)]
     _write(tmp_path, rows, "t x z vx vy vz omegay", [f"particle radius {R}", "final time 0.0005 atoms 1"])
     with pytest.raises(RunFailed, match="never touched"):
-        collision.parse(tmp_path, campaign.tests["collision"])
+        bench_test("collision").parse(tmp_path, campaign.tests["collision"])
 
 
 def test_roll_parser_reads_a_synthetic_roll(tmp_path, campaign):
@@ -130,7 +127,7 @@ def test_roll_parser_reads_a_synthetic_roll(tmp_path, campaign):
     stop_x = rows[-1][1]
     _write(tmp_path, rows, "t x z vx vz omegay",
            [f"ball radius {R}", f"final state 1 time {t} x {stop_x} z {R} speed 0.0 atoms 1"])
-    r = incline_roll.parse(tmp_path, campaign.tests["roll"])
+    r = bench_test("incline_roll").parse(tmp_path, campaign.tests["roll"])
     assert r["rolling_friction"] == pytest.approx(mu_r, rel=1e-3)
     assert r["roll_distance"] == stop_x and r["rolled"] == 1.0
     assert r["rolling_friction_eq12"] == pytest.approx(lab.rolling_friction(0.1, 45.0, stop_x))
@@ -142,7 +139,7 @@ def test_roll_parser_fails_a_ball_that_did_not_stop(tmp_path, campaign, state, k
     _write(tmp_path, rows, "t x z vx vz omegay",
            [f"ball radius {R}", f"final state {state} time 8.0 x 0.5 z {R} speed 0.3 atoms 1"])
     with pytest.raises(RunFailed) as exc:
-        incline_roll.parse(tmp_path, campaign.tests["roll"])
+        bench_test("incline_roll").parse(tmp_path, campaign.tests["roll"])
     assert exc.value.kind == kind
 
 
@@ -163,7 +160,7 @@ def test_slip_parser_reads_a_synthetic_slip(tmp_path, campaign):
         if s > 2 * R:
             break
     _write(tmp_path, rows, "t phi s", [f"raft radius {R} particles 4", f"final state 1 time {t} phi {phi} s {s} atoms 4"])
-    r = incline_slip.parse(tmp_path, campaign.tests["slip"])
+    r = bench_test("incline_slip").parse(tmp_path, campaign.tests["slip"])
     assert r["slip_angle"] == pytest.approx(math.degrees(phi_s), abs=0.25)   # 0.01 R detection lag
     assert r["slip_angle"] > math.degrees(phi_s)
     assert r["static_friction"] == pytest.approx(mu, rel=0.01)
@@ -173,4 +170,4 @@ def test_slip_parser_fails_a_sample_that_never_slid(tmp_path, campaign):
     rows = [[i * 1e-2, i * 1e-3, 0.0] for i in range(100)]
     _write(tmp_path, rows, "t phi s", [f"raft radius {R} particles 4", "final state 0 time 1 phi 1.396 s 0 atoms 4"])
     with pytest.raises(RunFailed, match="had not slid"):
-        incline_slip.parse(tmp_path, campaign.tests["slip"])
+        bench_test("incline_slip").parse(tmp_path, campaign.tests["slip"])

@@ -3,7 +3,7 @@ with the film peel, and a helper that runs parameter points (two LIGGGHTS proces
 time)."""
 
 from dem_calib.config import load_campaign
-from dem_calib.decks.build import build_run
+from dem_calib.build import build_run
 from dem_calib.execution.launcher import Launcher
 from dem_calib.execution.local import LocalExecutor
 

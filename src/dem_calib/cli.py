@@ -50,7 +50,7 @@ def main():
 def _check_decks(c, source) -> None:
     """Build every measured test's deck at the ranges' corners: a bench test's impossible
     geometry is bad input (file and test named), not a crash in the middle of a campaign."""
-    from .decks.build import build_run
+    from .build import build_run
     from .space import FactorSpace
     space = FactorSpace.of(c)
     for corner in (-1.0, 1.0):

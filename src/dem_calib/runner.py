@@ -10,7 +10,7 @@ from pathlib import Path
 import pandas as pd
 
 from .config import Campaign
-from .decks.build import build_run
+from .build import build_run
 from .execution.launcher import Launcher
 from .progress import Progress
 from .space import FactorSpace

@@ -7,7 +7,7 @@ from pathlib import Path
 from pydantic import ValidationError
 
 from .config import PROPERTIES, Campaign, CampaignError
-from .decks.build import build_run
+from .build import build_run
 from .execution.launcher import Launcher
 from .execution.run import execute
 from .execution.store import write_json

@@ -1,32 +1,32 @@
-"""Bench tests: each is a settings model, a deck builder (template + meshes) and a parser.
+"""Bench tests: each module declares one `base.BenchTest` (settings model, responses with
+units, deck builder and parser); importing the package registers every one of them.
 
-A bench test never launches anything: it says what to write into a run directory
-(`build`) and what to read back from it (`parse`), as ASE's file-I/O calculators do.
+A bench test never launches anything: it says what to write into a run directory and
+what to read back from it, as ASE's file-I/O calculators do.
 """
 
 from __future__ import annotations
 
+import importlib
+import pkgutil
 from typing import Annotated, Union
 
 from pydantic import Field
 
-from . import collision, cylinder_lift, film_picking, funnel, incline_roll, incline_slip, peel
+from .base import REGISTRY, BenchTest
 
-#: template name -> bench-test module
-BENCH_TESTS = {"funnel": funnel, "collision": collision, "incline_roll": incline_roll,
-               "incline_slip": incline_slip, "cylinder_lift": cylinder_lift, "peel": peel,
-               "film_picking": film_picking}
+for _module in pkgutil.iter_modules(__path__):
+    importlib.import_module(f"{__name__}.{_module.name}")
 
-SETTINGS_MODELS = Annotated[Union[tuple(m.Settings for m in BENCH_TESTS.values())]
-                            if len(BENCH_TESTS) > 1 else funnel.Settings,
-                            Field(discriminator="template")]
+#: the settings model of any registered test, told apart by its `template`
+SETTINGS_MODELS = Annotated[Union[tuple(t.Settings for t in REGISTRY.values())], Field(discriminator="template")]
+
+
+def bench_test(template: str) -> BenchTest:
+    """The registered bench test of a template name."""
+    return REGISTRY[template]
 
 
 def responses_of(template: str) -> list[str]:
     """Names of the responses a bench test reports."""
-    return list(BENCH_TESTS[template].RESPONSES)
-
-
-def bench_test(template: str):
-    """The bench-test module for a template name."""
-    return BENCH_TESTS[template]
+    return list(REGISTRY[template].responses)

@@ -33,13 +33,10 @@ from pydantic import Field
 from ..decks import meshes
 from ..materials import rayleigh_time, sphere_mass
 from ..responses import lab
-from .common import RunFailed, TestSettings, mark_values, marks
+from .base import M, ONE, S, BenchTest, DeckInputs, TestSettings
+from .common import RunFailed, mark_values, marks
 from .trajectory import read_trajectory
 
-RESPONSES = ("restitution", "speed_ratio", "tangential_ratio", "landing_distance", "flight_time",
-             "clears_plate", "contact_time")
-SETTINGS = ("drop_height", "plate_length", "plate_angle_deg", "start_gap", "timestep_fraction",
-            "steps_per_contact")
 
 G = 9.81
 
@@ -53,7 +50,6 @@ class Settings(TestSettings):
     start_gap: float = Field(default=2.0, gt=0.1, le=20, description="start height above the plate, in radii")
     timestep_fraction: float = Field(default=0.3, gt=0, le=0.45, description="of the Rayleigh time, at most")
     steps_per_contact: int = Field(default=60, ge=10, le=2000, description="timesteps per Hertz contact, at least")
-    rolling_model: Literal["epsd2", "cdt"] = "epsd2"
 
 
 def hertz_contact_time(radius: float, density: float, youngs: tuple[float, float],
@@ -72,83 +68,93 @@ def _frame(s: Settings):
     return a, normal, tangent
 
 
-def build(s: Settings, material, contact, seeds: tuple[int, int, int]) -> tuple[dict, dict[str, str]]:
-    """Deck context and the plate mesh for one collision."""
-    r = material.radius
-    a, normal, tangent = _frame(s)
-    v_impact = math.sqrt(2.0 * G * s.drop_height)
-    gap = s.start_gap * r
-    # centre on the vertical through the origin; it touches the plate at z = r / cos(a)
-    z_touch = r / math.cos(a)
-    fall = gap / math.cos(a)                            # vertical distance to first touch
-    start_speed = math.sqrt(v_impact ** 2 - 2.0 * G * fall) if v_impact ** 2 > 2.0 * G * fall else 0.0
-    t_c = hertz_contact_time(r, material.density, contact.youngs, contact.poisson, v_impact * math.cos(a))
-    dt = min(s.timestep_fraction * rayleigh_time(r, material.density, material.shear_modulus, material.poisson),
-             t_c / s.steps_per_contact)
-    t_approach = fall / max(start_speed, 1e-3)
-    run_time = t_approach + 4.0 * t_c + 40.0 * dt
-    half = 12.0 * r                                     # plate half-length along the slope
-    corner = -half * np.array([tangent[0], 0.0, tangent[1]]) + np.array([0.0, -4.0 * r, 0.0])
-    # u (down the slope) x v (+y) is the outward normal
-    plate = meshes.parallelogram(corner, 2.0 * half * np.array([tangent[0], 0.0, tangent[1]]),
-                                 np.array([0.0, 8.0 * r, 0.0]))
-    reach = half * max(math.cos(a), math.sin(a)) + 2.0 * r
-    ctx = contact.context() | {
-        "rolling_model": s.rolling_model,
-        "box_x": [-reach, reach], "box_y": [-5.0 * r, 5.0 * r],
-        "box_z": [-reach, max(reach, z_touch + fall + 4.0 * r)],
-        "skin": r, "timestep": dt, "radius": r, "density": material.density,
-        "start": [0.0, z_touch + fall], "start_speed": start_speed,
-        "print_every": 1, "thermo_every": 10_000, "n_steps": int(math.ceil(run_time / dt)),
-    }
-    return ctx, {"plate.stl": meshes.to_stl(plate, "plate")}
-
-
-def parse(run_dir: Path, s: Settings) -> dict[str, float]:
-    """Impact and rebound velocities from the trajectory; the lab readings from the rebound."""
-    m = marks(run_dir)
-    if "final" not in m or "particle" not in m:
-        raise RunFailed("missing_output", "the deck did not reach its final print")
-    traj = read_trajectory(run_dir, 7)
-    t, x, z, vx, vz = traj[:, 0], traj[:, 1], traj[:, 2], traj[:, 3], traj[:, 5]
-    a, normal, tangent = _frame(s)
-    r = mark_values(m["particle"])["radius"]
-    overlap = r - (x * normal[0] + z * normal[1])
-    touching = np.flatnonzero(overlap > 0)
-    if len(touching) == 0:
-        raise RunFailed("no_impact", "the particle never touched the plate")
-    i0, i1 = touching[0], touching[-1]
-    if i0 == 0:
-        raise RunFailed("no_impact", "the particle started in contact")
-    if i1 == len(t) - 1:
-        raise RunFailed("no_rebound", "the particle was still touching the plate at the end")
-    if np.any(overlap[i0:i1 + 1] <= 0):
-        raise RunFailed("multiple_contacts", "the particle left and touched the plate again")
-    g = np.array([0.0, -G])
-    # contact start and end by linear interpolation of the overlap's zero crossings
-    t_in = _crossing(t[i0 - 1], t[i0], overlap[i0 - 1], overlap[i0])
-    t_out = _crossing(t[i1], t[i1 + 1], overlap[i1], overlap[i1 + 1])
-    v_in = np.array([vx[i0 - 1], vz[i0 - 1]]) + g * (t_in - t[i0 - 1])
-    v_out = np.array([vx[i1 + 1], vz[i1 + 1]]) + g * (t_out - t[i1 + 1])   # back to separation
-    c_out = np.array([x[i1 + 1], z[i1 + 1]]) - v_out * (t[i1 + 1] - t_out) \
-        - 0.5 * g * (t[i1 + 1] - t_out) ** 2
-    vn_in, vn_out = -v_in @ normal, v_out @ normal
-    vt_in, vt_out = v_in @ tangent, v_out @ tangent
-    if vn_out <= 0:
-        raise RunFailed("no_rebound", f"normal rebound speed {vn_out:.3g} m/s")
-    # the lab's floor lies S2 sin(a) below the impact point, the plate's foot S2 cos(a)
-    # down the slope from it; the centre lands one radius above the floor
-    impact_point = np.array([x[i0], z[i0]]) - (r - overlap[i0]) * normal
-    foot = impact_point + s.plate_length * tangent
-    t2, run = lab.ballistic_landing(v_out[0], v_out[1], c_out[1] - (foot[1] + r))
-    clears = lab.clears_plate(v_out[0], vn_out, s.plate_length, s.plate_angle_deg)
-    return {"restitution": float(vn_out / vn_in),
-            "speed_ratio": float(np.hypot(*v_out) / np.hypot(*v_in)),
-            "tangential_ratio": float(vt_out / vt_in),
-            "landing_distance": float(c_out[0] + run - foot[0]),
-            "flight_time": float(t2), "clears_plate": float(clears),
-            "contact_time": float(t_out - t_in)}
-
-
 def _crossing(t0, t1, f0, f1) -> float:
     return float(t0 + (t1 - t0) * (0.0 - f0) / (f1 - f0)) if f1 != f0 else float(t0)
+
+
+class Collision(BenchTest):
+    """A particle dropped onto a 45-degree plate: restitution and the lab's landing readings."""
+    name = "collision"
+    Settings = Settings
+    responses = {"restitution": ONE, "speed_ratio": ONE, "tangential_ratio": ONE, "landing_distance": M,
+                 "flight_time": S, "clears_plate": ONE, "contact_time": S}
+    failures = {"no_impact": "the particle never touched the plate, or started touching it",
+                "no_rebound": "the particle did not leave the plate",
+                "multiple_contacts": "the particle left and touched the plate again"}
+
+    def build(self, s: Settings, inputs: DeckInputs) -> tuple[dict, dict[str, str]]:
+        """Deck context and the plate mesh for one collision."""
+        material, contact = inputs.material, inputs.contact()
+        r = material.radius
+        a, normal, tangent = _frame(s)
+        v_impact = math.sqrt(2.0 * G * s.drop_height)
+        gap = s.start_gap * r
+        # centre on the vertical through the origin; it touches the plate at z = r / cos(a)
+        z_touch = r / math.cos(a)
+        fall = gap / math.cos(a)                            # vertical distance to first touch
+        start_speed = math.sqrt(v_impact ** 2 - 2.0 * G * fall) if v_impact ** 2 > 2.0 * G * fall else 0.0
+        t_c = hertz_contact_time(r, material.density, contact.youngs, contact.poisson, v_impact * math.cos(a))
+        dt = min(s.timestep_fraction * rayleigh_time(r, material.density, material.shear_modulus, material.poisson),
+                 t_c / s.steps_per_contact)
+        t_approach = fall / max(start_speed, 1e-3)
+        run_time = t_approach + 4.0 * t_c + 40.0 * dt
+        half = 12.0 * r                                     # plate half-length along the slope
+        corner = -half * np.array([tangent[0], 0.0, tangent[1]]) + np.array([0.0, -4.0 * r, 0.0])
+        # u (down the slope) x v (+y) is the outward normal
+        plate = meshes.parallelogram(corner, 2.0 * half * np.array([tangent[0], 0.0, tangent[1]]),
+                                     np.array([0.0, 8.0 * r, 0.0]))
+        reach = half * max(math.cos(a), math.sin(a)) + 2.0 * r
+        ctx = contact.context() | {
+            "rolling_model": s.rolling_model,
+            "box_x": [-reach, reach], "box_y": [-5.0 * r, 5.0 * r],
+            "box_z": [-reach, max(reach, z_touch + fall + 4.0 * r)],
+            "skin": r, "timestep": dt, "radius": r, "density": material.density,
+            "start": [0.0, z_touch + fall], "start_speed": start_speed,
+            "print_every": 1, "thermo_every": 10_000, "n_steps": int(math.ceil(run_time / dt)),
+        }
+        return ctx, {"plate.stl": meshes.to_stl(plate, "plate")}
+
+    def parse(self, run_dir: Path, s: Settings) -> dict[str, float]:
+        """Impact and rebound velocities from the trajectory; the lab readings from the rebound."""
+        m = marks(run_dir)
+        if "final" not in m or "particle" not in m:
+            raise RunFailed("missing_output", "the deck did not reach its final print")
+        traj = read_trajectory(run_dir, 7)
+        t, x, z, vx, vz = traj[:, 0], traj[:, 1], traj[:, 2], traj[:, 3], traj[:, 5]
+        a, normal, tangent = _frame(s)
+        r = mark_values(m["particle"])["radius"]
+        overlap = r - (x * normal[0] + z * normal[1])
+        touching = np.flatnonzero(overlap > 0)
+        if len(touching) == 0:
+            raise RunFailed("no_impact", "the particle never touched the plate")
+        i0, i1 = touching[0], touching[-1]
+        if i0 == 0:
+            raise RunFailed("no_impact", "the particle started in contact")
+        if i1 == len(t) - 1:
+            raise RunFailed("no_rebound", "the particle was still touching the plate at the end")
+        if np.any(overlap[i0:i1 + 1] <= 0):
+            raise RunFailed("multiple_contacts", "the particle left and touched the plate again")
+        g = np.array([0.0, -G])
+        # contact start and end by linear interpolation of the overlap's zero crossings
+        t_in = _crossing(t[i0 - 1], t[i0], overlap[i0 - 1], overlap[i0])
+        t_out = _crossing(t[i1], t[i1 + 1], overlap[i1], overlap[i1 + 1])
+        v_in = np.array([vx[i0 - 1], vz[i0 - 1]]) + g * (t_in - t[i0 - 1])
+        v_out = np.array([vx[i1 + 1], vz[i1 + 1]]) + g * (t_out - t[i1 + 1])   # back to separation
+        c_out = np.array([x[i1 + 1], z[i1 + 1]]) - v_out * (t[i1 + 1] - t_out) \
+            - 0.5 * g * (t[i1 + 1] - t_out) ** 2
+        vn_in, vn_out = -v_in @ normal, v_out @ normal
+        vt_in, vt_out = v_in @ tangent, v_out @ tangent
+        if vn_out <= 0:
+            raise RunFailed("no_rebound", f"normal rebound speed {vn_out:.3g} m/s")
+        # the lab's floor lies S2 sin(a) below the impact point, the plate's foot S2 cos(a)
+        # down the slope from it; the centre lands one radius above the floor
+        impact_point = np.array([x[i0], z[i0]]) - (r - overlap[i0]) * normal
+        foot = impact_point + s.plate_length * tangent
+        t2, run = lab.ballistic_landing(v_out[0], v_out[1], c_out[1] - (foot[1] + r))
+        clears = lab.clears_plate(v_out[0], vn_out, s.plate_length, s.plate_angle_deg)
+        return {"restitution": float(vn_out / vn_in),
+                "speed_ratio": float(np.hypot(*v_out) / np.hypot(*v_in)),
+                "tangential_ratio": float(vt_out / vt_in),
+                "landing_distance": float(c_out[0] + run - foot[0]),
+                "flight_time": float(t2), "clears_plate": float(clears),
+                "contact_time": float(t_out - t_in)}

@@ -1,4 +1,4 @@
-"""What every bench test shares: the contact table of a deck and the run-log checks."""
+"""What bench tests share: the contact table of a deck, grain sizes and the run-log readers."""
 
 from __future__ import annotations
 
@@ -7,30 +7,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from typing import ClassVar
-
-from pydantic import BaseModel, ConfigDict, Field, model_serializer
+from pydantic import Field
 
 from ..materials import HARD_LIMIT_PA, SOFT_LIMIT_PA, next_prime, youngs_modulus
-
-
-class TestSettings(BaseModel):
-    """Settings shared by every bench test: which material is tested against which wall."""
-    model_config = ConfigDict(extra="forbid", frozen=True)
-    material: str
-    wall: str = "steel"
-    #: settings added after runs were first keyed, with the value that means "as before":
-    #: at that value they are left out of the dump, so of the run key, and campaigns from
-    #: before keep their finished runs
-    KEYLESS_DEFAULTS: ClassVar[dict] = {}
-
-    @model_serializer(mode="wrap")
-    def _earlier_runs_keep_their_keys(self, handler):
-        out = handler(self)
-        for name, value in self.KEYLESS_DEFAULTS.items():
-            if out.get(name, value) == value:
-                out.pop(name, None)
-        return out
 
 
 #: the size-distribution setting of the sphere tests (see `size_classes`)

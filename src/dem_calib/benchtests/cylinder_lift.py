@@ -40,12 +40,9 @@ from ..materials import rayleigh_time, sphere_mass
 from ..responses.angle_of_repose import heap_angle, runout
 from ..responses.dump import read_dump
 from . import flake as flakes
-from .common import RADIUS_SPREAD, RunFailed, TestSettings, mark_values, marks, size_classes
+from .base import COUNT, DEG, M, ONE, S, BenchTest, DeckInputs, TestSettings
+from .common import RADIUS_SPREAD, RunFailed, mark_values, marks, size_classes
 
-RESPONSES = ("angle_of_repose", "angle_spread", "height_angle", "heap_height", "r98", "runout",
-             "column_height", "particles_on_plate", "settle_time")
-SETTINGS = ("cylinder_radius", "cylinder_height", "n_particles", "lift_speed", "plate_radius",
-            "timestep_fraction", "settle_speed", "min_time", "max_time", "flake", "radius_spread")
 
 PACKING_AT_INSERTION = 0.3   # solid fraction insert/pack reaches in the fill region
 PACKING_SETTLED = 0.55       # solid fraction of the settled column (a low estimate: taller)
@@ -68,7 +65,6 @@ class Settings(TestSettings):
     settle_speed: float = Field(default=0.005, gt=0, description="mean grain speed counted as settled, m/s")
     min_time: float = Field(default=0.2, gt=0, description="after the lift, s")
     max_time: float = Field(default=12.0, gt=0, description="from the start of the lift, s")
-    rolling_model: Literal["epsd2", "cdt"] = "epsd2"
     n_sectors: int = Field(default=8, ge=2, le=36)
     flake: flakes.Flake | None = Field(default=None, description="film flakes instead of spheres")
     radius_spread: float = RADIUS_SPREAD
@@ -136,53 +132,6 @@ def particles(s: Settings, material) -> Particles:
                       "flake_mass": mass, "flake_inertia": list(flakes.inertia_tensor(f, material.density))})
 
 
-def build(s: Settings, material, contact, seeds: tuple[int, int, int]) -> tuple[dict, dict[str, str]]:
-    """Deck context and mesh files for one cylinder lift."""
-    r = material.radius
-    shape = particles(s, material)
-    dt = shape.timestep
-    fill_radius = s.cylinder_radius - r          # all_in keeps centres a further margin inside
-    fill_bottom = 0.0
-    fill_top = fill_bottom + 2.0 * shape.margin + shape.fill_volume / (math.pi * (fill_radius - shape.margin) ** 2)
-    tube_h = s.cylinder_height if s.cylinder_height is not None else fill_top + 2.0 * r
-    if tube_h < fill_top:
-        raise ValueError(f"cylinder height {tube_h} m is under the {fill_top:.4g} m that "
-                         f"insertion of {s.n_particles} grains needs")
-    plate = plate_radius(s, r)
-    if plate < s.cylinder_radius + 2.0 * r:
-        raise ValueError(f"plate radius {plate} m must exceed the cylinder radius by a grain diameter")
-    clearance = s.clearance if s.clearance is not None else shape.clearance
-    catch = 1.15 * plate
-    chunk = max(1, int(0.05 / dt))
-    ctx = contact.context() | size_classes(r, s.radius_spread).context(seeds[1]) | shape.context | {
-        "rolling_model": s.rolling_model,
-        "box_half": 1.1 * catch, "floor_z": -0.02,
-        # the tube rises by at most its own height plus the clearance
-        "box_top": 2.0 * tube_h + clearance + 4.0 * r, "skin": r, "timestep": dt,
-        "catch_radius": catch, "n_particles": s.n_particles, "density": material.density, "radius": r,
-        "seed": seeds[0], "seed_template": seeds[1], "seed_distribution": seeds[2],
-        "fill_radius": fill_radius, "fill_bottom": fill_bottom, "fill_top": fill_top,
-        "check_every": 1000, "thermo_every": 2000, "chunk_steps": chunk,
-        "lift_chunk_steps": max(1, min(chunk, int(2.0 * r / s.lift_speed / dt))),
-        "min_fill_time": 0.2, "max_fill_time": 2.0, "lift_speed": s.lift_speed, "clearance": clearance,
-        "min_time": s.min_time, "max_time": s.max_time,
-        "ke_threshold": s.n_particles * 0.5 * shape.mass * s.settle_speed ** 2,
-    }
-    files = {"plate.stl": meshes.to_stl(meshes.disk(plate, 0.0), "plate"),
-             "tube.stl": meshes.to_stl(meshes.frustum(s.cylinder_radius, s.cylinder_radius, 0.0, tube_h), "tube")}
-    return ctx, files
-
-
-def heap_of(run_dir: Path, s: Settings):
-    """The heap readings (HeapAngle) of a finished run, for the parser and the report."""
-    atoms = read_dump(run_dir / "final.dump").atoms
-    rad = atoms.radius.to_numpy()
-    r = float(rad.max()) / (1.0 + s.radius_spread)     # the material's radius: the largest is r(1+s)
-    return heap_angle(atoms.x.to_numpy(), atoms.y.to_numpy(), atoms.z.to_numpy(), rad, base_z=0.0,
-                      base_radius=plate_radius(s, r), n_sectors=s.n_sectors,
-                      axis=(0.0, 0.0))
-
-
 def _check_slumped(atoms, s: Settings, column_height: float) -> None:
     """A column still standing (most of its height left, little runout) fails: no slope to fit."""
     on = atoms[atoms.z >= 0.0]
@@ -195,26 +144,82 @@ def _check_slumped(atoms, s: Settings, column_height: float) -> None:
                         f"{column_height * 1e3:.1f} mm column stand, runout {reach:.2f} tube radii")
 
 
-def parse(run_dir: Path, s: Settings) -> dict[str, float]:
-    """Responses from the final dump; a short fill, an unsettled heap, a heap reaching the
-    plate edge and a column that stands fail."""
-    m = marks(run_dir)
-    if "final" not in m or "column" not in m:
-        raise RunFailed("missing_output", "the deck did not reach its final print")
-    final, column = mark_values(m["final"]), mark_values(m["column"])
-    per_particle = 1 if s.flake is None else s.flake.spheres_per_side ** 2   # spheres
-    inserted = mark_values(m.get("inserted", ["atoms", "0"]))["atoms"] / per_particle
-    if inserted < 0.95 * s.n_particles:
-        raise RunFailed("short_insertion", f"inserted {inserted:.0f} of {s.n_particles} "
-                        f"{'grains' if s.flake is None else 'flakes'}")
-    if final["settled"] < 1:
-        raise RunFailed("not_settled", f"kinetic energy still {final['ke']:.3g} J at {final['time']:.2f} s")
-    _check_slumped(read_dump(run_dir / "final.dump").atoms, s, column["height"])
-    heap = heap_of(run_dir, s)
-    if heap.truncated:
-        raise RunFailed("heap_truncated", f"the heap reaches the plate edge (r98 {heap.r98 * 1e3:.1f} mm); "
-                        "use a larger plate_radius")
-    return {"angle_of_repose": heap.angle_deg, "angle_spread": heap.angle_std_deg,
-            "height_angle": heap.height_angle_deg, "heap_height": heap.height, "r98": heap.r98,
-            "runout": runout(heap.r98, s.cylinder_radius), "column_height": column["height"],
-            "particles_on_plate": heap.n_particles / per_particle, "settle_time": final["time"] - final["start"]}
+class CylinderLift(BenchTest):
+    """A column in a tube slumps into a heap as the tube is lifted."""
+    name = "cylinder_lift"
+    Settings = Settings
+    responses = {"angle_of_repose": DEG, "angle_spread": DEG, "height_angle": DEG, "heap_height": M, "r98": M,
+                 "runout": ONE, "column_height": M, "particles_on_plate": COUNT, "settle_time": S}
+    failures = {"short_insertion": "insertion placed under 95 % of the grains", "not_settled": "the heap still moved at max_time",
+                "column_stands": "the column did not slump", "heap_truncated": "the heap reached the plate edge",
+                "heap_lost": "grains left the plate"}
+
+    def heap(self, run_dir: Path, s: Settings):
+        """The heap readings (HeapAngle) of a finished run, for the parser and the report."""
+        atoms = read_dump(run_dir / "final.dump").atoms
+        rad = atoms.radius.to_numpy()
+        r = float(rad.max()) / (1.0 + s.radius_spread)     # the material's radius: the largest is r(1+s)
+        return heap_angle(atoms.x.to_numpy(), atoms.y.to_numpy(), atoms.z.to_numpy(), rad, base_z=0.0,
+                          base_radius=plate_radius(s, r), n_sectors=s.n_sectors,
+                          axis=(0.0, 0.0))
+
+    def build(self, s: Settings, inputs: DeckInputs) -> tuple[dict, dict[str, str]]:
+        """Deck context and mesh files for one cylinder lift."""
+        material, contact, seeds = inputs.material, inputs.contact(), inputs.seeds
+        r = material.radius
+        shape = particles(s, material)
+        dt = shape.timestep
+        fill_radius = s.cylinder_radius - r          # all_in keeps centres a further margin inside
+        fill_bottom = 0.0
+        fill_top = fill_bottom + 2.0 * shape.margin + shape.fill_volume / (math.pi * (fill_radius - shape.margin) ** 2)
+        tube_h = s.cylinder_height if s.cylinder_height is not None else fill_top + 2.0 * r
+        if tube_h < fill_top:
+            raise ValueError(f"cylinder height {tube_h} m is under the {fill_top:.4g} m that "
+                             f"insertion of {s.n_particles} grains needs")
+        plate = plate_radius(s, r)
+        if plate < s.cylinder_radius + 2.0 * r:
+            raise ValueError(f"plate radius {plate} m must exceed the cylinder radius by a grain diameter")
+        clearance = s.clearance if s.clearance is not None else shape.clearance
+        catch = 1.15 * plate
+        chunk = max(1, int(0.05 / dt))
+        ctx = contact.context() | size_classes(r, s.radius_spread).context(seeds[1]) | shape.context | {
+            "rolling_model": s.rolling_model,
+            "box_half": 1.1 * catch, "floor_z": -0.02,
+            # the tube rises by at most its own height plus the clearance
+            "box_top": 2.0 * tube_h + clearance + 4.0 * r, "skin": r, "timestep": dt,
+            "catch_radius": catch, "n_particles": s.n_particles, "density": material.density, "radius": r,
+            "seed": seeds[0], "seed_template": seeds[1], "seed_distribution": seeds[2],
+            "fill_radius": fill_radius, "fill_bottom": fill_bottom, "fill_top": fill_top,
+            "check_every": 1000, "thermo_every": 2000, "chunk_steps": chunk,
+            "lift_chunk_steps": max(1, min(chunk, int(2.0 * r / s.lift_speed / dt))),
+            "min_fill_time": 0.2, "max_fill_time": 2.0, "lift_speed": s.lift_speed, "clearance": clearance,
+            "min_time": s.min_time, "max_time": s.max_time,
+            "ke_threshold": s.n_particles * 0.5 * shape.mass * s.settle_speed ** 2,
+        }
+        files = {"plate.stl": meshes.to_stl(meshes.disk(plate, 0.0), "plate"),
+                 "tube.stl": meshes.to_stl(meshes.frustum(s.cylinder_radius, s.cylinder_radius, 0.0, tube_h), "tube")}
+        return ctx, files
+
+    def parse(self, run_dir: Path, s: Settings) -> dict[str, float]:
+        """Responses from the final dump; a short fill, an unsettled heap, a heap reaching the
+        plate edge and a column that stands fail."""
+        m = marks(run_dir)
+        if "final" not in m or "column" not in m:
+            raise RunFailed("missing_output", "the deck did not reach its final print")
+        final, column = mark_values(m["final"]), mark_values(m["column"])
+        per_particle = 1 if s.flake is None else s.flake.spheres_per_side ** 2   # spheres
+        inserted = mark_values(m.get("inserted", ["atoms", "0"]))["atoms"] / per_particle
+        if inserted < 0.95 * s.n_particles:
+            raise RunFailed("short_insertion", f"inserted {inserted:.0f} of {s.n_particles} "
+                            f"{'grains' if s.flake is None else 'flakes'}")
+        if final["settled"] < 1:
+            raise RunFailed("not_settled", f"kinetic energy still {final['ke']:.3g} J at {final['time']:.2f} s")
+        _check_slumped(read_dump(run_dir / "final.dump").atoms, s, column["height"])
+        heap = self.heap(run_dir, s)
+        if heap.truncated:
+            raise RunFailed("heap_truncated", f"the heap reaches the plate edge (r98 {heap.r98 * 1e3:.1f} mm); "
+                            "use a larger plate_radius")
+        return {"angle_of_repose": heap.angle_deg, "angle_spread": heap.angle_std_deg,
+                "height_angle": heap.height_angle_deg, "heap_height": heap.height, "r98": heap.r98,
+                "runout": runout(heap.r98, s.cylinder_radius), "column_height": column["height"],
+                "particles_on_plate": heap.n_particles / per_particle, "settle_time": final["time"] - final["start"]}

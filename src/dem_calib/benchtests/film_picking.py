@@ -47,15 +47,9 @@ from ..decks import meshes
 from ..materials import rayleigh_time, sphere_mass
 from ..responses.dump import read_dump
 from . import flake as flakes
-from .common import RunFailed, TestSettings, contact, mark_values, marks, read_samples
+from .base import COUNT, M, NM, ONE, BenchTest, DeckInputs, TestSettings
+from .common import RunFailed, mark_values, marks, read_samples
 
-RESPONSES = ("torque_mean", "torque_peak", "pick_rate", "exposed_rate", "penetration_model",
-             "film_pieces")
-SETTINGS = ("scale", "rpm", "forward_speed", "radius", "teeth", "tooth_length", "tooth_width",
-            "tooth_rows", "rotation", "penetration", "bin_length", "bin_width", "bin_depth",
-            "grain_radius", "film_pieces", "burial_top", "burial_bottom", "flake", "entry_slope",
-            "lift_height", "rest_time", "sample_time",
-            "timestep_fraction", "settle_speed", "max_settle_time")
 
 PACKING_AT_INSERTION = 0.3   # solid fraction insert/pack reaches in a fill region
 PACKING_SETTLED = 0.52       # solid fraction of the settled bed (0.51-0.52 measured, 4 mm grains)
@@ -100,7 +94,6 @@ class Settings(TestSettings):
     timestep_fraction: float = Field(default=0.2, gt=0, le=0.45, description="of the Rayleigh time")
     settle_speed: float = Field(default=0.01, gt=0, description="mean grain speed counted as settled, m/s")
     max_settle_time: float = Field(default=0.8, gt=0, description="model s")
-    rolling_model: Literal["epsd2", "cdt"] = "epsd2"
 
     @model_validator(mode="after")
     def _burial(self):
@@ -183,14 +176,6 @@ def three_type_context(table, film_tables) -> dict:
     return out
 
 
-def film_contacts(material, wall, film, pair) -> tuple:
-    """(soil-film, film-wall) contact tables from the materials and `pair(a, b)`, the
-    pair values by material name (as `decks.build` looks them up)."""
-    return (contact(material, film, pair("material", "material"), pair("material", "film"),
-                    pair("film", "film")),
-            contact(film, wall, pair("film", "film"), pair("film", "wall")))
-
-
 def travel(s: Settings) -> tuple[tuple[float, float], float, float]:
     """The axle's path in the model (m): its start (x, z), with the tips above the expected
     surface, where it reaches full depth on the entry ramp (x), and where it stops (x), a
@@ -201,73 +186,6 @@ def travel(s: Settings) -> tuple[tuple[float, float], float, float]:
     hub0 = (radius + 2.0 * r, depth + radius + max(0.1 * depth, 2.0 * r))
     full_depth_x = hub0[0] + (hub0[1] - (depth + radius - m["penetration"])) / s.entry_slope
     return hub0, full_depth_x, m["bin_length"] - 2.0 * radius - 2.0 * r
-
-
-def build(s: Settings, material, contact_table, seeds: tuple[int, int, int], film=None,
-          film_tables=None) -> tuple[dict, dict[str, str]]:
-    """Deck context and the wheel mesh for one pass; `film` is the film material and
-    `film_tables` its (soil-film, film-wall) contact tables."""
-    if film is None or film_tables is None:
-        raise ValueError("film_picking needs the film material and its pairs with the soil and the wall")
-    m, r = model(s), s.grain_radius
-    flake_r = flake_radius(s)
-    spheres = [c for centre in flakes.sphere_offsets(s.flake, flake_r) for c in (*centre, flake_r)]
-    if m["tooth_width"] < 2.0 * r:
-        raise ValueError(f"the model tooth ({m['tooth_width']} m) is narrower than a grain diameter")
-    if m["bin_depth"] < m["penetration"] + 2.0 * r:
-        raise ValueError(f"the model bin ({m['bin_depth']} m deep) must be a grain diameter deeper "
-                         f"than the tips reach ({m['penetration']:.4g} m)")
-    if m["burial"][1] > m["bin_depth"] - 2.0 * r:
-        raise ValueError("burial_bottom must lie a grain diameter above the bin floor")
-    if m["penetration"] >= m["radius"] - m["tooth_length"] + m["radius"]:
-        raise ValueError("the tips cannot reach that deep")
-    dt = s.timestep_fraction * min(
-        rayleigh_time(r, material.density, material.shear_modulus, material.poisson),
-        flakes.flake_rayleigh_time(s.flake, flake_r, film.density, film.shear_modulus, film.poisson))
-    v0, omega, radius = m["forward_speed"], m["omega"], m["radius"]
-    sense = kinematics.ROTATIONS[s.rotation]
-    length, width, depth = m["bin_length"], m["bin_width"], m["bin_depth"]
-    hub0, full_depth_x, end_x = travel(s)
-    plunge_speed = s.entry_slope * v0
-    pitch = kinematics.tooth_pitch(v0, omega, s.teeth)
-    if end_x - full_depth_x < 2.0 * pitch:
-        raise ValueError(f"the bin is too short: {end_x - full_depth_x:.3g} m at full depth, under two "
-                         f"tooth pitches ({2 * pitch:.3g} m model); lengthen bin_length or steepen entry_slope")
-    n_soil = int(round(depth * length * width * PACKING_SETTLED / sphere_mass(r, 1.0)))
-    stretch = PACKING_SETTLED / PACKING_AT_INSERTION    # loose fill height / settled height
-    fill_top = 2.0 * r + depth * stretch
-    half_flake = flakes.bounding_radius(s.flake, flake_r)
-    # the burial layer in the loose fill; insertion keeps whole pieces inside (all_in), so a
-    # layer thinner than a piece is widened about its middle to 2.2 bounding radii
-    film_z = [stretch * (depth - m["burial"][1]), stretch * (depth - m["burial"][0])]
-    mid, half = sum(film_z) / 2.0, max(film_z[1] - film_z[0], 2.2 * half_flake) / 2.0
-    film_z = [max(mid - half, 0.0), mid + half]
-    if width < 2.2 * half_flake:
-        raise ValueError(f"the model bin ({width} m wide) is narrower than a film piece")
-    sample_steps = max(1, round(s.sample_time / dt))
-    pass_steps = sample_steps * math.ceil((end_x - hub0[0]) / v0 / dt / sample_steps)
-    lift = s.lift_height if s.lift_height is not None else s.flake.side
-    ctx = contact_table.context() | three_type_context(contact_table, film_tables) | {
-        "rolling_model": s.rolling_model,
-        "box_x": [-2.0 * r, length + 2.0 * r], "box_y": [-width / 2.0 - 2.0 * r, width / 2.0 + 2.0 * r],
-        "box_z": [-2.0 * r, max(fill_top, hub0[1] + radius) + 4.0 * r],
-        "bin": [length, width / 2.0], "skin": r, "timestep": dt, "radius": r, "density": material.density,
-        "seed": seeds[0], "seed_template": seeds[1], "seed_distribution": seeds[2],
-        "n_soil": n_soil, "fill_top": fill_top, "film_pieces": s.film_pieces,
-        "film_x": [full_depth_x, end_x], "film_y": width / 2.0, "film_z": film_z,
-        "flake_nspheres": s.flake.spheres_per_side ** 2, "flake_spheres": spheres, "film_density": film.density,
-        "flake_mass": flakes.mass(s.flake, film.density),
-        "flake_inertia": list(flakes.inertia_tensor(s.flake, film.density)),
-        "ke_threshold": n_soil * 0.5 * sphere_mass(r, material.density) * s.settle_speed ** 2,
-        "chunk_steps": max(1, int(0.02 / dt)), "max_settle_time": s.max_settle_time,
-        "min_settle_time": math.sqrt(2.0 * fill_top / G) + 0.1,
-        "hub": list(hub0), "penetration": m["penetration"], "wheel_radius": radius,
-        "forward_speed": v0, "plunge_speed": plunge_speed, "axis_y": -sense,
-        "period": 2.0 * math.pi / omega, "sample_steps": sample_steps, "pass_steps": pass_steps,
-        "film_every": sample_steps, "rest_steps": max(1, round(s.rest_time / dt)),
-        "check_every": 1000, "thermo_every": 2000, "lift_height": lift,
-    }
-    return ctx, {"wheel.stl": meshes.to_stl(wheel_mesh(s, hub0), "wheel")}
 
 
 def axle_torque(samples: np.ndarray, axle: np.ndarray, sense: int) -> np.ndarray:
@@ -316,36 +234,112 @@ def bed_surface(bed, radius: float) -> float:
     return float((soil.z + soil.radius).groupby(columns).max().mean())
 
 
-def parse(run_dir: Path, s: Settings) -> dict[str, float]:
-    """Torque from the force samples over the full-depth part of the pass, pick and
-    exposed rates from the film pieces' heights against the settled surface."""
-    m = marks(run_dir)
-    if "final" not in m or "pass" not in m or "bed" not in m:
-        raise RunFailed("missing_output", "the deck did not reach its final print")
-    bed_marks, pass_marks = mark_values(m["bed"]), mark_values(m["pass"])
-    if bed_marks["settled"] < 1:
-        raise RunFailed("not_settled", "the bin had not settled before the pass")
-    mod = model(s)
-    n_spheres = s.flake.spheres_per_side ** 2
-    inserted = mark_values(m.get("inserted", ["film_spheres", "0"]))["film_spheres"] / n_spheres
-    if inserted < s.film_pieces:
-        raise RunFailed("short_insertion", f"buried {inserted:.0f} of {s.film_pieces} film pieces")
-    samples = read_samples(run_dir, FORCE_FILE, 10)   # t, F xyz (N), T xyz (N m) about P, P xyz (m)
-    t = samples[:, 0]
-    hub0, _, end_x = travel(s)
-    v0 = mod["forward_speed"]
-    axle = axle_path(t, pass_marks["start"], pass_marks["dive_end"], hub0, v0, s.entry_slope * v0)
-    torque = axle_torque(samples, axle, kinematics.ROTATIONS[s.rotation])
-    working = (t > pass_marks["dive_end"]) & (axle[:, 0] <= end_x)
-    if working.sum() < 3:
-        raise RunFailed("missing_output", "too few torque samples at full depth")
-    bed = read_dump(run_dir / "bed.dump").atoms
-    surface = bed_surface(bed, s.grain_radius)
-    highest, last = film_heights(run_dir, n_spheres)
-    lift = s.lift_height if s.lift_height is not None else s.flake.side
-    tip_depth = surface - (axle[working, 2].mean() - mod["radius"])
-    return {"torque_mean": float(torque_to_full_size(s, torque[working].mean())),
-            "torque_peak": float(torque_to_full_size(s, torque[working].max())),
-            "pick_rate": float(np.mean(highest > surface + lift)),
-            "exposed_rate": float(np.mean(last > surface)),
-            "penetration_model": float(tip_depth), "film_pieces": float(len(highest))}
+class FilmPicking(BenchTest):
+    """An elastic-tooth wheel lifts buried film pieces out of a soil bin."""
+    name = "film_picking"
+    Settings = Settings
+    extra_roles = ("film",)
+    responses = {"torque_mean": NM, "torque_peak": NM, "pick_rate": ONE, "exposed_rate": ONE,
+                 "penetration_model": M, "film_pieces": COUNT}
+    failures = {"not_settled": "the bin had not settled before the pass",
+                "short_insertion": "fewer film pieces were buried than asked"}
+
+    def build(self, s: Settings, inputs: DeckInputs) -> tuple[dict, dict[str, str]]:
+        """Deck context and the wheel mesh for one pass: soil (type 1), the wheel and bin
+        (2, the wall material) and the film pieces (3, the `film` material)."""
+        material, contact, seeds = inputs.material, inputs.contact(), inputs.seeds
+        film = inputs.materials["film"]
+        film_tables = (inputs.contact("material", "film", wall_wall="film"), inputs.contact("film", "wall"))
+        m, r = model(s), s.grain_radius
+        flake_r = flake_radius(s)
+        spheres = [c for centre in flakes.sphere_offsets(s.flake, flake_r) for c in (*centre, flake_r)]
+        if m["tooth_width"] < 2.0 * r:
+            raise ValueError(f"the model tooth ({m['tooth_width']} m) is narrower than a grain diameter")
+        if m["bin_depth"] < m["penetration"] + 2.0 * r:
+            raise ValueError(f"the model bin ({m['bin_depth']} m deep) must be a grain diameter deeper "
+                             f"than the tips reach ({m['penetration']:.4g} m)")
+        if m["burial"][1] > m["bin_depth"] - 2.0 * r:
+            raise ValueError("burial_bottom must lie a grain diameter above the bin floor")
+        if m["penetration"] >= m["radius"] - m["tooth_length"] + m["radius"]:
+            raise ValueError("the tips cannot reach that deep")
+        dt = s.timestep_fraction * min(
+            rayleigh_time(r, material.density, material.shear_modulus, material.poisson),
+            flakes.flake_rayleigh_time(s.flake, flake_r, film.density, film.shear_modulus, film.poisson))
+        v0, omega, radius = m["forward_speed"], m["omega"], m["radius"]
+        sense = kinematics.ROTATIONS[s.rotation]
+        length, width, depth = m["bin_length"], m["bin_width"], m["bin_depth"]
+        hub0, full_depth_x, end_x = travel(s)
+        plunge_speed = s.entry_slope * v0
+        pitch = kinematics.tooth_pitch(v0, omega, s.teeth)
+        if end_x - full_depth_x < 2.0 * pitch:
+            raise ValueError(f"the bin is too short: {end_x - full_depth_x:.3g} m at full depth, under two "
+                             f"tooth pitches ({2 * pitch:.3g} m model); lengthen bin_length or steepen entry_slope")
+        n_soil = int(round(depth * length * width * PACKING_SETTLED / sphere_mass(r, 1.0)))
+        stretch = PACKING_SETTLED / PACKING_AT_INSERTION    # loose fill height / settled height
+        fill_top = 2.0 * r + depth * stretch
+        half_flake = flakes.bounding_radius(s.flake, flake_r)
+        # the burial layer in the loose fill; insertion keeps whole pieces inside (all_in), so a
+        # layer thinner than a piece is widened about its middle to 2.2 bounding radii
+        film_z = [stretch * (depth - m["burial"][1]), stretch * (depth - m["burial"][0])]
+        mid, half = sum(film_z) / 2.0, max(film_z[1] - film_z[0], 2.2 * half_flake) / 2.0
+        film_z = [max(mid - half, 0.0), mid + half]
+        if width < 2.2 * half_flake:
+            raise ValueError(f"the model bin ({width} m wide) is narrower than a film piece")
+        sample_steps = max(1, round(s.sample_time / dt))
+        pass_steps = sample_steps * math.ceil((end_x - hub0[0]) / v0 / dt / sample_steps)
+        lift = s.lift_height if s.lift_height is not None else s.flake.side
+        ctx = contact.context() | three_type_context(contact, film_tables) | {
+            "rolling_model": s.rolling_model,
+            "box_x": [-2.0 * r, length + 2.0 * r], "box_y": [-width / 2.0 - 2.0 * r, width / 2.0 + 2.0 * r],
+            "box_z": [-2.0 * r, max(fill_top, hub0[1] + radius) + 4.0 * r],
+            "bin": [length, width / 2.0], "skin": r, "timestep": dt, "radius": r, "density": material.density,
+            "seed": seeds[0], "seed_template": seeds[1], "seed_distribution": seeds[2],
+            "n_soil": n_soil, "fill_top": fill_top, "film_pieces": s.film_pieces,
+            "film_x": [full_depth_x, end_x], "film_y": width / 2.0, "film_z": film_z,
+            "flake_nspheres": s.flake.spheres_per_side ** 2, "flake_spheres": spheres, "film_density": film.density,
+            "flake_mass": flakes.mass(s.flake, film.density),
+            "flake_inertia": list(flakes.inertia_tensor(s.flake, film.density)),
+            "ke_threshold": n_soil * 0.5 * sphere_mass(r, material.density) * s.settle_speed ** 2,
+            "chunk_steps": max(1, int(0.02 / dt)), "max_settle_time": s.max_settle_time,
+            "min_settle_time": math.sqrt(2.0 * fill_top / G) + 0.1,
+            "hub": list(hub0), "penetration": m["penetration"], "wheel_radius": radius,
+            "forward_speed": v0, "plunge_speed": plunge_speed, "axis_y": -sense,
+            "period": 2.0 * math.pi / omega, "sample_steps": sample_steps, "pass_steps": pass_steps,
+            "film_every": sample_steps, "rest_steps": max(1, round(s.rest_time / dt)),
+            "check_every": 1000, "thermo_every": 2000, "lift_height": lift,
+        }
+        return ctx, {"wheel.stl": meshes.to_stl(wheel_mesh(s, hub0), "wheel")}
+
+    def parse(self, run_dir: Path, s: Settings) -> dict[str, float]:
+        """Torque from the force samples over the full-depth part of the pass, pick and
+        exposed rates from the film pieces' heights against the settled surface."""
+        m = marks(run_dir)
+        if "final" not in m or "pass" not in m or "bed" not in m:
+            raise RunFailed("missing_output", "the deck did not reach its final print")
+        bed_marks, pass_marks = mark_values(m["bed"]), mark_values(m["pass"])
+        if bed_marks["settled"] < 1:
+            raise RunFailed("not_settled", "the bin had not settled before the pass")
+        mod = model(s)
+        n_spheres = s.flake.spheres_per_side ** 2
+        inserted = mark_values(m.get("inserted", ["film_spheres", "0"]))["film_spheres"] / n_spheres
+        if inserted < s.film_pieces:
+            raise RunFailed("short_insertion", f"buried {inserted:.0f} of {s.film_pieces} film pieces")
+        samples = read_samples(run_dir, FORCE_FILE, 10)   # t, F xyz (N), T xyz (N m) about P, P xyz (m)
+        t = samples[:, 0]
+        hub0, _, end_x = travel(s)
+        v0 = mod["forward_speed"]
+        axle = axle_path(t, pass_marks["start"], pass_marks["dive_end"], hub0, v0, s.entry_slope * v0)
+        torque = axle_torque(samples, axle, kinematics.ROTATIONS[s.rotation])
+        working = (t > pass_marks["dive_end"]) & (axle[:, 0] <= end_x)
+        if working.sum() < 3:
+            raise RunFailed("missing_output", "too few torque samples at full depth")
+        bed = read_dump(run_dir / "bed.dump").atoms
+        surface = bed_surface(bed, s.grain_radius)
+        highest, last = film_heights(run_dir, n_spheres)
+        lift = s.lift_height if s.lift_height is not None else s.flake.side
+        tip_depth = surface - (axle[working, 2].mean() - mod["radius"])
+        return {"torque_mean": float(torque_to_full_size(s, torque[working].mean())),
+                "torque_peak": float(torque_to_full_size(s, torque[working].max())),
+                "pick_rate": float(np.mean(highest > surface + lift)),
+                "exposed_rate": float(np.mean(last > surface)),
+                "penetration_model": float(tip_depth), "film_pieces": float(len(highest))}

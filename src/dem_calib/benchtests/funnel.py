@@ -17,13 +17,8 @@ from ..decks import meshes
 from ..materials import rayleigh_time, sphere_mass
 from ..responses.angle_of_repose import heap_angle
 from ..responses.dump import read_dump
-from .common import RADIUS_SPREAD, RunFailed, TestSettings, mark_values, marks, size_classes
-
-RESPONSES = ("angle_of_repose", "angle_spread", "heap_height", "r98", "height_angle",
-             "particles_on_plate")
-SETTINGS = ("plate_radius", "n_particles", "outlet_radius", "funnel_top_radius",
-            "funnel_half_angle_deg", "outlet_height", "timestep_fraction", "settle_speed",
-            "min_time", "max_time", "radius_spread")
+from .base import COUNT, DEG, M, S, BenchTest, DeckInputs, TestSettings
+from .common import RADIUS_SPREAD, RunFailed, mark_values, marks, size_classes
 
 PACKING_AT_INSERTION = 0.3  # solid fraction insert/pack reaches in the fill region
 
@@ -41,78 +36,86 @@ class Settings(TestSettings):
     settle_speed: float = Field(default=0.005, gt=0, description="mean grain speed counted as settled, m/s")
     min_time: float = Field(default=0.3, gt=0)
     max_time: float = Field(default=6.0, gt=0)
-    rolling_model: Literal["epsd2", "cdt"] = "epsd2"
     n_sectors: int = Field(default=8, ge=2, le=36)
     radius_spread: float = RADIUS_SPREAD
     KEYLESS_DEFAULTS: ClassVar[dict] = {"radius_spread": 0.0}
-
-
-def build(s: Settings, material, contact, seeds: tuple[int, int, int]) -> tuple[dict, dict[str, str]]:
-    """Deck context and mesh files for one funnel run. With a radius spread the timestep
-    is the smallest grain's, the margins the largest grain's, and the fill region holds
-    the larger mean volume (`common.size_classes`)."""
-    sizes = size_classes(material.radius, s.radius_spread)
-    r_max, r_min = max(sizes.radii), min(sizes.radii)
-    if 2.0 * material.radius * 4 > 2.0 * s.outlet_radius:     # mean grains, as for one size
-        raise ValueError(f"funnel outlet radius {s.outlet_radius} m is under 4 grain diameters: it would jam")
-    dt = s.timestep_fraction * rayleigh_time(r_min, material.density, material.shear_modulus, material.poisson)
-    outlet_h = _outlet_height(s)
-    cone_h = (s.funnel_top_radius - s.outlet_radius) / math.tan(math.radians(s.funnel_half_angle_deg))
-    fill_radius = s.funnel_top_radius - 2.0 * r_max
-    fill_bottom = outlet_h + cone_h + 2.0 * r_max
-    fill_volume = (s.n_particles * (4.0 / 3.0) * math.pi * material.radius ** 3 * sizes.mean_volume_factor
-                   / PACKING_AT_INSERTION)
-    # all_in keeps centres one radius inside every face: the region is 2 r_max taller than the packing
-    fill_top = fill_bottom + 2.0 * r_max + fill_volume / (math.pi * (fill_radius - r_max) ** 2)
-    ctx = contact.context() | sizes.context(seeds[1]) | {
-        "rolling_model": s.rolling_model,
-        "box_half": 1.8 * max(s.plate_radius, s.funnel_top_radius), "floor_z": -0.02,
-        "box_top": fill_top + 4.0 * r_max, "skin": r_max, "timestep": dt,
-        "catch_radius": 1.7 * max(s.plate_radius, s.funnel_top_radius),
-        "n_particles": s.n_particles, "density": material.density,
-        "seed": seeds[0], "seed_distribution": seeds[2],
-        "fill_radius": fill_radius, "fill_bottom": fill_bottom, "fill_top": fill_top,
-        "check_every": 1000, "thermo_every": 2000, "chunk_steps": max(1, int(0.05 / dt)),
-        "min_time": s.min_time, "max_time": s.max_time,
-        "ke_threshold": (s.n_particles * 0.5 * sphere_mass(material.radius, material.density)
-                         * sizes.mean_volume_factor * s.settle_speed ** 2),
-    }
-    files = {"plate.stl": meshes.to_stl(meshes.disk(s.plate_radius, 0.0), "plate"),
-             "funnel.stl": meshes.to_stl(meshes.frustum(s.outlet_radius, s.funnel_top_radius,
-                                                        outlet_h, outlet_h + cone_h), "funnel")}
-    return ctx, files
 
 
 def _outlet_height(s: Settings) -> float:
     return s.outlet_height if s.outlet_height is not None else 1.3 * s.plate_radius + 0.005
 
 
-def heap_of(run_dir: Path, s: Settings):
-    """The heap readings (HeapAngle) of a finished run, for the parser and the report."""
-    atoms = read_dump(run_dir / "final.dump").atoms
-    return heap_angle(atoms.x.to_numpy(), atoms.y.to_numpy(), atoms.z.to_numpy(),
-                      atoms.radius.to_numpy(), base_z=0.0, base_radius=s.plate_radius,
-                      n_sectors=s.n_sectors, axis=(0.0, 0.0))
+class Funnel(BenchTest):
+    """Grains drain from a funnel onto a plate; the heap's angle, height and reach."""
+    name = "funnel"
+    Settings = Settings
+    responses = {"angle_of_repose": DEG, "angle_spread": DEG, "heap_height": M, "r98": M,
+                 "height_angle": DEG, "particles_on_plate": COUNT, "settle_time": S}
+    failures = {"short_insertion": "insertion placed under 95 % of the grains",
+                "not_settled": "the heap still moved at max_time",
+                "funnel_jammed": "grains stayed in the funnel"}
 
+    def build(self, s: Settings, inputs: DeckInputs) -> tuple[dict, dict[str, str]]:
+        """Deck context and mesh files for one funnel run. With a radius spread the timestep
+        is the smallest grain's, the margins the largest grain's, and the fill region holds
+        the larger mean volume (`common.size_classes`)."""
+        material, contact, seeds = inputs.material, inputs.contact(), inputs.seeds
+        sizes = size_classes(material.radius, s.radius_spread)
+        r_max, r_min = max(sizes.radii), min(sizes.radii)
+        if 2.0 * material.radius * 4 > 2.0 * s.outlet_radius:     # mean grains, as for one size
+            raise ValueError(f"funnel outlet radius {s.outlet_radius} m is under 4 grain diameters: it would jam")
+        dt = s.timestep_fraction * rayleigh_time(r_min, material.density, material.shear_modulus, material.poisson)
+        outlet_h = _outlet_height(s)
+        cone_h = (s.funnel_top_radius - s.outlet_radius) / math.tan(math.radians(s.funnel_half_angle_deg))
+        fill_radius = s.funnel_top_radius - 2.0 * r_max
+        fill_bottom = outlet_h + cone_h + 2.0 * r_max
+        fill_volume = (s.n_particles * (4.0 / 3.0) * math.pi * material.radius ** 3 * sizes.mean_volume_factor
+                       / PACKING_AT_INSERTION)
+        # all_in keeps centres one radius inside every face: the region is 2 r_max taller than the packing
+        fill_top = fill_bottom + 2.0 * r_max + fill_volume / (math.pi * (fill_radius - r_max) ** 2)
+        ctx = contact.context() | sizes.context(seeds[1]) | {
+            "rolling_model": s.rolling_model,
+            "box_half": 1.8 * max(s.plate_radius, s.funnel_top_radius), "floor_z": -0.02,
+            "box_top": fill_top + 4.0 * r_max, "skin": r_max, "timestep": dt,
+            "catch_radius": 1.7 * max(s.plate_radius, s.funnel_top_radius),
+            "n_particles": s.n_particles, "density": material.density,
+            "seed": seeds[0], "seed_distribution": seeds[2],
+            "fill_radius": fill_radius, "fill_bottom": fill_bottom, "fill_top": fill_top,
+            "check_every": 1000, "thermo_every": 2000, "chunk_steps": max(1, int(0.05 / dt)),
+            "min_time": s.min_time, "max_time": s.max_time,
+            "ke_threshold": (s.n_particles * 0.5 * sphere_mass(material.radius, material.density)
+                             * sizes.mean_volume_factor * s.settle_speed ** 2),
+        }
+        files = {"plate.stl": meshes.to_stl(meshes.disk(s.plate_radius, 0.0), "plate"),
+                 "funnel.stl": meshes.to_stl(meshes.frustum(s.outlet_radius, s.funnel_top_radius,
+                                                            outlet_h, outlet_h + cone_h), "funnel")}
+        return ctx, files
 
-def parse(run_dir: Path, s: Settings) -> dict[str, float]:
-    """Responses from the final dump; a jammed, unsettled or short-filled run fails."""
-    m = marks(run_dir)
-    if "final" not in m:
-        raise RunFailed("missing_output", "the deck did not reach its final print")
-    final = mark_values(m["final"])
-    inserted = mark_values(m.get("inserted", ["atoms", "0"]))["atoms"]
-    if inserted < 0.95 * s.n_particles:
-        raise RunFailed("short_insertion", f"inserted {inserted:.0f} of {s.n_particles} grains")
-    if final["settled"] < 1:
-        raise RunFailed("not_settled", f"kinetic energy still {final['ke']:.3g} J at {final['time']:.2f} s")
-    atoms = read_dump(run_dir / "final.dump").atoms
-    in_funnel = int((atoms.z > _outlet_height(s)).sum())
-    if in_funnel > 0.02 * len(atoms):
-        raise RunFailed("funnel_jammed", f"{in_funnel} grains still in the funnel")
-    heap = heap_of(run_dir, s)
-    readings = {"angle_of_repose": heap.angle_deg, "angle_spread": heap.angle_std_deg,
-                "heap_height": heap.height, "r98": heap.r98, "height_angle": heap.height_angle_deg,
-                "particles_on_plate": float(heap.n_particles), "settle_time": final["time"]}
-    # a heap too flat for slopes in most sectors still has a height, R98 and mass
-    return {k: v for k, v in readings.items() if math.isfinite(v)}
+    def heap(self, run_dir: Path, s: Settings):
+        """The heap readings (HeapAngle) of a finished run, for the parser and the report."""
+        atoms = read_dump(run_dir / "final.dump").atoms
+        return heap_angle(atoms.x.to_numpy(), atoms.y.to_numpy(), atoms.z.to_numpy(),
+                          atoms.radius.to_numpy(), base_z=0.0, base_radius=s.plate_radius,
+                          n_sectors=s.n_sectors, axis=(0.0, 0.0))
+
+    def parse(self, run_dir: Path, s: Settings) -> dict[str, float]:
+        """Responses from the final dump; a jammed, unsettled or short-filled run fails."""
+        m = marks(run_dir)
+        if "final" not in m:
+            raise RunFailed("missing_output", "the deck did not reach its final print")
+        final = mark_values(m["final"])
+        inserted = mark_values(m.get("inserted", ["atoms", "0"]))["atoms"]
+        if inserted < 0.95 * s.n_particles:
+            raise RunFailed("short_insertion", f"inserted {inserted:.0f} of {s.n_particles} grains")
+        if final["settled"] < 1:
+            raise RunFailed("not_settled", f"kinetic energy still {final['ke']:.3g} J at {final['time']:.2f} s")
+        atoms = read_dump(run_dir / "final.dump").atoms
+        in_funnel = int((atoms.z > _outlet_height(s)).sum())
+        if in_funnel > 0.02 * len(atoms):
+            raise RunFailed("funnel_jammed", f"{in_funnel} grains still in the funnel")
+        heap = self.heap(run_dir, s)
+        readings = {"angle_of_repose": heap.angle_deg, "angle_spread": heap.angle_std_deg,
+                    "heap_height": heap.height, "r98": heap.r98, "height_angle": heap.height_angle_deg,
+                    "particles_on_plate": float(heap.n_particles), "settle_time": final["time"]}
+        # a heap too flat for slopes in most sectors still has a height, R98 and mass
+        return {k: v for k, v in readings.items() if math.isfinite(v)}

@@ -35,13 +35,10 @@ from pydantic import Field
 from ..decks import meshes
 from ..materials import rayleigh_time
 from ..responses import lab
-from .common import RunFailed, TestSettings, mark_values, marks
+from .base import M, ONE, S, BenchTest, DeckInputs, TestSettings
+from .common import RunFailed, mark_values, marks
 from .trajectory import read_trajectory
 
-RESPONSES = ("roll_distance", "rolling_friction", "rolling_friction_eq12", "rolled", "slope_slip",
-             "stop_time")
-SETTINGS = ("slope_angle_deg", "slope_length", "floor_length", "timestep_fraction", "stop_speed",
-            "max_time")
 
 G = 9.81
 NO_SLIP = 0.02      # |v - omega R| below this fraction of v counts as rolling on the flat
@@ -56,7 +53,6 @@ class Settings(TestSettings):
     timestep_fraction: float = Field(default=0.2, gt=0, le=0.45, description="of the Rayleigh time")
     stop_speed: float = Field(default=0.002, gt=0, description="ball speed counted as stopped, m/s")
     max_time: float = Field(default=8.0, gt=0)
-    rolling_model: Literal["epsd2", "cdt"] = "epsd2"
 
 
 def _floor_length(s: Settings, mu_r: float) -> float:
@@ -64,60 +60,6 @@ def _floor_length(s: Settings, mu_r: float) -> float:
         return s.floor_length
     ideal = lab.roll_distance(mu_r, s.slope_length, s.slope_angle_deg)
     return float(min(3.0, max(0.1, 2.0 * ideal + 0.05)))
-
-
-def build(s: Settings, material, contact, seeds: tuple[int, int, int]) -> tuple[dict, dict[str, str]]:
-    """Deck context and the slope mesh for one roll."""
-    r = material.radius
-    th = math.radians(s.slope_angle_deg)
-    c, sn = math.cos(th), math.sin(th)
-    dt = s.timestep_fraction * rayleigh_time(r, material.density, material.shear_modulus, material.poisson)
-    floor = _floor_length(s, contact.rolling[1])
-    up = s.slope_length + 4.0 * r                         # slope mesh length along the slope
-    # (0, 1, 0) x (-cos, 0, sin) = (sin, 0, cos): the outward normal
-    slope = meshes.parallelogram((0.0, -4.0 * r, 0.0), (0.0, 8.0 * r, 0.0), (-up * c, 0.0, up * sn))
-    contact_point = np.array([-s.slope_length * c, s.slope_length * sn])
-    start = contact_point + r * np.array([sn, c])
-    chunk_time = 0.02
-    ctx = contact.context() | {
-        "rolling_model": s.rolling_model,
-        "box_x": [-up * c - 2.0 * r, floor + 0.05 + 2.0 * r], "box_y": [-5.0 * r, 5.0 * r],
-        "box_z": [-2.0 * r, up * sn + 3.0 * r],
-        "skin": r, "timestep": dt, "radius": r, "density": material.density,
-        "start": [float(start[0]), float(start[1])],
-        "print_every": max(1, round(1e-3 / dt)), "thermo_every": max(1, round(0.1 / dt)),
-        "chunk_steps": max(1, round(chunk_time / dt)), "floor_end": floor - 2.0 * r,
-        "min_time": 0.05, "max_time": s.max_time, "stop_speed": s.stop_speed,
-    }
-    return ctx, {"slope.stl": meshes.to_stl(slope, "slope")}
-
-
-def parse(run_dir: Path, s: Settings) -> dict[str, float]:
-    """Roll distance, deceleration on the flat and the slope's slip from the trajectory."""
-    m = marks(run_dir)
-    if "final" not in m or "ball" not in m:
-        raise RunFailed("missing_output", "the deck did not reach its final print")
-    final, r = mark_values(m["final"]), mark_values(m["ball"])["radius"]
-    if final["state"] == 2:
-        raise RunFailed("ran_off", f"the ball reached the end of the floor at {final['time']:.2f} s")
-    if final["state"] != 1:
-        raise RunFailed("not_stopped", f"the ball still moved at {final['speed']:.3g} m/s at {final['time']:.2f} s")
-    traj = read_trajectory(run_dir, 6)
-    t, x, z, vx, vz, wy = traj.T
-    th = math.radians(s.slope_angle_deg)
-    roll = float(final["x"])
-    mu_flat = _flat_rolling_friction(t, x, z, vx, wy, r)
-    # on the slope: touching it (centre within R of the plane, above the floor) and moving
-    on_slope = (x * math.sin(th) + z * math.cos(th) < r) & (x < -r) & (z > 1.5 * r)
-    v_t = vx * math.cos(th) - vz * math.sin(th)
-    moving = on_slope & (v_t > 0.02)
-    slip = float(np.median(np.abs(v_t[moving] - r * wy[moving]) / v_t[moving])) if moving.sum() >= 3 else 1.0
-    out = {"roll_distance": roll,
-           "rolling_friction_eq12": lab.rolling_friction(s.slope_length, s.slope_angle_deg, max(roll, 0.0)),
-           "rolled": float(slip < 0.05), "slope_slip": slip, "stop_time": float(final["time"])}
-    if mu_flat is not None:
-        out["rolling_friction"] = mu_flat
-    return out
 
 
 def _flat_rolling_friction(t, x, z, vx, wy, r) -> float | None:
@@ -136,3 +78,65 @@ def _flat_rolling_friction(t, x, z, vx, wy, r) -> float | None:
         return None
     slope = np.polyfit(t[phase], vx[phase], 1)[0]
     return float(-slope * 7.0 / (5.0 * G))
+
+
+class InclineRoll(BenchTest):
+    """A ball rolled off a slope onto the flat: roll distance and rolling friction."""
+    name = "incline_roll"
+    Settings = Settings
+    responses = {"roll_distance": M, "rolling_friction": ONE, "rolling_friction_eq12": ONE, "rolled": ONE,
+                 "slope_slip": ONE, "stop_time": S}
+    failures = {"not_stopped": "the ball still moved at the end", "ran_off": "the ball ran off the floor"}
+
+    def build(self, s: Settings, inputs: DeckInputs) -> tuple[dict, dict[str, str]]:
+        """Deck context and the slope mesh for one roll."""
+        material, contact = inputs.material, inputs.contact()
+        r = material.radius
+        th = math.radians(s.slope_angle_deg)
+        c, sn = math.cos(th), math.sin(th)
+        dt = s.timestep_fraction * rayleigh_time(r, material.density, material.shear_modulus, material.poisson)
+        floor = _floor_length(s, contact.rolling[1])
+        up = s.slope_length + 4.0 * r                         # slope mesh length along the slope
+        # (0, 1, 0) x (-cos, 0, sin) = (sin, 0, cos): the outward normal
+        slope = meshes.parallelogram((0.0, -4.0 * r, 0.0), (0.0, 8.0 * r, 0.0), (-up * c, 0.0, up * sn))
+        contact_point = np.array([-s.slope_length * c, s.slope_length * sn])
+        start = contact_point + r * np.array([sn, c])
+        chunk_time = 0.02
+        ctx = contact.context() | {
+            "rolling_model": s.rolling_model,
+            "box_x": [-up * c - 2.0 * r, floor + 0.05 + 2.0 * r], "box_y": [-5.0 * r, 5.0 * r],
+            "box_z": [-2.0 * r, up * sn + 3.0 * r],
+            "skin": r, "timestep": dt, "radius": r, "density": material.density,
+            "start": [float(start[0]), float(start[1])],
+            "print_every": max(1, round(1e-3 / dt)), "thermo_every": max(1, round(0.1 / dt)),
+            "chunk_steps": max(1, round(chunk_time / dt)), "floor_end": floor - 2.0 * r,
+            "min_time": 0.05, "max_time": s.max_time, "stop_speed": s.stop_speed,
+        }
+        return ctx, {"slope.stl": meshes.to_stl(slope, "slope")}
+
+    def parse(self, run_dir: Path, s: Settings) -> dict[str, float]:
+        """Roll distance, deceleration on the flat and the slope's slip from the trajectory."""
+        m = marks(run_dir)
+        if "final" not in m or "ball" not in m:
+            raise RunFailed("missing_output", "the deck did not reach its final print")
+        final, r = mark_values(m["final"]), mark_values(m["ball"])["radius"]
+        if final["state"] == 2:
+            raise RunFailed("ran_off", f"the ball reached the end of the floor at {final['time']:.2f} s")
+        if final["state"] != 1:
+            raise RunFailed("not_stopped", f"the ball still moved at {final['speed']:.3g} m/s at {final['time']:.2f} s")
+        traj = read_trajectory(run_dir, 6)
+        t, x, z, vx, vz, wy = traj.T
+        th = math.radians(s.slope_angle_deg)
+        roll = float(final["x"])
+        mu_flat = _flat_rolling_friction(t, x, z, vx, wy, r)
+        # on the slope: touching it (centre within R of the plane, above the floor) and moving
+        on_slope = (x * math.sin(th) + z * math.cos(th) < r) & (x < -r) & (z > 1.5 * r)
+        v_t = vx * math.cos(th) - vz * math.sin(th)
+        moving = on_slope & (v_t > 0.02)
+        slip = float(np.median(np.abs(v_t[moving] - r * wy[moving]) / v_t[moving])) if moving.sum() >= 3 else 1.0
+        out = {"roll_distance": roll,
+               "rolling_friction_eq12": lab.rolling_friction(s.slope_length, s.slope_angle_deg, max(roll, 0.0)),
+               "rolled": float(slip < 0.05), "slope_slip": slip, "stop_time": float(final["time"])}
+        if mu_flat is not None:
+            out["rolling_friction"] = mu_flat
+        return out

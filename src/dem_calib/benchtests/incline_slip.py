@@ -38,12 +38,9 @@ import numpy as np
 from pydantic import Field
 
 from ..materials import rayleigh_time
-from .common import RunFailed, TestSettings, mark_values, marks
+from .base import DEG, ONE, BenchTest, DeckInputs, TestSettings
+from .common import RunFailed, mark_values, marks
 from .trajectory import read_trajectory
-
-RESPONSES = ("slip_angle", "static_friction")
-SETTINGS = ("tilt_rate_deg_s", "max_angle_deg", "raft_size", "sample", "slip_distance", "settle_time",
-            "timestep_fraction")
 
 
 class Settings(TestSettings):
@@ -56,47 +53,53 @@ class Settings(TestSettings):
     slip_distance: float = Field(default=0.01, gt=0, le=2.0, description="slide counted as slip, in radii")
     settle_time: float = Field(default=0.02, gt=0)
     timestep_fraction: float = Field(default=0.2, gt=0, le=0.45, description="of the Rayleigh time")
-    rolling_model: Literal["epsd2", "cdt"] = "epsd2"
 
 
-def build(s: Settings, material, contact, seeds: tuple[int, int, int]) -> tuple[dict, dict[str, str]]:
-    """Deck context for one tilt (the plate is a primitive wall: no mesh)."""
-    r = material.radius
-    dt = s.timestep_fraction * rayleigh_time(r, material.density, material.shear_modulus, material.poisson)
-    n = s.raft_size
-    pitch = 2.0 * r * 1.001
-    offsets = [(i - (n - 1) / 2.0) * pitch for i in range(n)]
-    positions = [[x, y] for x in offsets for y in offsets]
-    rate = math.radians(s.tilt_rate_deg_s)
-    settle_steps = max(1, round(s.settle_time / dt))
-    print_dt = math.radians(0.01) / rate               # a sample every 0.01 degrees
-    ctx = contact.context() | {
-        "rolling_model": s.rolling_model, "locked": s.sample == "locked",
-        "box_half": (n + 12) * r, "start_x": 0.0, "skin": r, "timestep": dt, "radius": r, "density": material.density,
-        "positions": positions, "settle_steps": settle_steps, "tilt_start": settle_steps * dt,
-        "tilt_rate": rate,
-        "max_angle": math.radians(s.max_angle_deg), "stop_distance": 2.0 * r,
-        "print_every": max(1, round(print_dt / dt)), "thermo_every": max(1, round(1.0 / dt)),
-        "chunk_steps": max(1, round(math.radians(0.5) / rate / dt)),
-    }
-    return ctx, {}
+class InclineSlip(BenchTest):
+    """A raft on a tilting plate: the slip angle and static friction."""
+    name = "incline_slip"
+    Settings = Settings
+    responses = {"slip_angle": DEG, "static_friction": ONE}
+    failures = {"no_slip": "the raft did not slip before max_angle_deg"}
 
+    def build(self, s: Settings, inputs: DeckInputs) -> tuple[dict, dict[str, str]]:
+        """Deck context for one tilt (the plate is a primitive wall: no mesh)."""
+        material, contact = inputs.material, inputs.contact()
+        r = material.radius
+        dt = s.timestep_fraction * rayleigh_time(r, material.density, material.shear_modulus, material.poisson)
+        n = s.raft_size
+        pitch = 2.0 * r * 1.001
+        offsets = [(i - (n - 1) / 2.0) * pitch for i in range(n)]
+        positions = [[x, y] for x in offsets for y in offsets]
+        rate = math.radians(s.tilt_rate_deg_s)
+        settle_steps = max(1, round(s.settle_time / dt))
+        print_dt = math.radians(0.01) / rate               # a sample every 0.01 degrees
+        ctx = contact.context() | {
+            "rolling_model": s.rolling_model, "locked": s.sample == "locked",
+            "box_half": (n + 12) * r, "start_x": 0.0, "skin": r, "timestep": dt, "radius": r, "density": material.density,
+            "positions": positions, "settle_steps": settle_steps, "tilt_start": settle_steps * dt,
+            "tilt_rate": rate,
+            "max_angle": math.radians(s.max_angle_deg), "stop_distance": 2.0 * r,
+            "print_every": max(1, round(print_dt / dt)), "thermo_every": max(1, round(1.0 / dt)),
+            "chunk_steps": max(1, round(math.radians(0.5) / rate / dt)),
+        }
+        return ctx, {}
 
-def parse(run_dir: Path, s: Settings) -> dict[str, float]:
-    """The tilt at which the raft has slid `slip_distance` radii, and its tangent."""
-    m = marks(run_dir)
-    if "final" not in m or "raft" not in m:
-        raise RunFailed("missing_output", "the deck did not reach its final print")
-    final, r = mark_values(m["final"]), mark_values(m["raft"])["radius"]
-    if final["state"] != 1:
-        raise RunFailed("no_slip", f"the sample had not slid at {math.degrees(final['phi']):.1f} deg")
-    _, phi, disp = read_trajectory(run_dir, 3).T
-    disp = disp - disp[0]
-    threshold = s.slip_distance * r
-    above = np.flatnonzero(disp > threshold)
-    if len(above) == 0 or above[0] == 0:
-        raise RunFailed("no_slip", "no slip in the printed trajectory")
-    i = above[0]
-    f = (threshold - disp[i - 1]) / (disp[i] - disp[i - 1])
-    angle = math.degrees(phi[i - 1] + f * (phi[i] - phi[i - 1]))
-    return {"slip_angle": angle, "static_friction": math.tan(math.radians(angle))}
+    def parse(self, run_dir: Path, s: Settings) -> dict[str, float]:
+        """The tilt at which the raft has slid `slip_distance` radii, and its tangent."""
+        m = marks(run_dir)
+        if "final" not in m or "raft" not in m:
+            raise RunFailed("missing_output", "the deck did not reach its final print")
+        final, r = mark_values(m["final"]), mark_values(m["raft"])["radius"]
+        if final["state"] != 1:
+            raise RunFailed("no_slip", f"the sample had not slid at {math.degrees(final['phi']):.1f} deg")
+        _, phi, disp = read_trajectory(run_dir, 3).T
+        disp = disp - disp[0]
+        threshold = s.slip_distance * r
+        above = np.flatnonzero(disp > threshold)
+        if len(above) == 0 or above[0] == 0:
+            raise RunFailed("no_slip", "no slip in the printed trajectory")
+        i = above[0]
+        f = (threshold - disp[i - 1]) / (disp[i] - disp[i - 1])
+        angle = math.degrees(phi[i - 1] + f * (phi[i] - phi[i - 1]))
+        return {"slip_angle": angle, "static_friction": math.tan(math.radians(angle))}

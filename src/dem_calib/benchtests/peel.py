@@ -45,13 +45,9 @@ from pydantic import Field
 from ..decks import meshes
 from ..materials import rayleigh_time, sphere_mass
 from ..responses.dump import read_dump
-from .common import RunFailed, TestSettings, mark_values, marks, read_samples
+from .base import M, N, BenchTest, DeckInputs, TestSettings
+from .common import RunFailed, mark_values, marks, read_samples
 
-RESPONSES = ("peel_force", "peel_force_mean", "normal_load", "resting_load", "cover_weight",
-             "cover_depth")
-SETTINGS = ("strip_length", "strip_width", "burial_depth", "base_depth", "pull_speed",
-            "pull_angle_deg", "pull_distance", "bed_margin", "sample_distance",
-            "timestep_fraction", "settle_speed", "max_settle_time", "grain_radius")
 
 G = 9.81
 PACKING_AT_INSERTION = 0.3   # solid fraction insert/pack reaches in a fill region
@@ -77,7 +73,6 @@ class Settings(TestSettings):
     timestep_fraction: float = Field(default=0.3, gt=0, le=0.45, description="of the Rayleigh time")
     settle_speed: float = Field(default=0.005, gt=0, description="mean grain speed counted as settled, m/s")
     max_settle_time: float = Field(default=1.5, gt=0, description="for the base and for the cover, s")
-    rolling_model: Literal["epsd2", "cdt"] = "epsd2"
     grain_radius: float | None = Field(default=None, gt=0, description=(
         "soil grain radius, m; default the material's. Coarser grains (coarse-graining) make a "
         "lab-size strip affordable: the peel force follows the cover's weight, not the grain size"))
@@ -94,50 +89,6 @@ def strip_corner(s: Settings) -> tuple[float, float, float]:
     """(x, y, z) of the strip's lower-x, lower-y corner (m): it spans the bed's period in x
     and lies at `base_depth` above the floor."""
     return -s.strip_length / 2.0, -s.strip_width / 2.0, s.base_depth
-
-
-def build(s: Settings, material, contact, seeds: tuple[int, int, int]) -> tuple[dict, dict[str, str]]:
-    """Deck context and the strip mesh for one peel."""
-    r = s.grain_radius or material.radius
-    if min(s.burial_depth, s.base_depth) < 2.0 * r:
-        raise ValueError(f"burial and base depths must be at least a grain diameter ({2 * r} m)")
-    if min(s.strip_length, s.strip_width) < 4.0 * r:
-        raise ValueError(f"the strip must be at least 2 grain diameters ({4 * r} m) on a side")
-    direction = _direction(s)
-    if s.pull_distance * direction[0] > MAX_SLIDE * s.strip_length:
-        raise ValueError(f"a pull of {s.pull_distance} m at {s.pull_angle_deg} degrees slides the strip "
-                         f"more than {MAX_SLIDE} of its length: its mesh would leave the bed")
-    dt = s.timestep_fraction * rayleigh_time(r, material.density, material.shear_modulus, material.poisson)
-    x0, y0, z_strip = strip_corner(s)
-    width_y = s.strip_width + 2.0 * s.bed_margin
-    area = s.strip_length * width_y
-    v_grain = sphere_mass(r, 1.0)
-    grains = lambda height: int(round(height * area * PACKING_SETTLED / v_grain))
-    n_base = grains(z_strip + r)                      # a grain above the strip: it rests on soil
-    n_total = grains(z_strip + s.burial_depth)
-    base_fill_top = 2.0 * r + (z_strip + r) * PACKING_SETTLED / PACKING_AT_INSERTION
-    cover_bottom = z_strip + 3.0 * r
-    cover_fill_top = cover_bottom + 2.0 * r + (n_total - n_base) * v_grain / (PACKING_AT_INSERTION * area)
-    strip_top = z_strip + s.pull_distance * direction[1]
-    sample_steps = max(1, round(s.sample_distance / s.pull_speed / dt))
-    pull_steps = sample_steps * max(1, math.ceil(s.pull_distance / s.sample_distance))
-    ctx = contact.context() | {
-        "rolling_model": s.rolling_model,
-        "box_x": [x0, x0 + s.strip_length], "box_y": [-width_y / 2.0, width_y / 2.0],
-        "box_z": [-2.0 * r, max(base_fill_top, cover_fill_top, strip_top) + 4.0 * r],
-        "skin": r, "timestep": dt, "radius": r, "density": material.density,
-        "seed": seeds[0], "seed_template": seeds[1], "seed_distribution": seeds[2],
-        "check_every": 1000, "thermo_every": 2000, "chunk_steps": max(1, int(0.05 / dt)),
-        "n_base": n_base, "n_total": n_total, "base_fill_top": base_fill_top,
-        "cover_fill": [cover_bottom, cover_fill_top], "max_settle_time": s.max_settle_time,
-        "strip_z": z_strip, "cut_y": [y0 - r, y0 + s.strip_width + r],
-        "ke_threshold_base": n_base * 0.5 * sphere_mass(r, material.density) * s.settle_speed ** 2,
-        "ke_threshold": n_total * 0.5 * sphere_mass(r, material.density) * s.settle_speed ** 2,
-        "pull_distance": s.pull_distance, "pull_velocity": list(s.pull_speed * direction),
-        "sample_steps": sample_steps, "rest_steps": 5 * sample_steps, "pull_steps": pull_steps,
-    }
-    strip = meshes.parallelogram((x0, y0, z_strip), (s.strip_length, 0.0, 0.0), (0.0, s.strip_width, 0.0))
-    return ctx, {"strip.stl": meshes.to_stl(strip, "strip")}
 
 
 def read_force(run_dir: Path) -> np.ndarray:
@@ -160,22 +111,74 @@ def cover_of(bed, s: Settings, radius: float) -> tuple[float, float]:
     return G * float(over["mass"].sum()), float(surface - z_strip)
 
 
-def parse(run_dir: Path, s: Settings) -> dict[str, float]:
-    """Peel force and loads from the force samples; cover from the bed before the pull."""
-    m = marks(run_dir)
-    if "final" not in m or "pull" not in m or "bed" not in m:
-        raise RunFailed("missing_output", "the deck did not reach its final print")
-    if mark_values(m["bed"])["settled"] < 1:
-        raise RunFailed("not_settled", "the bed had not settled before the pull")
-    t, fx, _, fz = read_force(run_dir).T
-    pull_start = mark_values(m["pull"])["start"]
-    d = _direction(s)
-    against = -(fx * d[0] + fz * d[1])          # the grains' force on the strip against the pull
-    pulling, resting = t > pull_start, t < pull_start
-    if pulling.sum() < 2 or resting.sum() < 1:
-        raise RunFailed("missing_output", "too few force samples before or during the pull")
-    bed = read_dump(run_dir / "bed.dump").atoms
-    weight, depth = cover_of(bed, s, float(bed.radius.max()))
-    return {"peel_force": float(against[pulling].max()), "peel_force_mean": float(against[pulling].mean()),
-            "normal_load": float(-fz[pulling].mean()), "resting_load": float(-fz[resting].mean()),
-            "cover_weight": weight, "cover_depth": depth}
+class Peel(BenchTest):
+    """A buried film strip drawn out of settled soil: the peel force."""
+    name = "peel"
+    Settings = Settings
+    responses = {"peel_force": N, "peel_force_mean": N, "normal_load": N, "resting_load": N, "cover_weight": N,
+                 "cover_depth": M}
+    failures = {"not_buried": "the strip has no soil cover", "not_settled": "the bed still moved at its time limit"}
+
+    def build(self, s: Settings, inputs: DeckInputs) -> tuple[dict, dict[str, str]]:
+        """Deck context and the strip mesh for one peel."""
+        material, contact, seeds = inputs.material, inputs.contact(), inputs.seeds
+        r = s.grain_radius or material.radius
+        if min(s.burial_depth, s.base_depth) < 2.0 * r:
+            raise ValueError(f"burial and base depths must be at least a grain diameter ({2 * r} m)")
+        if min(s.strip_length, s.strip_width) < 4.0 * r:
+            raise ValueError(f"the strip must be at least 2 grain diameters ({4 * r} m) on a side")
+        direction = _direction(s)
+        if s.pull_distance * direction[0] > MAX_SLIDE * s.strip_length:
+            raise ValueError(f"a pull of {s.pull_distance} m at {s.pull_angle_deg} degrees slides the strip "
+                             f"more than {MAX_SLIDE} of its length: its mesh would leave the bed")
+        dt = s.timestep_fraction * rayleigh_time(r, material.density, material.shear_modulus, material.poisson)
+        x0, y0, z_strip = strip_corner(s)
+        width_y = s.strip_width + 2.0 * s.bed_margin
+        area = s.strip_length * width_y
+        v_grain = sphere_mass(r, 1.0)
+        grains = lambda height: int(round(height * area * PACKING_SETTLED / v_grain))
+        n_base = grains(z_strip + r)                      # a grain above the strip: it rests on soil
+        n_total = grains(z_strip + s.burial_depth)
+        base_fill_top = 2.0 * r + (z_strip + r) * PACKING_SETTLED / PACKING_AT_INSERTION
+        cover_bottom = z_strip + 3.0 * r
+        cover_fill_top = cover_bottom + 2.0 * r + (n_total - n_base) * v_grain / (PACKING_AT_INSERTION * area)
+        strip_top = z_strip + s.pull_distance * direction[1]
+        sample_steps = max(1, round(s.sample_distance / s.pull_speed / dt))
+        pull_steps = sample_steps * max(1, math.ceil(s.pull_distance / s.sample_distance))
+        ctx = contact.context() | {
+            "rolling_model": s.rolling_model,
+            "box_x": [x0, x0 + s.strip_length], "box_y": [-width_y / 2.0, width_y / 2.0],
+            "box_z": [-2.0 * r, max(base_fill_top, cover_fill_top, strip_top) + 4.0 * r],
+            "skin": r, "timestep": dt, "radius": r, "density": material.density,
+            "seed": seeds[0], "seed_template": seeds[1], "seed_distribution": seeds[2],
+            "check_every": 1000, "thermo_every": 2000, "chunk_steps": max(1, int(0.05 / dt)),
+            "n_base": n_base, "n_total": n_total, "base_fill_top": base_fill_top,
+            "cover_fill": [cover_bottom, cover_fill_top], "max_settle_time": s.max_settle_time,
+            "strip_z": z_strip, "cut_y": [y0 - r, y0 + s.strip_width + r],
+            "ke_threshold_base": n_base * 0.5 * sphere_mass(r, material.density) * s.settle_speed ** 2,
+            "ke_threshold": n_total * 0.5 * sphere_mass(r, material.density) * s.settle_speed ** 2,
+            "pull_distance": s.pull_distance, "pull_velocity": list(s.pull_speed * direction),
+            "sample_steps": sample_steps, "rest_steps": 5 * sample_steps, "pull_steps": pull_steps,
+        }
+        strip = meshes.parallelogram((x0, y0, z_strip), (s.strip_length, 0.0, 0.0), (0.0, s.strip_width, 0.0))
+        return ctx, {"strip.stl": meshes.to_stl(strip, "strip")}
+
+    def parse(self, run_dir: Path, s: Settings) -> dict[str, float]:
+        """Peel force and loads from the force samples; cover from the bed before the pull."""
+        m = marks(run_dir)
+        if "final" not in m or "pull" not in m or "bed" not in m:
+            raise RunFailed("missing_output", "the deck did not reach its final print")
+        if mark_values(m["bed"])["settled"] < 1:
+            raise RunFailed("not_settled", "the bed had not settled before the pull")
+        t, fx, _, fz = read_force(run_dir).T
+        pull_start = mark_values(m["pull"])["start"]
+        d = _direction(s)
+        against = -(fx * d[0] + fz * d[1])          # the grains' force on the strip against the pull
+        pulling, resting = t > pull_start, t < pull_start
+        if pulling.sum() < 2 or resting.sum() < 1:
+            raise RunFailed("missing_output", "too few force samples before or during the pull")
+        bed = read_dump(run_dir / "bed.dump").atoms
+        weight, depth = cover_of(bed, s, float(bed.radius.max()))
+        return {"peel_force": float(against[pulling].max()), "peel_force_mean": float(against[pulling].mean()),
+                "normal_load": float(-fz[pulling].mean()), "resting_load": float(-fz[resting].mean()),
+                "cover_weight": weight, "cover_depth": depth}

@@ -32,9 +32,9 @@ def execute(spec: RunSpec, root: Path, launcher: Launcher, timeout_s: float,
     failure = classify_failure(run_dir, outcome)
     responses = {}
     if failure is None:
-        module = bench_test(spec.template)
+        test = bench_test(spec.template)
         try:
-            responses = module.parse(run_dir, module.Settings.model_validate(spec.settings))
+            responses = test.parse(run_dir, test.Settings.model_validate(spec.settings))
         except RunFailed as exc:
             failure = (exc.kind, exc.reason)
         except (ValueError, OSError) as exc:

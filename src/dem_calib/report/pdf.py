@@ -154,13 +154,12 @@ def _heap_pages(pdf: PdfPages, result) -> None:
     done = runs[runs.status == "done"]
     pick = done[done.stage == done.stage.iloc[-1]].head(4) if len(done) else done
     for row in pick.itertuples():
-        test = result.campaign.tests[row.test]
-        module = bench_test(test.template)
-        if not hasattr(module, "heap_of"):
-            continue
+        settings = result.campaign.tests[row.test]
         try:
-            heap = module.heap_of(Path(result.out) / "runs" / row.key, test)
+            heap = bench_test(settings.template).heap(Path(result.out) / "runs" / row.key, settings)
         except (OSError, ValueError):
+            continue
+        if heap is None:
             continue
         fig = plot_heap_profile(heap, title=f"{row.stage} point {row.point} replicate {row.replicate} ({row.key})")
         pdf.savefig(fig)

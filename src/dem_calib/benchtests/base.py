@@ -1,0 +1,133 @@
+"""The bench-test contract: what every bench test declares and does.
+
+A bench test is a template plus a parser, as ASE's file-I/O calculators are: it says what
+to write into a run directory (`build`, rendered by `files`) and what to read back from a
+finished one (`parse`). It never launches anything; how LIGGGHTS runs on this machine is
+the launcher's business (`execution.launcher`). A subclass with a `name` registers itself;
+`tests/test_bench_conformance.py` checks every registered test against this contract.
+
+Adding a bench test: its module here (a `TestSettings` subclass and a `BenchTest`
+subclass), its template `templates/<name>.j2`, a campaign that uses it and its real-binary
+test. Nothing else needs to know it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, ClassVar, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, model_serializer
+
+from ..decks.render import render
+from .common import Contact, contact
+
+#: test name -> the bench test (every subclass of BenchTest with a name)
+REGISTRY: dict[str, "BenchTest"] = {}
+
+#: units of responses, by the words their names use; a response's unit is declared with it
+DEG, M, S, N, NM, ONE, COUNT = "deg", "m", "s", "N", "N m", "1", "count"
+
+#: failure kinds every parser may raise (a test adds its own in `failures`)
+COMMON_FAILURES = {"missing_output": "an output file the parser needs is absent or short"}
+
+
+class TestSettings(BaseModel):
+    """Settings shared by every bench test: the test's template, which material is tested
+    against which wall, and the rolling-resistance model."""
+    model_config = ConfigDict(extra="forbid", frozen=True)
+    material: str
+    wall: str = "steel"
+    rolling_model: Literal["epsd2", "cdt"] = Field(default="epsd2", description="rolling resistance model")
+    #: settings added after runs were first keyed, with the value that means "as before":
+    #: at that value they are left out of the dump, so of the run key, and campaigns from
+    #: before keep their finished runs
+    KEYLESS_DEFAULTS: ClassVar[dict] = {}
+
+    @model_serializer(mode="wrap")
+    def _earlier_runs_keep_their_keys(self, handler):
+        out = handler(self)
+        for name, value in self.KEYLESS_DEFAULTS.items():
+            if out.get(name, value) == value:
+                out.pop(name, None)
+        return out
+
+
+class MissingInteraction(ValueError):
+    """A deck needs the contact values of a material pair the campaign does not declare."""
+
+
+@dataclass(frozen=True)
+class DeckInputs:
+    """What a deck is built from besides the test's settings: the materials by role
+    (`material`, `wall`, and any other role the test declares), their declared pair values
+    by pair name (LIGGGHTS' rolling convention) and the run's three prime seeds."""
+    names: dict[str, str]                 # role -> material name
+    materials: dict[str, Any]             # role -> config.Material
+    pair_values: dict[str, dict]          # '<a>-<b>' -> {restitution, static_friction, ...}
+    seeds: tuple[int, int, int]
+
+    @property
+    def material(self):
+        return self.materials["material"]
+
+    def pair(self, a: str, b: str) -> dict:
+        """Pair values between the materials of roles a and b (either order)."""
+        x, y = self.names[a], self.names[b]
+        for name in (f"{x}-{y}", f"{y}-{x}"):
+            if name in self.pair_values:
+                return self.pair_values[name]
+        raise MissingInteraction(f"no interaction declared between {x} and {y} (add {x}-{y} under interactions)")
+
+    def contact(self, particle: str = "material", wall: str = "wall", wall_wall: str | None = None) -> Contact:
+        """The two-type contact table of `particle` grains against `wall` (wall-wall values:
+        the pair of `wall_wall` with itself if given; they never act)."""
+        ww = self.pair(wall_wall, wall_wall) if wall_wall else None
+        return contact(self.materials[particle], self.materials[wall], self.pair(particle, particle),
+                       self.pair(particle, wall), ww)
+
+
+class BenchTest:
+    """A bench test. Subclasses set the class attributes and implement `build` and `parse`."""
+    #: registry key, template name (`templates/<name>.j2`) and `template:` in campaign files
+    name: ClassVar[str]
+    #: its settings model (a TestSettings with `template: Literal[name]`)
+    Settings: ClassVar[type[TestSettings]]
+    #: response name -> unit (SI; "deg" for angles, "1" for ratios, "count")
+    responses: ClassVar[dict[str, str]]
+    #: settings naming a material, besides `material` and `wall` (e.g. a buried film)
+    extra_roles: ClassVar[tuple[str, ...]] = ()
+    #: failure kinds its parser raises (RunFailed.kind) -> what they mean
+    failures: ClassVar[dict[str, str]] = {}
+
+    def __init_subclass__(cls, **kwargs):
+        super().__init_subclass__(**kwargs)
+        if "name" in cls.__dict__:
+            REGISTRY[cls.name] = cls()
+
+    def roles(self, s: TestSettings) -> dict[str, str]:
+        """role -> material name of a test's settings."""
+        out = {"material": s.material, "wall": s.wall}
+        return out | {r: getattr(s, r) for r in self.extra_roles if getattr(s, r, None) is not None}
+
+    def build(self, s: TestSettings, inputs: DeckInputs) -> tuple[dict, dict[str, str]]:
+        """The deck's template context (numbers and allowed words only) and its mesh files;
+        a ValueError when the settings describe an impossible geometry."""
+        raise NotImplementedError
+
+    def parse(self, run_dir: Path, s: TestSettings) -> dict[str, float]:
+        """Responses of a finished run; RunFailed (a kind of `failures`) when it has none."""
+        raise NotImplementedError
+
+    def heap(self, run_dir: Path, s: TestSettings):
+        """The settled heap (`responses.angle_of_repose.HeapAngle`) for the report, or None
+        for a test that builds no heap."""
+        return None
+
+    def files(self, s: TestSettings, inputs: DeckInputs) -> dict[str, str]:
+        """Every input file of a run: the rendered, linted deck and the meshes."""
+        context, meshes = self.build(s, inputs)
+        return {"in.deck": render(self.name, context)} | meshes
+
+    def all_failures(self) -> dict[str, str]:
+        return COMMON_FAILURES | self.failures

@@ -8,7 +8,7 @@ from pathlib import Path
 from dem_calib.config import load_campaign
 from dem_calib.build import build_run
 from dem_calib.design import stage_designs
-from dem_calib.runner import case_label, case_of
+from dem_calib.measurements import case_label, case_of
 from dem_calib.space import FactorSpace
 
 CAMPAIGNS = Path(__file__).resolve().parents[1] / "campaigns"

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from .benchtests import bench_test
 from .benchtests.base import DeckInputs
-from .config import Campaign
+from .schema import Campaign
 from .execution.runspec import RunSpec
 from .materials import prime_seed
 

@@ -13,7 +13,9 @@ from pathlib import Path
 import click
 from pydantic import ValidationError
 
-from .config import CampaignError, load_campaign
+from .config import load_campaign
+
+from .source import CampaignError
 from .decks.render import DeckError
 from .execution.launcher import EngineMissing
 from .execution.store import StoreBusy
@@ -333,7 +335,7 @@ def _run_and_report(c, out: Path, jobs, executor) -> None:
 def diagnose(folder, jobs):
     """Close the loop on the finished campaign in FOLDER: misfit, candidate effects,
     loop.json. Every finished run is reused; a loop stage is added if the campaign had none."""
-    from .config import Campaign, LoopStage
+    from .schema import Campaign, LoopStage
     from .execution.local import LocalExecutor
     from .execution.store import read_json
     data = read_json(Path(folder) / "campaign.json")

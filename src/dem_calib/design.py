@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from .config import BoxBehnkenStage, Campaign, PlackettBurmanStage
+from .schema import BoxBehnkenStage, Campaign, PlackettBurmanStage
 from .doe import box_behnken, plackett_burman
 from .pipeline import design_runs
 from .space import FactorSpace

@@ -15,7 +15,7 @@ import pandas as pd
 
 from .analysis.response_surface import fit_response_surface
 from .analysis.target import solve_target, solve_targets
-from .config import (BoxBehnkenStage, Campaign, LoopStage, PlackettBurmanStage,
+from .schema import (BoxBehnkenStage, Campaign, LoopStage, PlackettBurmanStage,
                      SteepestAscentStage, VerifyStage)
 from .doe.box_behnken import box_behnken
 from .doe.plackett_burman import plackett_burman, screening_effects
@@ -25,7 +25,8 @@ from .execution.launcher import Launcher
 from .execution.local import LocalExecutor
 from .loop.stage import close_loop
 from .progress import Progress
-from .runner import Runner, calibration_targets, case_label, case_of
+from .measurements import calibration_targets, case_label, case_of
+from .runner import Runner
 from .space import FactorSpace
 
 #: seed indices of verification runs start here, apart from design runs

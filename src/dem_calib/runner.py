@@ -9,35 +9,15 @@ from pathlib import Path
 
 import pandas as pd
 
-from .config import Campaign
+from .schema import Campaign
 from .build import build_run
 from .execution.launcher import Launcher
+from .measurements import calibration_targets, case_label, measurement_cases
 from .progress import Progress
 from .space import FactorSpace
 
 #: a retry of a failed run moves its seed index by this much
 RETRY_SEED_STRIDE = 1_000_000
-
-
-def calibration_targets(campaign: Campaign) -> list:
-    """The measurements a calibration solves for (held-out ones only validate, and
-    `target: false` ones are only checked)."""
-    return [m for m in campaign.measurements if m.target and not m.held_out]
-
-
-def measurement_cases(measurements) -> list[tuple[str, tuple]]:
-    """Distinct (test, conditions) of the measurements, in their order: what must be run."""
-    return list(dict.fromkeys(case_of(m) for m in measurements))
-
-
-def case_of(m) -> tuple[str, tuple]:
-    return m.test, tuple(sorted(m.conditions.items()))
-
-
-def case_label(case: tuple[str, tuple]) -> str:
-    """'funnel' or 'funnel[plate_radius=0.025]': the `case` column of runs.csv."""
-    test, conditions = case
-    return f"{test}[{','.join(f'{k}={v}' for k, v in conditions)}]" if conditions else test
 
 
 @dataclass(frozen=True)

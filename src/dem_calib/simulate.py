@@ -6,7 +6,9 @@ from pathlib import Path
 
 from pydantic import ValidationError
 
-from .config import PROPERTIES, Campaign, CampaignError
+from .schema import Campaign, PROPERTIES
+
+from .source import CampaignError
 from .build import build_run
 from .execution.launcher import Launcher
 from .execution.run import execute

@@ -17,14 +17,14 @@ from typing import Annotated, Literal, Union
 from pydantic import Field, ValidationError, field_validator, model_validator
 
 from .analysis.terms import LETTERS, model_terms, term_label
-from .config import CampaignError, _Strict, field_error, read_yaml
+from .source import Strict, field_error, read_yaml
 
 ANOVA_COLUMNS = ("sum_sq", "df", "F", "p")
 ANOVA_ROWS = ("Model", "Residual", "Lack of fit", "Pure error", "Cor total")
 STATISTICS = ("r2", "adj_r2", "pred_r2")
 
 
-class RunTable(_Strict):
+class RunTable(Strict):
     """A run table of the study (CSV next to the study file), fitted as dem-calib's `fit`
     command fits it: factor columns in actual units with their values at coded -1 and +1."""
     file: str
@@ -49,7 +49,7 @@ class RunTable(_Strict):
 Outputs = Annotated[list[str], Field(min_length=1)]
 
 
-class _FromOutput(_Strict):
+class _FromOutput(Strict):
     output: Outputs = Field(description="output names (campaign names), the first one holding the value wins")
 
     @field_validator("output", mode="before")
@@ -78,7 +78,7 @@ class SimulatedSource(_FromOutput):
     response: str
 
 
-class FitSource(_Strict):
+class FitSource(Strict):
     """A number of dem-calib's fit of a run table: an ANOVA cell, a fit statistic, or the
     surface's prediction at actual factor values."""
     kind: Literal["fit"]
@@ -97,7 +97,7 @@ class FitSource(_Strict):
         return self
 
 
-class NoSource(_Strict):
+class NoSource(Strict):
     """dem-calib has no counterpart yet; `reason` says why."""
     kind: Literal["none"]
     reason: str
@@ -107,7 +107,7 @@ Source = Annotated[Union[ParameterSource, VerificationSource, SimulatedSource, F
                    Field(discriminator="kind")]
 
 
-class Row(_Strict):
+class Row(Strict):
     quantity: str
     section: str
     unit: str = ""
@@ -137,7 +137,7 @@ def printed_number(value: Printed) -> tuple[float | None, str | None]:
     return number, text
 
 
-class PublishedAnova(_Strict):
+class PublishedAnova(Strict):
     """A published ANOVA table, term by term as printed, and the run table it analyses."""
     name: str
     section: str
@@ -159,7 +159,7 @@ class PublishedAnova(_Strict):
         return v
 
 
-class Study(_Strict):
+class Study(Strict):
     study: str = Field(description="the citation")
     rolling_friction_convention: Literal["liggghts", "edem"] = Field(
         description="the convention of the study's rolling-friction values")

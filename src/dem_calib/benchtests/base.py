@@ -36,6 +36,7 @@ class TestSettings(BaseModel):
     """Settings shared by every bench test: the test's template, which material is tested
     against which wall, and the rolling-resistance model."""
     model_config = ConfigDict(extra="forbid", frozen=True)
+    __test__ = False                    # not a pytest class
     material: str
     wall: str = "steel"
     rolling_model: Literal["epsd2", "cdt"] = Field(default="epsd2", description="rolling resistance model")
@@ -99,6 +100,8 @@ class BenchTest:
     extra_roles: ClassVar[tuple[str, ...]] = ()
     #: failure kinds its parser raises (RunFailed.kind) -> what they mean
     failures: ClassVar[dict[str, str]] = {}
+    #: the deck has no random insertion: seed replicates are identical runs
+    deterministic: ClassVar[bool] = False
 
     def __init_subclass__(cls, **kwargs):
         super().__init_subclass__(**kwargs)

@@ -76,6 +76,7 @@ class Collision(BenchTest):
     """A particle dropped onto a 45-degree plate: restitution and the lab's landing readings."""
     name = "collision"
     Settings = Settings
+    deterministic = True
     responses = {"restitution": ONE, "speed_ratio": ONE, "tangential_ratio": ONE, "landing_distance": M,
                  "flight_time": S, "clears_plate": ONE, "contact_time": S}
     failures = {"no_impact": "the particle never touched the plate, or started touching it",

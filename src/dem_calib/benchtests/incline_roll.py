@@ -84,6 +84,7 @@ class InclineRoll(BenchTest):
     """A ball rolled off a slope onto the flat: roll distance and rolling friction."""
     name = "incline_roll"
     Settings = Settings
+    deterministic = True
     responses = {"roll_distance": M, "rolling_friction": ONE, "rolling_friction_eq12": ONE, "rolled": ONE,
                  "slope_slip": ONE, "stop_time": S}
     failures = {"not_stopped": "the ball still moved at the end", "ran_off": "the ball ran off the floor"}

@@ -59,6 +59,7 @@ class InclineSlip(BenchTest):
     """A raft on a tilting plate: the slip angle and static friction."""
     name = "incline_slip"
     Settings = Settings
+    deterministic = True
     responses = {"slip_angle": DEG, "static_friction": ONE}
     failures = {"no_slip": "the raft did not slip before max_angle_deg"}
 

@@ -24,10 +24,11 @@ from ..analysis.target import solve_targets
 from ..doe.box_behnken import box_behnken
 from ..doe.central_composite import central_composite
 from ..doe.coding import to_coded
-from ..runner import Job, calibration_targets, case_label, case_of, measurement_cases
+from ..measurements import calibration_targets, case_label, case_of, measurement_cases
+from ..runner import Job
 from ..space import FactorSpace
 from .attribution import combined_sigma, misfit, score, stats_within
-from .effects import candidates as effect_candidates
+from ..effects import candidates as effect_candidates
 
 #: seed indices of the loop's runs: base and probes share them, checks get fresh ones
 LOOP_SEED_BASE, CHECK_SEED_BASE, DESIGN_SEED_BASE = 200_000, 300_000, 400_000

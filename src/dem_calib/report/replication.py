@@ -19,7 +19,7 @@ import pandas as pd
 from matplotlib.backends.backend_pdf import PdfPages
 
 from ..analysis.table_fit import Factor, TableError, TableFit, fit_table
-from ..config import CampaignError
+from ..source import CampaignError
 from ..doe.coding import to_coded
 from ..execution.store import read_json
 from ..materials import edem_to_liggghts_rolling

@@ -1,0 +1,220 @@
+"""The campaign schema: a typed, validated campaign (pydantic v2) of materials, pair
+values, calibrated parameters, bench tests, measurements, stages and the engine."""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal, Union
+
+from pydantic import Field, ValidationError, field_validator, model_validator
+
+from .benchtests import SETTINGS_MODELS, responses_of
+from .effects import EFFECTS
+from .materials import MIN_RESTITUTION
+from .measurements import Measurement
+from .source import Strict
+
+PROPERTIES = ("restitution", "static_friction", "rolling_friction", "cohesion")
+
+
+class Material(Strict):
+    """Intrinsic properties (SI). `radius` for particle materials only."""
+    density: float = Field(gt=0, description="kg/m3")
+    poisson: float = Field(gt=0, lt=0.5)
+    shear_modulus: float = Field(gt=0, description="Pa")
+    radius: float | None = Field(default=None, gt=0, description="particle radius, m")
+
+
+class Interaction(Strict):
+    """Contact values of a material pair; a value listed under `parameters` is calibrated."""
+    restitution: float = Field(gt=MIN_RESTITUTION, le=1, description="LIGGGHTS needs 0.05 < e <= 1")
+    static_friction: float = Field(ge=0)
+    rolling_friction: float = Field(ge=0)
+    cohesion: float = Field(default=0.0, ge=0, description="cohesion energy density, J/m3")
+
+
+class Range(Strict):
+    low: float
+    high: float
+
+    @model_validator(mode="after")
+    def _ordered(self):
+        if not self.low < self.high:
+            raise ValueError(f"low ({self.low}) must be below high ({self.high})")
+        return self
+
+
+class PlackettBurmanStage(Strict):
+    """Screening: a two-level Plackett-Burman design over every active factor; factors
+    whose main effect on the first calibrated response is not significant are held at the
+    centre of their range for the stages after it."""
+    kind: Literal["plackett_burman"]
+    alpha: float = Field(default=0.10, gt=0, lt=1, description="significance level of an effect")
+    min_factors: int = Field(default=3, ge=1, description="keep at least this many (largest |t|)")
+    max_factors: int | None = Field(default=None, ge=1)
+    replicates: int = Field(default=1, ge=1, description="seed replicates of every point")
+
+
+class SteepestAscentStage(Strict):
+    """Steps along the first-order model of the stage before it toward the measured value;
+    the step nearest it becomes the centre of the next design, `base_step` coded units wide."""
+    kind: Literal["steepest_ascent"]
+    steps: int = Field(default=5, ge=2, le=20)
+    base_step: float = Field(default=0.5, gt=0, le=2, description="coded units per step of the largest factor")
+    replicates: int = Field(default=1, ge=1)
+
+
+class BoxBehnkenStage(Strict):
+    kind: Literal["box_behnken"]
+    centre_points: int = Field(default=5, ge=1)
+    replicates: int = Field(default=1, ge=1, description="seed replicates of every point")
+
+
+class VerifyStage(Strict):
+    kind: Literal["verify"]
+    replicates: int = Field(default=3, ge=1)
+    tolerance: float | None = Field(default=None, gt=0,
+                                    description="accepted |error| in the response's units; "
+                                                "the measurement's std if larger")
+    tolerance_percent: float | None = Field(default=None, gt=0, le=100,
+                                            description="accepted |error| in percent of the measured "
+                                                        "value (targets in different units)")
+    refine: int = Field(default=0, ge=0, le=5,
+                        description="corrective steps along the surface gradient while the "
+                                    "verification misses the measurement")
+
+
+class LoopStage(Strict):
+    """Close the loop: simulate every measurement at the calibrated point, test the misfit,
+    score candidate effects the model lacks, add the best one and report before/after."""
+    kind: Literal["loop"]
+    replicates: int = Field(default=3, ge=2, description="seed replicates per measurement case")
+    alpha: float = Field(default=0.05, gt=0, lt=1, description="significance of misfit and of an effect")
+    candidates: list[str] | None = Field(default=None, description="effect names; default every one that applies")
+    steps: int = Field(default=4, ge=1, le=8, description="checks of the recalibration: its solution, then "
+                                                         "Gauss-Newton corrective steps while the misfit is significant")
+
+
+Stage = Annotated[Union[PlackettBurmanStage, SteepestAscentStage, BoxBehnkenStage, VerifyStage, LoopStage],
+                  Field(discriminator="kind")]
+
+
+class Engine(Strict):
+    executable: str = "liggghts"
+    mpi_ranks: int = Field(default=1, ge=1)
+    timeout_s: float = Field(default=3600, gt=0)
+    jobs: int = Field(default=2, ge=1)
+    retries: int = Field(default=1, ge=0, le=5,
+                         description="runs again with a new seed after a failure that a seed can cause")
+    retry_on: list[Literal["lost_particles", "crash", "timeout", "not_settled", "funnel_jammed",
+                           "short_insertion", "missing_output"]] = [
+        "lost_particles", "crash", "not_settled", "funnel_jammed", "short_insertion"]
+
+
+class Campaign(Strict):
+    name: str = Field(pattern=r"^[A-Za-z0-9_.-]+$")
+    description: str = ""
+    rolling_friction_convention: Literal["liggghts", "edem"] = "liggghts"
+    materials: dict[str, Material]
+    interactions: dict[str, Interaction]
+    parameters: dict[str, Range]
+    tests: dict[str, SETTINGS_MODELS]  # type: ignore[valid-type]
+    measurements: list[Measurement]
+    stages: list[Stage]   # may be empty: a campaign of bench tests to `simulate` one by one
+    engine: Engine = Engine()
+
+    @field_validator("materials", "tests")
+    @classmethod
+    def _names(cls, v: dict):
+        for name in v:
+            if not name.replace("_", "").isalnum():
+                raise ValueError(f"name {name!r} must be letters, digits and underscores")
+        return v
+
+    @model_validator(mode="after")
+    def _consistent(self):
+        for pair in self.interactions:
+            a, sep, b = pair.partition("-")
+            if not sep or a not in self.materials or b not in self.materials:
+                raise ValueError(f"interactions: pair {pair!r} must be <material>-<material> "
+                                 f"of {sorted(self.materials)}")
+        for key, rng in self.parameters.items():
+            pair, _, prop = key.rpartition(".")
+            if pair not in self.interactions or prop not in PROPERTIES:
+                raise ValueError(f"parameters: {key!r} must be <pair>.<property> with a pair of "
+                                 f"{sorted(self.interactions)} and a property of {list(PROPERTIES)}")
+            lo_ok = {"restitution": rng.low > MIN_RESTITUTION, "cohesion": rng.low >= 0}.get(prop, rng.low >= 0)
+            if not lo_ok or (prop == "restitution" and rng.high > 1):
+                raise ValueError(f"parameters: {key}: range {rng.low}..{rng.high} is not physical "
+                                 f"for {prop}")
+        for name, test in self.tests.items():
+            for role in ("material", "wall", "film"):
+                m = getattr(test, role, None)
+                if m is not None and m not in self.materials:
+                    raise ValueError(f"tests: {name}: {role} {m!r} is not a declared material")
+        for m in self.measurements:
+            if m.test not in self.tests:
+                raise ValueError(f"measurements: test {m.test!r} is not declared under tests")
+            test = self.tests[m.test]
+            unknown = set(m.conditions) - set(type(test).model_fields) - {"template", "material", "wall"}
+            if unknown:
+                raise ValueError(f"measurements: condition {sorted(unknown)[0]!r} of test {m.test!r} is "
+                                 f"not one of its settings {sorted(set(type(test).model_fields) - {'template'})}")
+            try:
+                type(test).model_validate(test.model_dump() | m.conditions)
+            except ValidationError as exc:
+                raise ValueError(f"measurements: conditions of test {m.test!r}: "
+                                 f"{exc.errors()[0]['msg']} ({exc.errors()[0]['loc'][0]})") from None
+            known = responses_of(self.tests[m.test].template)
+            if m.response not in known:
+                raise ValueError(f"measurements: response {m.response!r} of test {m.test!r} "
+                                 f"must be one of {known}")
+        self._stage_order()
+        return self
+
+    def _stage_order(self) -> None:
+        """Each stage has what it needs from the stages before it."""
+        active, screened = len(self.parameters), False
+        for i, stage in enumerate(self.stages):
+            where = f"stages: {i}: {stage.kind}"
+            if isinstance(stage, PlackettBurmanStage):
+                if screened:
+                    raise ValueError(f"{where}: only one screening stage")
+                screened = True
+                active = min(active, stage.max_factors or active)
+                if stage.min_factors > len(self.parameters):
+                    raise ValueError(f"{where}: min_factors {stage.min_factors} is more than "
+                                     f"the {len(self.parameters)} parameters")
+            elif isinstance(stage, SteepestAscentStage) and not isinstance(self.stages[i - 1] if i else None,
+                                                                           PlackettBurmanStage):
+                raise ValueError(f"{where}: needs a plackett_burman stage just before it "
+                                 "(its first-order model gives the path)")
+            elif isinstance(stage, BoxBehnkenStage) and active < 3:
+                raise ValueError(f"{where}: a Box-Behnken design needs at least 3 active factors, "
+                                 f"{active} are left")
+            elif isinstance(stage, LoopStage) and not any(isinstance(s, VerifyStage) for s in self.stages[:i]):
+                raise ValueError(f"{where}: needs a verify stage before it (the loop starts from the "
+                                 "verified calibration)")
+            elif isinstance(stage, LoopStage):
+                for name in stage.candidates or []:
+                    if name not in EFFECTS:
+                        raise ValueError(f"{where}: candidate {name!r} must be one of {sorted(EFFECTS)}")
+            elif isinstance(stage, VerifyStage) and not any(
+                    isinstance(s, BoxBehnkenStage) for s in self.stages[:i]):
+                raise ValueError(f"{where}: needs a box_behnken stage before it (its surface gives the point)")
+
+    def pair_values(self) -> dict[str, dict[str, float]]:
+        """Fixed contact values by pair, in LIGGGHTS' rolling-friction convention."""
+        out = {}
+        for pair, inter in self.interactions.items():
+            vals = inter.model_dump()
+            vals["rolling_friction"] = self.to_liggghts_rolling(pair, vals["rolling_friction"])
+            out[pair] = vals
+        return out
+
+    def to_liggghts_rolling(self, pair: str, value: float) -> float:
+        """A rolling-friction value of this campaign's convention in LIGGGHTS' convention."""
+        from .materials import edem_to_liggghts_rolling
+        a, _, b = pair.partition("-")
+        if self.rolling_friction_convention == "edem":
+            return edem_to_liggghts_rolling(value, particle_particle=(a == b))
+        return value

@@ -1,0 +1,130 @@
+"""One conformance suite that every registered bench test passes, as scikit-learn checks
+every estimator: a new bench test gets these checks by being registered."""
+
+from __future__ import annotations
+
+import typing
+
+import pytest
+from pydantic import TypeAdapter, ValidationError
+
+from dem_calib.benchtests import REGISTRY, SETTINGS_MODELS, bench_test
+from dem_calib.benchtests.base import BenchTest, DeckInputs, TestSettings
+from dem_calib.benchtests.common import RunFailed
+from dem_calib.schema import Campaign, Material
+from dem_calib.decks.render import DeckError, lint, template_names
+from dem_calib.execution.runspec import RunSpec
+
+TESTS = sorted(REGISTRY)
+SOIL = Material(density=1610, poisson=0.36, shear_modulus=1.0e6, radius=0.001)
+STEEL = Material(density=7850, poisson=0.30, shear_modulus=7.9e10)
+FILM = Material(density=920, poisson=0.40, shear_modulus=1.2e8, radius=0.001)
+PAIR = {"restitution": 0.5, "static_friction": 0.5, "rolling_friction": 0.2, "cohesion": 0.0}
+INJECTED = "epsd2\nshell touch PWNED"
+
+
+def defaults(name: str) -> TestSettings:
+    return REGISTRY[name].Settings(template=name, material="soil")
+
+
+def inputs(test: BenchTest, s: TestSettings, seed_index: int = 0) -> DeckInputs:
+    materials = {"soil": SOIL, "steel": STEEL, "film": FILM}
+    names = test.roles(s)
+    pairs = {f"{a}-{b}": dict(PAIR) for a in materials for b in materials}
+    seeds = (10007 + 6 * seed_index, 10009 + 6 * seed_index, 10037 + 6 * seed_index)
+    return DeckInputs(names, {r: materials[m] for r, m in names.items()}, pairs, seeds)
+
+
+def test_every_template_is_a_registered_test_and_back():
+    assert sorted(template_names()) == TESTS
+
+
+@pytest.mark.parametrize("name", TESTS)
+def test_registry_key_is_the_name_and_the_template_literal(name):
+    test = bench_test(name)
+    assert test.name == name
+    assert typing.get_args(test.Settings.model_fields["template"].annotation) == (name,)
+    assert issubclass(test.Settings, TestSettings)
+
+
+@pytest.mark.parametrize("name", TESTS)
+def test_settings_from_template_and_material_alone_and_the_union_knows_them(name):
+    s = defaults(name)
+    assert "rolling_model" in s.model_dump()          # the shared settings, declared once
+    assert TypeAdapter(SETTINGS_MODELS).validate_python(s.model_dump() | {"template": name}) == s
+
+
+@pytest.mark.parametrize("name", TESTS)
+def test_defaults_render_a_lint_clean_deck_of_numbers(name):
+    test = bench_test(name)
+    s = defaults(name)
+    files = test.files(s, inputs(test, s))
+    lint(files["in.deck"])
+    assert all(n == "in.deck" or n.endswith(".stl") for n in files)
+    assert "{{" not in files["in.deck"] and "{%" not in files["in.deck"]
+
+
+@pytest.mark.parametrize("name", TESTS)
+def test_deck_depends_on_the_seed_and_on_nothing_else(name):
+    test = bench_test(name)
+    s = defaults(name)
+    a, b, c = (test.files(s, inputs(test, s, i)) for i in (0, 0, 1))
+    assert a == b                                  # byte-identical for the same inputs
+    # replicates differ by their insertion seeds, unless the test inserts nothing at random
+    assert (a["in.deck"] == c["in.deck"]) == test.deterministic
+
+
+@pytest.mark.parametrize("name", TESTS)
+def test_empty_run_folder_fails_as_missing_output(name, tmp_path):
+    with pytest.raises(RunFailed) as err:
+        bench_test(name).parse(tmp_path, defaults(name))
+    assert err.value.kind == "missing_output"
+
+
+@pytest.mark.parametrize("name", TESTS)
+def test_every_response_has_a_unit_and_every_failure_a_meaning(name):
+    test = bench_test(name)
+    assert test.responses and all(isinstance(u, str) and u for u in test.responses.values())
+    assert "missing_output" in test.all_failures()
+    assert all(isinstance(m, str) and m for m in test.all_failures().values())
+
+
+@pytest.mark.parametrize("name", TESTS)
+def test_injected_text_in_any_string_setting_is_refused(name):
+    """A string setting either refuses the text (validation) or never reaches the deck."""
+    test = bench_test(name)
+    s = defaults(name)
+    roles = {"material", "wall", *test.extra_roles}
+    strings = [k for k, v in s.model_dump().items() if isinstance(v, str) and k not in roles | {"template"}]
+    assert "rolling_model" in strings
+    for key in strings:
+        try:
+            bad = test.Settings.model_validate(s.model_dump() | {key: INJECTED})
+        except ValidationError:
+            continue
+        with pytest.raises(DeckError):
+            test.files(bad, inputs(test, bad))
+
+
+@pytest.mark.parametrize("name", TESTS)
+def test_keyless_defaults_leave_the_run_key_as_before(name):
+    """A setting added after runs were keyed is left out of the dump at its 'as before'
+    value, so the run key of a campaign that never set it is unchanged."""
+    test = bench_test(name)
+    s = defaults(name)
+    dump = s.model_dump()
+    for key in test.Settings.KEYLESS_DEFAULTS:
+        assert key not in dump
+    spec = RunSpec(name, name, test.files(s, inputs(test, s)), dump, 10007, "v")
+    again = test.Settings.model_validate(dump)
+    assert RunSpec(name, name, test.files(again, inputs(test, again)), again.model_dump(), 10007, "v").key == spec.key
+
+
+def test_a_campaign_accepts_every_registered_test():
+    tests = {name: {"template": name, "material": "soil"} for name in TESTS}
+    c = Campaign.model_validate({
+        "name": "conformance", "materials": {"soil": SOIL.model_dump(), "steel": STEEL.model_dump(),
+                                             "film": FILM.model_dump()},
+        "interactions": {"soil-soil": PAIR, "soil-steel": PAIR}, "parameters": {}, "tests": tests,
+        "measurements": [], "stages": []})
+    assert sorted(c.tests) == TESTS

@@ -5,13 +5,15 @@ The product never uses this; every bench test also has tests on the real binary.
 """
 
 import re
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Callable
 
 import numpy as np
 
 from dem_calib.execution.launcher import LOG, Outcome
 from dem_calib.materials import prime_seed
-from dem_calib.pipeline import VERIFY_SEED_BASE
+from dem_calib.stages.verify import VERIFY_SEED_BASE
 from synthetic import dump_text, make_heap
 
 
@@ -66,3 +68,16 @@ def fake_crash(run_dir: Path, timeout_s: float) -> Outcome:
 
 def fake_angles(rows) -> np.ndarray:
     return np.array([fake_angle(f, r) for f, r in rows])
+
+
+@dataclass(frozen=True)
+class FakeLauncher:
+    """A FAKE launcher for unit tests, in place of `execution.launcher.Launcher`: `fake`
+    (a function of the run directory and the timeout, e.g. `fake_liggghts_run`) writes
+    what LIGGGHTS would have written."""
+    fake: Callable = fake_liggghts_run
+    version: str = "fake"
+    mpi_ranks: int = 1
+
+    def run(self, run_dir: Path, timeout_s: float) -> Outcome:
+        return self.fake(run_dir, timeout_s)

@@ -21,9 +21,8 @@ from campaign_text import CAMPAIGN, write_campaign
 from dem_calib.config import load_campaign
 from dem_calib.build import build_run
 from dem_calib.execution.dask import DaskExecutor
-from dem_calib.execution.launcher import Launcher
 from dem_calib.execution.store import RunStore
-from fake_liggghts import fake_liggghts_run
+from fake_liggghts import FakeLauncher, fake_liggghts_run
 from processes import liggghts_in
 
 distributed = pytest.importorskip("distributed")
@@ -50,7 +49,7 @@ def test_store_decides_retries_after_worker_deaths(tmp_path):
     doomed = specs[1].key
     runner = functools.partial(kill_own_worker, marks=marks, always=frozenset({doomed}))
     with DaskExecutor(n_workers=2, max_attempts=2) as ex:
-        got = dict((s.key, r) for s, r in ex.map(specs, root, Launcher(), 60, runner))
+        got = dict((s.key, r) for s, r in ex.map(specs, root, FakeLauncher(runner), 60))
         assert set(got) == {s.key for s in specs}
         once = specs[0].key         # died once, then ran to the end exactly once
         assert got[once]["state"] == "done" and not got[once]["reused"]
@@ -59,7 +58,7 @@ def test_store_decides_retries_after_worker_deaths(tmp_path):
         assert "2 times" in got[doomed]["reason"]
         assert RunStore(root).record(doomed) is None      # not recorded: the next invocation tries it
         assert not (marks / f"{doomed}.ran").exists()
-        again = [r for _, r in ex.map(specs[:1], root, Launcher(), 60, runner)]
+        again = [r for _, r in ex.map(specs[:1], root, FakeLauncher(runner), 60)]
         assert all(r["reused"] for r in again)           # the store decides, no task at all
 
 

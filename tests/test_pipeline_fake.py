@@ -18,12 +18,12 @@ from dem_calib.report.pdf import write_report
 from dem_calib.report.tables import write_tables
 from dem_calib.materials import prime_seed
 from dem_calib.runner import RETRY_SEED_STRIDE
-from fake_liggghts import fake_angle, fake_cohesion_deg, fake_crash, fake_liggghts_run
+from fake_liggghts import FakeLauncher, fake_angle, fake_cohesion_deg, fake_crash, fake_liggghts_run
 
 
-def _run(campaign, out, run_process):
+def _run(campaign, out, fake):
     return run_campaign(campaign, out, executor=LocalExecutor(2), progress=Progress(live=False),
-                        run_process=run_process)
+                        launcher=FakeLauncher(fake))
 
 
 def test_calibration_hits_target_and_resume_reruns_nothing(tmp_path):

@@ -10,7 +10,7 @@ from dem_calib.execution.local import LocalExecutor
 from dem_calib.execution.store import RunStore, StoreBusy
 from dem_calib.pipeline import run_campaign
 from dem_calib.progress import Progress
-from fake_liggghts import fake_crash, fake_liggghts_run
+from fake_liggghts import FakeLauncher, fake_crash
 
 
 def test_second_driver_is_refused_while_the_first_holds_the_folder(tmp_path):
@@ -29,7 +29,7 @@ def test_second_driver_is_refused_while_the_first_holds_the_folder(tmp_path):
 def test_status_counts_states_failures_and_unfinished_runs(tmp_path):
     campaign = load_campaign(write_campaign(tmp_path))
     out = tmp_path / "out"
-    run_campaign(campaign, out, executor=LocalExecutor(2), progress=Progress(live=False), run_process=fake_crash)
+    run_campaign(campaign, out, executor=LocalExecutor(2), progress=Progress(live=False), launcher=FakeLauncher(fake_crash))
     runs = sorted(p for p in (out / "runs").iterdir() if not p.name.startswith("."))
     (runs[0] / "status.json").unlink()            # as if killed before it finished
     result = CliRunner().invoke(main, ["status", str(out)])
@@ -45,6 +45,6 @@ def test_status_counts_states_failures_and_unfinished_runs(tmp_path):
 def test_finished_runs_are_counted_done(tmp_path):
     campaign = load_campaign(write_campaign(tmp_path))
     run_campaign(campaign, tmp_path / "out", executor=LocalExecutor(2), progress=Progress(live=False),
-                 run_process=fake_liggghts_run)
+                 launcher=FakeLauncher())
     result = CliRunner().invoke(main, ["status", str(tmp_path / "out")])
     assert "15 finished runs: 15 done" in result.output and "failed" not in result.output

@@ -13,10 +13,9 @@ from pathlib import Path
 
 import pandas as pd
 
-from .schema import BoxBehnkenStage, Campaign, PlackettBurmanStage
-from .doe import box_behnken, plackett_burman
-from .pipeline import design_runs
 from .space import FactorSpace
+from .stages import stages_of
+from .stages.common import design_runs
 
 
 @dataclass(frozen=True)
@@ -29,29 +28,24 @@ class StageDesign:
     note: str
 
 
-def stage_designs(campaign: Campaign) -> list[StageDesign]:
+def stage_designs(campaign) -> list[StageDesign]:
     """Every stage in order: the first design stage's matrix, the others explained."""
     space = FactorSpace.of(campaign)
-    k = len(space.names)
     out, first = [], None
-    for index, stage in enumerate(campaign.stages):
-        name = f"{index + 1}-{stage.kind}"
-        if first is None and isinstance(stage, (PlackettBurmanStage, BoxBehnkenStage)):
-            if isinstance(stage, PlackettBurmanStage):
-                coded = plackett_burman(k)[:, :k]
-                what = f"Plackett-Burman, {len(coded)} points"
-            else:
-                coded = box_behnken(k, stage.centre_points)
-                what = f"Box-Behnken, {len(coded)} points with {stage.centre_points} centre points"
-            table = design_runs(coded, space, stage.replicates)
-            first = name
-            out.append(StageDesign(name, table, f"{what} x {stage.replicates} seed replicates = "
-                                   f"{len(table)} runs per test, in the declared ranges of {k} factors"))
+    for stage in stages_of(campaign):
+        preview = stage.preview(space) if first is None else None
+        if preview is not None:
+            coded, what = preview
+            replicates = stage.config.replicates
+            table = design_runs(coded, space, replicates)
+            first = stage.name
+            out.append(StageDesign(stage.name, table, f"{what} x {replicates} seed replicates = {len(table)} "
+                                   f"runs per test, in the declared ranges of {len(space.names)} factors"))
         elif first is None:
-            out.append(StageDesign(name, None, "comes before any design stage: nothing to design"))
+            out.append(StageDesign(stage.name, None, "comes before any design stage: nothing to design"))
         else:
             before = ", ".join(d.stage for d in out)
-            out.append(StageDesign(name, None, f"its design depends on the results of the stages before "
+            out.append(StageDesign(stage.name, None, f"its design depends on the results of the stages before "
                                    f"it ({before}); it is known only when the campaign runs"))
     return out
 

@@ -34,11 +34,10 @@ class Job:
 class Runner:
     """Turns parameter points into finished run rows through the store and an executor."""
 
-    def __init__(self, campaign: Campaign, out: Path, executor, launcher: Launcher,
-                 progress: Progress, run_process=None):
+    def __init__(self, campaign: Campaign, out: Path, executor, launcher: Launcher, progress: Progress):
         self.campaign, self.out, self.executor = campaign, Path(out), executor
-        self.launcher, self.progress, self.run_process = launcher, progress, run_process
-        self.version = launcher.version if run_process is None else "fake"
+        self.launcher, self.progress = launcher, progress
+        self.version = launcher.version
 
     def run(self, stage: str, points: pd.DataFrame, seed_indices: list[int],
             space: FactorSpace) -> pd.DataFrame:
@@ -97,7 +96,7 @@ class Runner:
             return done
         with self.progress.stage(label, len(specs)) as advance:
             for spec, record in self.executor.map(list(specs.values()), self.out, self.launcher,
-                                                  self.campaign.engine.timeout_s, self.run_process):
+                                                  self.campaign.engine.timeout_s):
                 advance(_describe(spec, record))
                 done |= {i: (spec, record) for i in by_key[spec.key]}
         return done

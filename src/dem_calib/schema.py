@@ -43,7 +43,16 @@ class Range(Strict):
         return self
 
 
-class PlackettBurmanStage(Strict):
+class StageConfig(Strict):
+    """An entry under `stages:`. `check` says whether it can follow the stages before it."""
+
+    def check(self, earlier: list["StageConfig"], n_parameters: int, active: int) -> int:
+        """Raise ValueError if this stage cannot follow `earlier`; return how many factors
+        are active after it (`active` before it, of `n_parameters` declared)."""
+        return active
+
+
+class PlackettBurmanStage(StageConfig):
     """Screening: a two-level Plackett-Burman design over every active factor; factors
     whose main effect on the first calibrated response is not significant are held at the
     centre of their range for the stages after it."""
@@ -53,8 +62,15 @@ class PlackettBurmanStage(Strict):
     max_factors: int | None = Field(default=None, ge=1)
     replicates: int = Field(default=1, ge=1, description="seed replicates of every point")
 
+    def check(self, earlier, n_parameters, active):
+        if any(s.kind == self.kind for s in earlier):
+            raise ValueError("only one screening stage")
+        if self.min_factors > n_parameters:
+            raise ValueError(f"min_factors {self.min_factors} is more than the {n_parameters} parameters")
+        return min(active, self.max_factors or active)
 
-class SteepestAscentStage(Strict):
+
+class SteepestAscentStage(StageConfig):
     """Steps along the first-order model of the stage before it toward the measured value;
     the step nearest it becomes the centre of the next design, `base_step` coded units wide."""
     kind: Literal["steepest_ascent"]
@@ -62,14 +78,24 @@ class SteepestAscentStage(Strict):
     base_step: float = Field(default=0.5, gt=0, le=2, description="coded units per step of the largest factor")
     replicates: int = Field(default=1, ge=1)
 
+    def check(self, earlier, n_parameters, active):
+        if not earlier or earlier[-1].kind != "plackett_burman":
+            raise ValueError("needs a plackett_burman stage just before it (its first-order model gives the path)")
+        return active
 
-class BoxBehnkenStage(Strict):
+
+class BoxBehnkenStage(StageConfig):
     kind: Literal["box_behnken"]
     centre_points: int = Field(default=5, ge=1)
     replicates: int = Field(default=1, ge=1, description="seed replicates of every point")
 
+    def check(self, earlier, n_parameters, active):
+        if active < 3:
+            raise ValueError(f"a Box-Behnken design needs at least 3 active factors, {active} are left")
+        return active
 
-class VerifyStage(Strict):
+
+class VerifyStage(StageConfig):
     kind: Literal["verify"]
     replicates: int = Field(default=3, ge=1)
     tolerance: float | None = Field(default=None, gt=0,
@@ -82,8 +108,13 @@ class VerifyStage(Strict):
                         description="corrective steps along the surface gradient while the "
                                     "verification misses the measurement")
 
+    def check(self, earlier, n_parameters, active):
+        if not any(s.kind == "box_behnken" for s in earlier):
+            raise ValueError("needs a box_behnken stage before it (its surface gives the point)")
+        return active
 
-class LoopStage(Strict):
+
+class LoopStage(StageConfig):
     """Close the loop: simulate every measurement at the calibrated point, test the misfit,
     score candidate effects the model lacks, add the best one and report before/after."""
     kind: Literal["loop"]
@@ -92,6 +123,14 @@ class LoopStage(Strict):
     candidates: list[str] | None = Field(default=None, description="effect names; default every one that applies")
     steps: int = Field(default=4, ge=1, le=8, description="checks of the recalibration: its solution, then "
                                                          "Gauss-Newton corrective steps while the misfit is significant")
+
+    def check(self, earlier, n_parameters, active):
+        if not any(s.kind == "verify" for s in earlier):
+            raise ValueError("needs a verify stage before it (the loop starts from the verified calibration)")
+        for name in self.candidates or []:
+            if name not in EFFECTS:
+                raise ValueError(f"candidate {name!r} must be one of {sorted(EFFECTS)}")
+        return active
 
 
 Stage = Annotated[Union[PlackettBurmanStage, SteepestAscentStage, BoxBehnkenStage, VerifyStage, LoopStage],
@@ -173,34 +212,12 @@ class Campaign(Strict):
 
     def _stage_order(self) -> None:
         """Each stage has what it needs from the stages before it."""
-        active, screened = len(self.parameters), False
+        active = len(self.parameters)
         for i, stage in enumerate(self.stages):
-            where = f"stages: {i}: {stage.kind}"
-            if isinstance(stage, PlackettBurmanStage):
-                if screened:
-                    raise ValueError(f"{where}: only one screening stage")
-                screened = True
-                active = min(active, stage.max_factors or active)
-                if stage.min_factors > len(self.parameters):
-                    raise ValueError(f"{where}: min_factors {stage.min_factors} is more than "
-                                     f"the {len(self.parameters)} parameters")
-            elif isinstance(stage, SteepestAscentStage) and not isinstance(self.stages[i - 1] if i else None,
-                                                                           PlackettBurmanStage):
-                raise ValueError(f"{where}: needs a plackett_burman stage just before it "
-                                 "(its first-order model gives the path)")
-            elif isinstance(stage, BoxBehnkenStage) and active < 3:
-                raise ValueError(f"{where}: a Box-Behnken design needs at least 3 active factors, "
-                                 f"{active} are left")
-            elif isinstance(stage, LoopStage) and not any(isinstance(s, VerifyStage) for s in self.stages[:i]):
-                raise ValueError(f"{where}: needs a verify stage before it (the loop starts from the "
-                                 "verified calibration)")
-            elif isinstance(stage, LoopStage):
-                for name in stage.candidates or []:
-                    if name not in EFFECTS:
-                        raise ValueError(f"{where}: candidate {name!r} must be one of {sorted(EFFECTS)}")
-            elif isinstance(stage, VerifyStage) and not any(
-                    isinstance(s, BoxBehnkenStage) for s in self.stages[:i]):
-                raise ValueError(f"{where}: needs a box_behnken stage before it (its surface gives the point)")
+            try:
+                active = stage.check(self.stages[:i], len(self.parameters), active)
+            except ValueError as exc:
+                raise ValueError(f"stages: {i}: {stage.kind}: {exc}") from None
 
     def pair_values(self) -> dict[str, dict[str, float]]:
         """Fixed contact values by pair, in LIGGGHTS' rolling-friction convention."""

@@ -25,7 +25,7 @@ from pathlib import Path
 from typing import Iterable, Iterator
 
 from .launcher import Launcher, kill_all, reset_cancel
-from .run import RunProcess, execute
+from .run import execute
 from .runspec import RunSpec
 from .store import RunStore
 
@@ -45,15 +45,14 @@ class StoreNotShared(RuntimeError):
     """A worker cannot see the campaign's output folder."""
 
 
-def run_on_worker(spec: RunSpec, root: str, launcher: Launcher, timeout_s: float,
-                  run_process: RunProcess | None = None) -> dict:
+def run_on_worker(spec: RunSpec, root: str, launcher: Launcher, timeout_s: float) -> dict:
     """The task: `execute` in a worker, after checking that it sees the driver's store
     (RunStore would otherwise create an empty one on the worker's local disk)."""
     if not (Path(root) / "runs").is_dir():
         raise StoreNotShared(f"worker on {socket.gethostname()} does not see {root}/runs: "
                              "the output folder must be on a file system shared by all workers, "
                              "at the same path")
-    return execute(spec, Path(root), launcher, timeout_s, run_process)
+    return execute(spec, Path(root), launcher, timeout_s)
 
 
 def _import_distributed():
@@ -131,8 +130,8 @@ class DaskExecutor:
     def __exit__(self, *exc):
         self.close()
 
-    def map(self, specs: Iterable[RunSpec], root: Path, launcher: Launcher, timeout_s: float,
-            run_process: RunProcess | None = None) -> Iterator[tuple[RunSpec, dict]]:
+    def map(self, specs: Iterable[RunSpec], root: Path, launcher: Launcher,
+            timeout_s: float) -> Iterator[tuple[RunSpec, dict]]:
         """Yield (spec, record) as runs finish. Runs the store already holds are yielded
         without a task. On interrupt, unfinished futures are cancelled and the runs on the
         workers killed; nothing unfinished is recorded."""
@@ -162,7 +161,7 @@ class DaskExecutor:
         queue = distributed.as_completed()
 
         def submit(key: str) -> None:
-            fut = client.submit(run_on_worker, by_key[key][0], str(root), launcher, timeout_s, run_process,
+            fut = client.submit(run_on_worker, by_key[key][0], str(root), launcher, timeout_s,
                                 key=f"dem-calib-run-{key}-{uuid.uuid4().hex[:8]}", pure=False,
                                 resources={"cores": cores}, retries=0)
             futures[fut] = key, _dir_id(store.path(key))

@@ -7,7 +7,7 @@ from pathlib import Path
 from typing import Iterable, Iterator
 
 from .launcher import Launcher, kill_all, reset_cancel
-from .run import RunProcess, execute
+from .run import execute
 from .runspec import RunSpec
 
 
@@ -15,14 +15,14 @@ class LocalExecutor:
     def __init__(self, jobs: int):
         self.jobs = jobs
 
-    def map(self, specs: Iterable[RunSpec], root: Path, launcher: Launcher, timeout_s: float,
-            run_process: RunProcess | None = None) -> Iterator[tuple[RunSpec, dict]]:
+    def map(self, specs: Iterable[RunSpec], root: Path, launcher: Launcher,
+            timeout_s: float) -> Iterator[tuple[RunSpec, dict]]:
         """Yield (spec, record) as runs finish; on interrupt, running trees are killed
         by their launchers and nothing unfinished is recorded."""
         specs = list(specs)
         reset_cancel()
         with ThreadPoolExecutor(max_workers=self.jobs) as pool:
-            futures = {pool.submit(execute, s, root, launcher, timeout_s, run_process): s for s in specs}
+            futures = {pool.submit(execute, s, root, launcher, timeout_s): s for s in specs}
             pending = set(futures)
             try:
                 while pending:

@@ -8,27 +8,23 @@ is finished.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Callable
 
 from ..benchtests import bench_test
 from ..benchtests.common import RunFailed
-from .launcher import Launcher, Outcome, classify_failure
+from .launcher import Launcher, classify_failure
 from .runspec import RunSpec
 from .store import RunStore
 
-#: the boundary that launches a prepared run directory; unit tests pass a fake one
-RunProcess = Callable[[Path, float], Outcome]
-
-
-def execute(spec: RunSpec, root: Path, launcher: Launcher, timeout_s: float,
-            run_process: RunProcess | None = None) -> dict:
-    """Run `spec` unless the store already holds its finished record; return the record."""
+def execute(spec: RunSpec, root: Path, launcher: Launcher, timeout_s: float) -> dict:
+    """Run `spec` unless the store already holds its finished record; return the record.
+    `launcher` is the one boundary to the engine (`launcher.run(run_dir, timeout_s)`):
+    unit tests pass a fake one."""
     store = RunStore(root)
     done = store.record(spec.key)
     if done is not None:
         return done | {"reused": True}
     run_dir = store.prepare(spec)
-    outcome = (run_process or launcher.run)(run_dir, timeout_s)
+    outcome = launcher.run(run_dir, timeout_s)
     failure = classify_failure(run_dir, outcome)
     responses = {}
     if failure is None:

@@ -1,0 +1,25 @@
+"""Box-Behnken: the quadratic design around the region the earlier stages left, a
+response surface per measured response, and the solution for the measurements."""
+
+from __future__ import annotations
+
+from ..doe.box_behnken import box_behnken
+from .base import CampaignResult, DesignResult, Stage
+from .common import design_runs, fit_stage, solve
+
+
+class BoxBehnken(Stage):
+    kind = "box_behnken"
+
+    def preview(self, space):
+        coded = box_behnken(len(space.names), self.config.centre_points)
+        return coded, f"Box-Behnken, {len(coded)} points with {self.config.centre_points} centre points"
+
+    def run(self, runner, before: CampaignResult) -> DesignResult:
+        space = before.space_now
+        coded, _ = self.preview(space)
+        points = design_runs(coded, space, self.config.replicates)
+        runs = runner.run(self.name, points, list(range(len(points))), space)
+        surfaces = fit_stage(runs, runner.campaign, self.name, space)
+        solution = solve(surfaces, runner.campaign, self.name, space, runner.progress)
+        return DesignResult(self.name, runs, space, surfaces, solution)

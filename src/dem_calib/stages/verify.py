@@ -1,0 +1,114 @@
+"""Verification: the solution simulated with fresh seeds, corrective steps while it
+misses, and the calibration that results (calibration.json)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from ..measurements import calibration_targets, case_label, case_of
+from .base import CampaignResult, Stage, VerifyResult
+from .common import replicated, surface_of, target_label, target_runs, target_scale, target_tolerance
+
+#: seed indices of verification runs start here, apart from design runs
+VERIFY_SEED_BASE = 100_000
+
+
+class Verify(Stage):
+    kind = "verify"
+
+    def not_ready(self, before: CampaignResult) -> str | None:
+        return None if before.solution is not None else "no fitted design stage before it; nothing to verify"
+
+    def run(self, runner, before: CampaignResult) -> VerifyResult:
+        runs, calibration_json = verify(runner, before, self.name, self.config)
+        return VerifyResult(self.name, runs, before.space_now, calibration_json)
+
+
+def verify(runner, result: CampaignResult, name: str, stage) -> tuple[pd.DataFrame, dict]:
+    """Simulate the solution with seed replicates; while a target's mean misses its
+    measurement by more than its tolerance, take up to `stage.refine` corrective steps (a
+    Gauss-Newton step on the simulator, the surfaces giving the slopes), each verified with
+    fresh seeds. The attempt nearest the measurements is the calibration: (every run of
+    the stage, calibration.json)."""
+    campaign, progress = runner.campaign, runner.progress
+    targets = [m for m in calibration_targets(campaign) if surface_of(result, m) is not None]
+    surfaces, space = [surface_of(result, m) for m in targets], result.space
+    scales = np.array([target_scale(m) for m in targets])
+    tolerances = np.array([target_tolerance(m, stage) for m in targets])
+    coded = np.asarray(result.solution.point, dtype=float)
+    frames, history = [], []
+    for attempt in range(stage.refine + 1):
+        seeds = [VERIFY_SEED_BASE + 1000 * attempt + r for r in range(stage.replicates)]
+        point = pd.DataFrame([{f"{n}_coded": float(c) for n, c in zip(space.names, coded)} | {"point": attempt}])
+        runs = runner.run(name, replicated(point, stage.replicates), seeds, space)
+        frames.append(runs)
+        means = np.array([target_runs(runs, name, m)[f"resp_{m.response}"].mean() for m in targets])
+        errors = means - np.array([m.value for m in targets])
+        history.append({"attempt": attempt, "coded": [float(c) for c in coded], "values": space.values(coded),
+                        "simulated_mean": {target_label(m): float(v) for m, v in zip(targets, means)},
+                        "error": {target_label(m): float(e) for m, e in zip(targets, errors)},
+                        "misfit": float(np.sum((errors / scales) ** 2))})
+        if not np.all(np.isfinite(errors)) or np.all(np.abs(errors) <= tolerances) or attempt == stage.refine:
+            break
+        jacobian = np.array([s.gradient(coded) for s in surfaces]) / scales[:, None]
+        if not np.any(jacobian):
+            break
+        coded = np.clip(coded - np.linalg.lstsq(jacobian, errors / scales, rcond=None)[0], -1.0, 1.0)
+        progress.log(f"{name}: " + ", ".join(f"{target_label(m)} {v:.4g} misses {m.value} by {e:+.3g}"
+                                             for m, v, e in zip(targets, means, errors))
+                     + f"; corrective step {attempt + 1} to coded {np.round(coded, 3).tolist()}")
+    all_runs = pd.concat(frames, ignore_index=True)
+    # seed noise can make a corrective step worse: the attempt nearest the measurements wins
+    best = min(history, key=lambda h: h["misfit"] if np.isfinite(h["misfit"]) else np.inf)
+    chosen = calibration(campaign, result, all_runs[all_runs.point == best["attempt"]], np.asarray(best["coded"]),
+                         stage) | {"refinement": history, "chosen_attempt": best["attempt"]}
+    return all_runs, chosen
+
+
+def calibration(campaign, result: CampaignResult, runs: pd.DataFrame, coded: np.ndarray, verify) -> dict:
+    """calibration.json: parameters, predicted and simulated responses, errors, solution set."""
+    sol, space = result.solution, result.space
+    coded_of = dict(zip(space.names, (float(c) for c in coded)))
+    params = {}
+    for n, v in space.values(coded).items():
+        pair = n.rpartition(".")[0]
+        entry = {"value": float(v), "coded": coded_of.get(n), "screened_out": n in space.fixed,
+                 "convention": campaign.rolling_friction_convention if n.endswith("rolling_friction") else None}
+        if n.endswith("rolling_friction"):
+            entry["value_liggghts"] = campaign.to_liggghts_rolling(pair, float(v))
+        params[n] = entry
+    checks = []
+    for m in campaign.measurements:
+        got = runs[(runs.case == case_label(case_of(m))) & (runs.status == "done")]
+        col = f"resp_{m.response}"
+        vals = got[col].dropna().to_numpy() if col in got else np.array([])
+        mean = float(vals.mean()) if len(vals) else None
+        sd = float(vals.std(ddof=1)) if len(vals) > 1 else None
+        tol = target_tolerance(m, verify) or None
+        err = None if mean is None else mean - m.value
+        surface = surface_of(result, m) if m.target and not m.held_out else None
+        checks.append({
+            "test": m.test, "response": m.response, "conditions": m.conditions, "measured": m.value,
+            "measured_std": m.std, "held_out": m.held_out, "target": m.target and not m.held_out,
+            "predicted": None if surface is None else float(surface.predict(coded[None, :])[0]),
+            "simulated_mean": mean, "simulated_std": sd, "n": int(len(vals)),
+            "simulated": [float(v) for v in vals],
+            "error": err, "error_percent": None if err is None else 100.0 * err / m.value,
+            "tolerance": tol, "met": None if err is None or tol is None else bool(abs(err) <= tol)})
+    surfaces = [s for s in (surface_of(result, m) for m in calibration_targets(campaign)) if s is not None]
+    surface = surfaces[0] if surfaces else None    # the first target's, as a headline
+    predicted = float(surface.predict(coded[None, :])[0]) if surface is not None else None
+    interval = [float(b[0]) for b in surface.prediction_interval(coded[None, :])] if surface is not None else None
+    return {"campaign": campaign.name, "parameters": params,
+            "fixed": campaign.pair_values(), "space": space.describe(),
+            "screening": {k: t.to_dict("records") for k, t in result.screening.items()},
+            "ascent": {k: t.to_dict("records") for k, t in result.ascent.items()},
+            "rolling_friction_convention": campaign.rolling_friction_convention,
+            "rule": sol.rule, "rule_description": sol.rule_description,
+            "reachable": sol.reachable, "predicted": predicted, "prediction_interval": interval,
+            "solution_set": sol.summary(),
+            "surface_warnings": [w for s in surfaces for w in s.warnings],
+            "verification": checks,
+            "met": all(c["met"] for c in checks if c["met"] is not None and not c["held_out"])
+            and sol.reachable}

@@ -12,6 +12,9 @@ from .runspec import RunSpec
 
 
 class LocalExecutor:
+    """The executor contract (shared with `dask.DaskExecutor`): `map` yields (spec, record)
+    for every spec as runs finish; specs with the same run key run once."""
+
     def __init__(self, jobs: int):
         self.jobs = jobs
 
@@ -19,16 +22,20 @@ class LocalExecutor:
             timeout_s: float) -> Iterator[tuple[RunSpec, dict]]:
         """Yield (spec, record) as runs finish; on interrupt, running trees are killed
         by their launchers and nothing unfinished is recorded."""
-        specs = list(specs)
+        by_key: dict[str, list[RunSpec]] = {}
+        for spec in specs:
+            by_key.setdefault(spec.key, []).append(spec)
         reset_cancel()
         with ThreadPoolExecutor(max_workers=self.jobs) as pool:
-            futures = {pool.submit(execute, s, root, launcher, timeout_s): s for s in specs}
+            futures = {pool.submit(execute, same[0], root, launcher, timeout_s): same for same in by_key.values()}
             pending = set(futures)
             try:
                 while pending:
                     finished, pending = wait(pending, return_when=FIRST_COMPLETED)
                     for f in finished:
-                        yield futures[f], f.result()
+                        record = f.result()
+                        for spec in futures[f]:
+                            yield spec, record
             finally:
                 for f in pending:
                     f.cancel()

@@ -1,0 +1,80 @@
+"""One conformance suite that every registered stage kind passes: a new stage gets these
+checks by being registered (and by having a config model in the schema)."""
+
+from __future__ import annotations
+
+import functools
+import typing
+
+import numpy as np
+import pytest
+
+from dem_calib.config import load_campaign
+from dem_calib.execution.local import LocalExecutor
+from dem_calib.pipeline import run_campaign
+from dem_calib.progress import Progress
+from dem_calib.schema import Stage as StageConfigUnion
+from dem_calib.space import FactorSpace
+from dem_calib.stages import REGISTRY, CampaignResult, stages_of
+from dem_calib.stages.base import StageResult
+
+from campaign_text import CAMPAIGN, write_campaign
+from fake_liggghts import FakeLauncher, fake_liggghts_run
+
+KINDS = sorted(REGISTRY)
+#: the shortest stage list that ends in each kind (what it needs before it)
+NEEDS = {"plackett_burman": [], "steepest_ascent": ["plackett_burman"], "box_behnken": [],
+         "verify": ["box_behnken"], "loop": ["box_behnken", "verify"]}
+ENTRY = {"plackett_burman": "{kind: plackett_burman}", "steepest_ascent": "{kind: steepest_ascent, steps: 3}",
+         "box_behnken": "{kind: box_behnken, centre_points: 1}", "verify": "{kind: verify, replicates: 2}",
+         "loop": "{kind: loop, replicates: 2}"}
+
+
+def campaign_ending_in(kind: str, folder):
+    stages = "".join(f"  - {ENTRY[k]}\n" for k in [*NEEDS[kind], kind])
+    text = CAMPAIGN.split("stages:\n")[0] + "stages:\n" + stages + "engine: {jobs: 2, timeout_s: 300}\n"
+    return load_campaign(write_campaign(folder, text))
+
+
+def _config_kinds() -> set[str]:
+    members = typing.get_args(typing.get_args(StageConfigUnion)[0])
+    return {typing.get_args(m.model_fields["kind"].annotation)[0] for m in members}
+
+
+def test_every_stage_kind_has_a_config_model_and_back():
+    assert set(KINDS) == _config_kinds() == set(NEEDS)
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_stage_refuses_to_come_first_unless_it_designs(kind, tmp_path):
+    """A stage that needs earlier results says why on an empty campaign result; a design
+    stage previews a coded design in [-1, 1] over the active factors."""
+    campaign = campaign_ending_in(kind, tmp_path)
+    stage = stages_of(campaign)[-1]
+    space = FactorSpace.of(campaign)
+    preview = stage.preview(space)
+    reason = stage.not_ready(CampaignResult(campaign, tmp_path))
+    if NEEDS[kind]:
+        assert isinstance(reason, str) and reason
+    else:
+        assert reason is None
+        coded, what = preview
+        assert coded.shape[1] == len(space.names) and np.all(np.abs(coded) <= 1.0) and what
+    assert stage.name == f"{len(NEEDS[kind]) + 1}-{kind}"
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_stage_returns_its_runs_labelled_and_resumes_without_rerunning(kind, tmp_path):
+    campaign = campaign_ending_in(kind, tmp_path)
+    calls = []
+    result = run_campaign(campaign, tmp_path / "out", executor=LocalExecutor(2), progress=Progress(live=False),
+                          launcher=FakeLauncher(functools.partial(fake_liggghts_run, calls=calls)))
+    last = result.stages[-1]
+    assert isinstance(last, StageResult) and last.name == stages_of(campaign)[-1].name
+    assert len(last.runs) > 0 and set(last.runs.stage.str.split(" retry").str[0]) == {last.name}
+    assert (last.runs.status == "done").all()
+    assert len(result.runs) == sum(len(r.runs) for r in result.stages)
+    again = []
+    run_campaign(campaign, tmp_path / "out", executor=LocalExecutor(2), progress=Progress(live=False),
+                 launcher=FakeLauncher(functools.partial(fake_liggghts_run, calls=again)))
+    assert again == [] and len(calls) > 0

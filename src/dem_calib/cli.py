@@ -22,20 +22,37 @@ from .execution.store import StoreBusy
 
 
 class UserError(click.ClickException):
+    """A user mistake: one message, exit 2. Raise it `from` the error it explains, so that
+    --debug can show that error's traceback."""
     exit_code = 2
 
 
-def _guard(fn):
-    """Turn user mistakes into one message and exit 2; no traceback unless --debug."""
-    def wrapper(*args, debug=False, **kwargs):
+#: errors that are the user's mistakes wherever they arise
+USER_ERRORS = (CampaignError, DeckError, EngineMissing, StoreBusy)
+
+
+def _debug(ctx, param, value):
+    if value:
+        ctx.meta["dem_calib.debug"] = True
+
+
+class Commands(click.Group):
+    """Every command gets --debug, handled here once: a user mistake becomes one message
+    and exit 2, with no traceback unless --debug."""
+
+    def add_command(self, cmd, name=None):
+        if not isinstance(cmd, click.Group):
+            cmd.params.append(click.Option(["--debug"], is_flag=True, expose_value=False, is_eager=True,
+                                           callback=_debug, help="Show tracebacks."))
+        super().add_command(cmd, name)
+
+    def invoke(self, ctx):
         try:
-            return fn(*args, **kwargs)
-        except (CampaignError, DeckError, EngineMissing, StoreBusy) as exc:
-            if debug:
-                raise
-            raise UserError(str(exc)) from None
-    wrapper.__name__, wrapper.__doc__ = fn.__name__, fn.__doc__
-    return click.option("--debug", is_flag=True, help="Show tracebacks.")(wrapper)
+            return super().invoke(ctx)
+        except (UserError, *USER_ERRORS) as exc:
+            if not ctx.meta.get("dem_calib.debug"):
+                raise exc if isinstance(exc, UserError) else UserError(str(exc)) from None
+            raise exc.__cause__ if isinstance(exc, UserError) and exc.__cause__ else exc
 
 
 def _interrupt(signum, frame):
@@ -43,7 +60,7 @@ def _interrupt(signum, frame):
     raise KeyboardInterrupt
 
 
-@click.group()
+@click.group(cls=Commands)
 @click.version_option()
 def main():
     """Calibrate DEM contact parameters against bench tests simulated with LIGGGHTS."""
@@ -65,7 +82,6 @@ def _check_decks(c, source) -> None:
 
 @main.command()
 @click.argument("campaign", type=click.Path(dir_okay=False))
-@_guard
 def validate(campaign):
     """Check a campaign file: schema, ranges, templates and rendered decks."""
     c = load_campaign(campaign)
@@ -84,8 +100,7 @@ def validate(campaign):
 @click.option("--target", type=float, default=None, help="Solve the surface for this response value.")
 @click.option("--reduce", "reduce_terms", is_flag=True, help="Backward elimination of terms with p > 0.1 (hierarchical).")
 @click.option("--out", type=click.Path(file_okay=False), required=True, help="Folder for anova.csv and fit.json.")
-@click.option("--debug", is_flag=True, help="Show tracebacks.")
-def fit(table, factors, response, model, target, reduce_terms, out, debug):
+def fit(table, factors, response, model, target, reduce_terms, out):
     """Fit a response surface to TABLE (CSV, factors in actual units); write OUT/anova.csv
     and OUT/fit.json. Exit 1 when --target is outside what the ranges can give."""
     from .analysis.table_fit import TableError, fit_table, parse_factor, summary_text, write_fit
@@ -94,9 +109,7 @@ def fit(table, factors, response, model, target, reduce_terms, out, debug):
                            reduce_terms=reduce_terms, target=target)
         written = write_fit(result, out)
     except TableError as exc:
-        if debug:
-            raise
-        raise UserError(str(exc)) from None
+        raise UserError(str(exc)) from exc
     click.echo(summary_text(result))
     click.echo("wrote " + ", ".join(str(p) for p in written))
     if result.solution is not None and not result.solution.reachable:
@@ -107,7 +120,6 @@ def fit(table, factors, response, model, target, reduce_terms, out, debug):
 @click.argument("campaign", type=click.Path(dir_okay=False))
 @click.option("--out", type=click.Path(file_okay=False), default=None,
               help="Folder for design_<stage>.csv (default: out/<campaign name>).")
-@_guard
 def design(campaign, out):
     """Print and write the design matrix (coded and actual, standard and run order) of
     CAMPAIGN's first design stage; later stages depend on earlier results."""
@@ -126,7 +138,7 @@ def design(campaign, out):
         click.echo("wrote " + ", ".join(str(p) for p in written))
 
 
-@main.group()
+@main.group(cls=Commands)
 def measure():
     """Reduce lab measurements to contact parameters (mean, std, n; SI units).
     Repeat an option for repeated readings; a single value holds for every repeat."""
@@ -195,8 +207,7 @@ def collision(drop_height_m, landing_distance_m, plate_length_m, flight_time_s, 
                    "down-cut: backward, turning like the ground wheels.")
 @click.option("--out", type=click.Path(file_okay=False), default=None,
               help="Folder for kinematics.json, trajectory.csv and trajectories.png.")
-@click.option("--debug", is_flag=True, help="Show tracebacks.")
-def kinematics(forward_speed, rpm, radius, teeth, depth, penetration, rotation, out, debug):
+def kinematics(forward_speed, rpm, radius, teeth, depth, penetration, rotation, out):
     """Tooth-tip trajectory of the elastic-tooth picking wheel and its design numbers
     (reference study Eqs. 1-10): omega, lambda, pitch, protrusion height h0, depth check."""
     from .kinematics import design
@@ -204,9 +215,7 @@ def kinematics(forward_speed, rpm, radius, teeth, depth, penetration, rotation, 
     try:
         d = design(forward_speed, rpm, radius, teeth, depth, penetration, rotation)
     except ValueError as exc:
-        if debug:
-            raise
-        raise UserError(str(exc)) from None
+        raise UserError(str(exc)) from exc
     click.echo(table_text(d))
     if out:
         try:
@@ -223,7 +232,6 @@ def kinematics(forward_speed, rpm, radius, teeth, depth, penetration, rotation, 
 @click.argument("outputs", nargs=-1, metavar="[NAME=]OUT_DIR...")
 @click.option("--out", type=click.Path(file_okay=False), required=True,
               help="Folder for replication.csv and replication.pdf.")
-@_guard
 def replicate(study, outputs, out):
     """Set a study's published values (STUDY.yaml) beside dem-calib's outputs: campaign
     folders (named by their campaign) and `simulate` folders (named by their test, or
@@ -274,7 +282,6 @@ def _executor(name: str, scheduler: str | None, jobs: int, mpi_ranks: int):
               "of --jobs workers, or the cluster of --scheduler).")
 @click.option("--scheduler", default=None, metavar="ADDR|FILE",
               help="Dask scheduler address (tcp://host:port) or scheduler file (JSON); needs --executor dask.")
-@_guard
 def run(campaign, out, jobs, executor_name, scheduler):
     """Run every stage of CAMPAIGN; re-running resumes and skips finished runs."""
     if scheduler is not None and executor_name != "dask":
@@ -331,7 +338,6 @@ def _run_and_report(c, out: Path, jobs, executor) -> None:
 @main.command()
 @click.argument("folder", type=click.Path(file_okay=False))
 @click.option("--jobs", type=click.IntRange(1), default=None, help="Runs at once (default: engine.jobs).")
-@_guard
 def diagnose(folder, jobs):
     """Close the loop on the finished campaign in FOLDER: misfit, candidate effects,
     loop.json. Every finished run is reused; a loop stage is added if the campaign had none."""
@@ -359,7 +365,6 @@ def diagnose(folder, jobs):
               help="A parameter (soil-soil.static_friction=0.8) or a test setting (n_particles=2000).")
 @click.option("--seed", type=click.IntRange(0), default=0, help="Seed index (a prime seed is derived).")
 @click.option("--out", type=click.Path(file_okay=False), required=True)
-@_guard
 def simulate(campaign, test, sets, seed, out):
     """Run one bench test of CAMPAIGN once; write OUT/result.json."""
     from .simulate import simulate_once, split_sets
@@ -383,7 +388,6 @@ def simulate(campaign, test, sets, seed, out):
 
 @main.command()
 @click.argument("folder", type=click.Path(file_okay=False))
-@_guard
 def status(folder):
     """Runs per state in a campaign's output FOLDER, failures with reasons, what is left."""
     from .execution.store import RunStore

@@ -7,7 +7,9 @@ from typing import Annotated, Literal, Union
 
 from pydantic import Field, ValidationError, field_validator, model_validator
 
+from .benchtests import REGISTRY as BENCH_TESTS
 from .benchtests import SETTINGS_MODELS, responses_of
+from .execution.launcher import ENGINE_FAILURES
 from .effects import EFFECTS
 from .materials import MIN_RESTITUTION
 from .measurements import Measurement
@@ -144,9 +146,17 @@ class Engine(Strict):
     jobs: int = Field(default=2, ge=1)
     retries: int = Field(default=1, ge=0, le=5,
                          description="runs again with a new seed after a failure that a seed can cause")
-    retry_on: list[Literal["lost_particles", "crash", "timeout", "not_settled", "funnel_jammed",
-                           "short_insertion", "missing_output"]] = [
-        "lost_particles", "crash", "not_settled", "funnel_jammed", "short_insertion"]
+    retry_on: list[str] = Field(default=["lost_particles", "crash", "not_settled", "funnel_jammed", "short_insertion"],
+                                description="failure kinds (of the engine or any bench test) to run again")
+
+    @field_validator("retry_on")
+    @classmethod
+    def _known_failures(cls, kinds: list[str]):
+        known = set(ENGINE_FAILURES).union(*(t.all_failures() for t in BENCH_TESTS.values()))
+        for kind in kinds:
+            if kind not in known:
+                raise ValueError(f"unknown failure kind {kind!r}; one of {sorted(known)}")
+        return kinds
 
 
 class Campaign(Strict):

@@ -55,6 +55,19 @@ def kill_all() -> None:
             pass
 
 
+#: failure kinds of a run that the engine, not a bench test's parser, decides
+ENGINE_FAILURES = {
+    "timeout": "no result within engine.timeout_s; the process tree was killed",
+    "lost_particles": "LIGGGHTS lost atoms (a grain left the box)",
+    "timestep_too_large": "LIGGGHTS refused the timestep",
+    "input_error": "LIGGGHTS stopped on an error in the deck",
+    "killed": "the process was killed from outside",
+    "crash": "LIGGGHTS died of a signal or exited with an error status",
+    "parse_error": "the outputs could not be read",
+    "worker_lost": "the Dask worker running it died too often",
+}
+
+
 class EngineMissing(RuntimeError):
     """The LIGGGHTS executable (or mpirun) cannot be found."""
 

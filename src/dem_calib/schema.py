@@ -196,9 +196,8 @@ class Campaign(Strict):
                 raise ValueError(f"parameters: {key}: range {rng.low}..{rng.high} is not physical "
                                  f"for {prop}")
         for name, test in self.tests.items():
-            for role in ("material", "wall", "film"):
-                m = getattr(test, role, None)
-                if m is not None and m not in self.materials:
+            for role, m in BENCH_TESTS[test.template].roles(test).items():
+                if m not in self.materials:
                     raise ValueError(f"tests: {name}: {role} {m!r} is not a declared material")
         for m in self.measurements:
             if m.test not in self.tests:

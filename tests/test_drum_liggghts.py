@@ -2,7 +2,6 @@
 long at 15 rpm; the dynamic angle rises with particle-particle rolling friction and with end
 caps, and every grain stays in the drum. One LIGGGHTS at a time (about 35-65 s a run)."""
 
-import math
 import shutil
 from pathlib import Path
 

@@ -1,0 +1,331 @@
+"""Identification: the family of parameter sets consistent with every measurement.
+
+With fewer (or weaker) measurements than calibrated parameters a calibration's answer is
+a set, not a point. :func:`family` samples the posterior of the coded parameters on the
+response-surface surrogate with an affine-invariant ensemble MCMC (emcee), so curved
+valleys (e.g. a heap angle that depends on mu + mu_r^2) are sampled as they are, not
+linearised. It reports a 95 % interval per parameter (actual units) and calls a
+parameter identified only when that interval is narrow against its range.
+
+Model (all responses in their own units, parameters in coded units x in [-1, 1]^k):
+
+* prior: uniform on the coded box [-1, 1]^k (the design's region; nothing is
+  extrapolated), zero outside;
+* likelihood: independent Gaussians, one per measurement m,
+  ``y_m ~ N(f_m(x), v_m(x))`` with ``v_m(x) = se_m^2 + x'Cov_m x + [sigma_seed_m^2 / r]``
+  (see :func:`likelihood_variance`), including its ``-0.5 log(2 pi v)`` normalisation
+  because v depends on x.
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass, field
+
+import numpy as np
+import pandas as pd
+
+from ._json import plain
+from .response_surface import ResponseSurface
+from .terms import model_matrix
+
+#: default: identified when the 95 % interval is narrower than this fraction of the range
+IDENTIFIED_FRACTION = 0.5
+PRIOR = "uniform on the coded box [-1, 1]^k (each parameter uniform over its range)"
+UNITS = {"cohesion": "J/m3"}   # the other calibrated properties are dimensionless
+
+
+def measurement_se(measurement) -> float:
+    """Standard error of a measured mean from ``(value, std)`` or ``(value, std, n)``:
+    ``std`` when no n is given (it is then taken to be the standard error already),
+    ``std / sqrt(n)`` with n; 0 when std is None (the measurement is taken as exact)."""
+    _, std, n = _unpack(measurement)
+    if std is None:
+        return 0.0
+    return float(std) / np.sqrt(n) if n else float(std)
+
+
+def pure_error_std(surface: ResponseSurface) -> float | None:
+    """Seed-to-seed standard deviation from the surface's pure error (replicated design
+    points), or None when no point is replicated."""
+    row = surface.anova.set_index("term").loc["Pure error"]
+    return float(np.sqrt(row["sum_sq"] / row["df"])) if row["df"] > 0 else None
+
+
+def likelihood_variance(surface: ResponseSurface, coded, se: float = 0.0,
+                        replicates: int | None = None,
+                        seed_std: float | None = None) -> np.ndarray:
+    """Variance (response units^2) of measured minus predicted at coded points (n x k).
+
+    Sum of
+
+    * ``se^2``: the measurement's standard error (lab scatter of the mean);
+    * ``x' Cov x``: the surrogate's prediction variance, i.e. the variance of the fitted
+      mean at x from the OLS coefficient covariance (statsmodels ``se_mean^2``). The
+      residual variance behind Cov includes seed scatter and any lack of fit, so the
+      uncertainty of the surrogate's estimate of the *expected* simulated response is
+      fully here;
+    * ``sigma_seed^2 / r`` only when ``replicates`` r is given: use it when the claim is
+      that the mean of r new seed replicates at x (the verification runs) will match the
+      measurement, rather than the expected simulated response. ``sigma_seed`` is
+      ``seed_std`` if given (e.g. :func:`pure_error_std`), else the surface's residual
+      std dev. By default (None) it is left out: a calibration matches the expected
+      simulated response to the measured mean, and adding it would double count seed
+      scatter already in the surrogate variance and widen the family.
+
+    The surrogate's errors at different x are correlated (shared coefficients); this
+    pointwise variance ignores that, which is the usual approximation.
+    """
+    x = surface._points(coded)
+    exog = model_matrix(x, surface.terms)
+    cov = np.asarray(surface.ols.cov_params(), dtype=float)
+    var = se ** 2 + np.einsum("ij,jk,ik->i", exog, cov, exog)
+    if replicates is not None:
+        sigma = surface.std_dev if seed_std is None else seed_std
+        var = var + sigma ** 2 / replicates
+    return var
+
+
+@dataclass(frozen=True, eq=False)
+class Family:
+    """Posterior sample of the calibrated parameters (:func:`family`).
+
+    ``samples``: one row per draw, a column per parameter in actual units, ``<name>_coded``
+    in coded units and ``log_prob``. ``interval_95`` (2.5 and 97.5 percentiles) and
+    ``median`` are in actual units; ``identified[name]`` is whether the interval is
+    narrower than ``identified_fraction`` of the parameter's range (``width_fraction``).
+    ``diagnostics``: walkers, steps, burn-in, thinning, seed, mean acceptance fraction and
+    integrated autocorrelation time per parameter (steps; ``autocorr_reliable`` when the
+    kept chain is longer than 50 times it).
+    """
+
+    names: list[str]
+    lows: np.ndarray
+    highs: np.ndarray
+    samples: pd.DataFrame
+    interval_95: dict[str, tuple[float, float]]
+    median: dict[str, float]
+    width_fraction: dict[str, float]
+    identified: dict[str, bool]
+    identified_fraction: float
+    measurements: dict[str, dict]
+    diagnostics: dict = field(default_factory=dict)
+    prior: str = PRIOR
+
+    @property
+    def acceptance_fraction(self) -> float:
+        return self.diagnostics["acceptance_fraction"]
+
+    @property
+    def autocorr_time(self) -> dict[str, float] | None:
+        return self.diagnostics.get("autocorr_time")
+
+    @property
+    def unidentified(self) -> list[str]:
+        return [n for n in self.names if not self.identified[n]]
+
+    def coded(self) -> np.ndarray:
+        """The draws in coded units (n x k)."""
+        return self.samples[[f"{n}_coded" for n in self.names]].to_numpy()
+
+    def to_dict(self) -> dict:
+        """JSON-ready summary for calibration.json (the draws go to family.csv)."""
+        return plain({
+            "parameters": {n: {"interval_95": list(self.interval_95[n]), "median": self.median[n],
+                               "width_fraction": self.width_fraction[n],
+                               "identified": self.identified[n],
+                               "range": [self.lows[i], self.highs[i]]}
+                           for i, n in enumerate(self.names)},
+            "identified_fraction": self.identified_fraction, "unidentified": self.unidentified,
+            "prior": self.prior, "measurements": self.measurements,
+            "n_samples": len(self.samples), "diagnostics": self.diagnostics})
+
+
+def family(surfaces: dict[str, ResponseSurface], measurements: dict[str, tuple],
+           names, lows, highs, *, replicates: int | None = None,
+           seed_std: dict[str, float] | None = None,
+           identified_fraction: float = IDENTIFIED_FRACTION, n_walkers: int | None = None,
+           n_steps: int = 2000, burn: int = 500, thin: int | None = None,
+           seed: int = 0) -> Family:
+    """Sample the parameters consistent with every measurement on the surrogate.
+
+    ``surfaces``: {label: ResponseSurface} fitted in coded units over the factors
+    ``names`` (any column order); ``measurements``: {label: (value, std) or (value, std, n)}
+    in the response's units, ``std`` the standard error of the mean (or the std of n
+    repeats when n is given; None for none); only measured labels are used. ``lows``,
+    ``highs``: the factors' ranges in actual units (coded -1 / +1). ``replicates``,
+    ``seed_std``: see :func:`likelihood_variance` (default: no separate seed term).
+
+    Prior and likelihood are in the module docstring. Sampler: emcee's ensemble sampler
+    with differential-evolution moves (80 % DE, 20 % DE snooker, good at long and curved
+    valleys), ``n_walkers`` (default max(32, 8k)) started by sampling-importance-resampling
+    20,000 uniform points of the box (so they begin spread over the whole family, every
+    branch of it), ``burn`` steps discarded, thinned by ``thin`` (default half the largest
+    autocorrelation time). ``seed`` fixes every random draw: the same call gives the same
+    samples.
+    """
+    import emcee
+
+    names = list(names)
+    lows, highs = np.asarray(lows, dtype=float), np.asarray(highs, dtype=float)
+    k = len(names)
+    if lows.shape != (k,) or highs.shape != (k,) or np.any(highs <= lows):
+        raise ValueError("lows and highs need one value per name, each high above its low")
+    if not measurements:
+        raise ValueError("no measurement to identify the parameters with")
+    missing = sorted(set(measurements) - set(surfaces))
+    if missing:
+        raise ValueError(f"no response surface for measurement(s) {missing}")
+    seed_std = dict(seed_std or {})
+    terms = []
+    used = {}
+    for label in measurements:
+        s = surfaces[label]
+        if sorted(s.names) != sorted(names):
+            raise ValueError(f"surface {label!r} is over {s.names}, not {names}")
+        value, std, n = _unpack(measurements[label])
+        se = measurement_se(measurements[label])
+        perm = [names.index(f) for f in s.names]
+        cov = np.asarray(s.ols.cov_params(), dtype=float)
+        if not np.all(np.isfinite(cov)) and se == 0:
+            raise ValueError(f"surface {label!r} has no residual df (no prediction variance) "
+                             "and the measurement has no std: the likelihood is undefined")
+        cov = np.nan_to_num(cov)
+        extra = se ** 2
+        if replicates is not None:
+            sigma = seed_std.get(label, s.std_dev)
+            extra += sigma ** 2 / replicates
+        terms.append((perm, s.terms, s.params, cov, float(value), extra))
+        used[label] = {"value": float(value), "std": std, "n": n, "standard_error": se}
+
+    def log_prob(x):
+        x = np.atleast_2d(x)
+        out = np.full(len(x), -np.inf)
+        inside = np.all(np.abs(x) <= 1.0, axis=1)
+        if not inside.any():
+            return out
+        xi, total = x[inside], 0.0
+        for perm, t, params, cov, value, extra in terms:
+            exog = model_matrix(xi[:, perm], t)
+            var = extra + np.einsum("ij,jk,ik->i", exog, cov, exog)
+            var = np.maximum(var, 1e-300)
+            total = total - 0.5 * ((exog @ params - value) ** 2 / var + np.log(2 * np.pi * var))
+        out[inside] = total
+        return out
+
+    n_walkers = max(32, 8 * k) if n_walkers is None else int(n_walkers)
+    if n_walkers < 2 * k or n_walkers % 2:
+        raise ValueError("n_walkers must be even and at least twice the number of parameters")
+    if not 0 <= burn < n_steps:
+        raise ValueError("burn must be in [0, n_steps)")
+    rng = np.random.default_rng(seed)
+    start = _initial_walkers(log_prob, k, n_walkers, rng)
+    state = emcee.State(start, random_state=np.random.RandomState(
+        int(rng.integers(2 ** 32 - 1))).get_state())
+    sampler = emcee.EnsembleSampler(
+        n_walkers, k, log_prob, vectorize=True,
+        moves=[(emcee.moves.DEMove(), 0.8), (emcee.moves.DESnookerMove(), 0.2)])
+    sampler.run_mcmc(state, n_steps, progress=False)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        tau = np.asarray(sampler.get_autocorr_time(discard=burn, quiet=True), dtype=float)
+    if thin is None:
+        thin = max(1, int(np.nanmax(tau) / 2)) if np.all(np.isfinite(tau)) else 1
+    coded = sampler.get_chain(discard=burn, thin=thin, flat=True)
+    lp = sampler.get_log_prob(discard=burn, thin=thin, flat=True)
+    actual = (highs + lows) / 2 + coded * (highs - lows) / 2
+    samples = pd.DataFrame(actual, columns=names)
+    for i, n in enumerate(names):
+        samples[f"{n}_coded"] = coded[:, i]
+    samples["log_prob"] = lp
+    lo, med, hi = np.percentile(actual, [2.5, 50, 97.5], axis=0)
+    width = (hi - lo) / (highs - lows)
+    diagnostics = {
+        "sampler": "emcee EnsembleSampler, moves 0.8 DEMove + 0.2 DESnookerMove",
+        "n_walkers": n_walkers, "n_steps": n_steps, "burn": burn, "thin": thin, "seed": seed,
+        "acceptance_fraction": float(np.mean(sampler.acceptance_fraction)),
+        "autocorr_time": dict(zip(names, map(float, tau))),
+        "autocorr_reliable": bool(np.all(np.isfinite(tau)) and n_steps - burn > 50 * np.max(tau)),
+        "noise": "measurement standard error^2 + surrogate prediction variance x'Cov x"
+                 + ("" if replicates is None else f" + seed variance / {replicates}"),
+    }
+    return Family(
+        names=names, lows=lows, highs=highs, samples=samples,
+        interval_95={n: (float(a), float(b)) for n, a, b in zip(names, lo, hi)},
+        median=dict(zip(names, map(float, med))), width_fraction=dict(zip(names, map(float, width))),
+        identified={n: bool(w < identified_fraction) for n, w in zip(names, width)},
+        identified_fraction=identified_fraction, measurements=used, diagnostics=diagnostics)
+
+
+def pair_plot(fam: Family, chosen=None, truth=None):
+    """Corner plot of the family (actual units, one panel per parameter pair, the 95 %
+    interval dashed on each histogram) with the ``chosen`` point (red) and an optional
+    ``truth`` (blue) marked; each is {name: actual value} or a sequence in ``names``
+    order. The box of the design is the axis range. Returns the matplotlib Figure."""
+    import corner
+    import matplotlib.pyplot as plt
+    from matplotlib.lines import Line2D
+
+    k = len(fam.names)
+    data = fam.samples[fam.names].to_numpy()
+    labels = [_axis_label(n) for n in fam.names]
+    titles = [f"{'identified' if fam.identified[n] else 'NOT identified'}\n"
+              f"95%: [{fam.interval_95[n][0]:.3g}, {fam.interval_95[n][1]:.3g}]"
+              for n in fam.names]
+    size = max(4.0, 2.6 * k)
+    fig = plt.figure(figsize=(size, size))
+    corner.corner(data, fig=fig, labels=labels, titles=titles, show_titles=True,
+                  range=list(zip(fam.lows, fam.highs)), quantiles=[0.025, 0.975],
+                  bins=30, smooth=1.0, plot_datapoints=True, max_n_ticks=4,
+                  label_kwargs={"fontsize": 10}, title_kwargs={"fontsize": 9},
+                  hist_kwargs={"color": "0.3"}, color="0.3")
+    handles = [Line2D([], [], color="0.3", label=f"family ({len(data)} draws)")]
+    for point, colour, label in ((chosen, "tab:red", "chosen"), (truth, "tab:blue", "truth")):
+        if point is None:
+            continue
+        values = _as_vector(point, fam.names)
+        corner.overplot_lines(fig, values, color=colour, lw=1.5)
+        corner.overplot_points(fig, values[None, :], marker="s", color=colour, ms=7)
+        handles.append(Line2D([], [], color=colour, marker="s", label=label))
+    fig.legend(handles=handles, loc="upper right", fontsize=10, frameon=False)
+    return fig
+
+
+def _axis_label(name: str) -> str:
+    unit = UNITS.get(name.rpartition(".")[2])
+    return f"{name} [{unit}]" if unit else name
+
+
+def _as_vector(point, names) -> np.ndarray:
+    if isinstance(point, dict):
+        return np.array([float(point[n]) for n in names])
+    values = np.asarray(point, dtype=float).ravel()
+    if values.shape != (len(names),):
+        raise ValueError(f"a point needs {len(names)} values, got {values.shape}")
+    return values
+
+
+def _unpack(measurement) -> tuple[float, float | None, int | None]:
+    if isinstance(measurement, (int, float, np.floating)):
+        return float(measurement), None, None
+    values = tuple(measurement)
+    if len(values) == 2:
+        return float(values[0]), values[1], None
+    if len(values) == 3:
+        return float(values[0]), values[1], values[2]
+    raise ValueError(f"a measurement is (value, std) or (value, std, n), not {measurement!r}")
+
+
+def _initial_walkers(log_prob, k: int, n_walkers: int, rng) -> np.ndarray:
+    """Sampling-importance-resampling of uniform box points, jittered so that no two
+    walkers coincide (emcee needs linearly independent walkers)."""
+    points = rng.uniform(-1, 1, (20000, k))
+    lp = log_prob(points)
+    w = np.exp(lp - np.max(lp))
+    w /= w.sum()
+    chosen = points[rng.choice(len(points), n_walkers, replace=True, p=w)]
+    mean = w @ points
+    spread = np.sqrt(np.maximum(w @ (points - mean) ** 2, 1e-8))
+    jittered = np.clip(chosen + rng.normal(0, 0.05, chosen.shape) * spread, -1 + 1e-9, 1 - 1e-9)
+    ok = np.isfinite(log_prob(jittered))
+    return np.where(ok[:, None], jittered, chosen)

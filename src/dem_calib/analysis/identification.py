@@ -19,7 +19,6 @@ Model (all responses in their own units, parameters in coded units x in [-1, 1]^
 
 from __future__ import annotations
 
-import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -146,7 +145,7 @@ def family(surfaces: dict[str, ResponseSurface], measurements: dict[str, tuple],
            seed_std: dict[str, float] | None = None,
            identified_fraction: float = IDENTIFIED_FRACTION, n_walkers: int | None = None,
            n_steps: int = 2000, burn: int = 500, thin: int | None = None,
-           seed: int = 0) -> Family:
+           max_steps: int = 10000, seed: int = 0) -> Family:
     """Sample the parameters consistent with every measurement on the surrogate.
 
     ``surfaces``: {label: ResponseSurface} fitted in coded units over the factors
@@ -161,8 +160,12 @@ def family(surfaces: dict[str, ResponseSurface], measurements: dict[str, tuple],
     valleys), ``n_walkers`` (default max(32, 8k)) started by sampling-importance-resampling
     20,000 uniform points of the box (so they begin spread over the whole family, every
     branch of it), ``burn`` steps discarded, thinned by ``thin`` (default half the largest
-    autocorrelation time). ``seed`` fixes every random draw: the same call gives the same
-    samples.
+    autocorrelation time). The chain is extended by ``n_steps`` at a time, up to
+    ``max_steps``, until the kept part is 50 autocorrelation times long (emcee's rule of
+    thumb; ``diagnostics["autocorr_reliable"]`` says whether it got there). ``seed``
+    fixes every random draw (numpy Generator for the start, an emcee State carrying a
+    seeded RandomState for the chain; the global numpy state is not touched): the same
+    call gives the same samples.
     """
     import emcee
 
@@ -206,8 +209,8 @@ def family(surfaces: dict[str, ResponseSurface], measurements: dict[str, tuple],
             return out
         xi, total = x[inside], 0.0
         for perm, t, params, cov, value, extra in terms:
-            exog = model_matrix(xi[:, perm], t)
-            var = extra + np.einsum("ij,jk,ik->i", exog, cov, exog)
+            exog = _exog(xi[:, perm], t)
+            var = extra + np.sum((exog @ cov) * exog, axis=1)
             var = np.maximum(var, 1e-300)
             total = total - 0.5 * ((exog @ params - value) ** 2 / var + np.log(2 * np.pi * var))
         out[inside] = total
@@ -226,9 +229,10 @@ def family(surfaces: dict[str, ResponseSurface], measurements: dict[str, tuple],
         n_walkers, k, log_prob, vectorize=True,
         moves=[(emcee.moves.DEMove(), 0.8), (emcee.moves.DESnookerMove(), 0.2)])
     sampler.run_mcmc(state, n_steps, progress=False)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        tau = np.asarray(sampler.get_autocorr_time(discard=burn, quiet=True), dtype=float)
+    tau = _autocorr_time(sampler.get_chain(discard=burn))
+    while not _long_enough(sampler.iteration - burn, tau) and sampler.iteration < max_steps:
+        sampler.run_mcmc(None, min(n_steps, max_steps - sampler.iteration), progress=False)
+        tau = _autocorr_time(sampler.get_chain(discard=burn))
     if thin is None:
         thin = max(1, int(np.nanmax(tau) / 2)) if np.all(np.isfinite(tau)) else 1
     coded = sampler.get_chain(discard=burn, thin=thin, flat=True)
@@ -242,10 +246,10 @@ def family(surfaces: dict[str, ResponseSurface], measurements: dict[str, tuple],
     width = (hi - lo) / (highs - lows)
     diagnostics = {
         "sampler": "emcee EnsembleSampler, moves 0.8 DEMove + 0.2 DESnookerMove",
-        "n_walkers": n_walkers, "n_steps": n_steps, "burn": burn, "thin": thin, "seed": seed,
+        "n_walkers": n_walkers, "n_steps": sampler.iteration, "burn": burn, "thin": thin, "seed": seed,
         "acceptance_fraction": float(np.mean(sampler.acceptance_fraction)),
         "autocorr_time": dict(zip(names, map(float, tau))),
-        "autocorr_reliable": bool(np.all(np.isfinite(tau)) and n_steps - burn > 50 * np.max(tau)),
+        "autocorr_reliable": _long_enough(sampler.iteration - burn, tau),
         "noise": "measurement standard error^2 + surrogate prediction variance x'Cov x"
                  + ("" if replicates is None else f" + seed variance / {replicates}"),
     }
@@ -269,16 +273,16 @@ def pair_plot(fam: Family, chosen=None, truth=None):
     k = len(fam.names)
     data = fam.samples[fam.names].to_numpy()
     labels = [_axis_label(n) for n in fam.names]
-    titles = [f"{'identified' if fam.identified[n] else 'NOT identified'}\n"
-              f"95%: [{fam.interval_95[n][0]:.3g}, {fam.interval_95[n][1]:.3g}]"
-              for n in fam.names]
     size = max(4.0, 2.6 * k)
     fig = plt.figure(figsize=(size, size))
-    corner.corner(data, fig=fig, labels=labels, titles=titles, show_titles=True,
-                  range=list(zip(fam.lows, fam.highs)), quantiles=[0.025, 0.975],
-                  bins=30, smooth=1.0, plot_datapoints=True, max_n_ticks=4,
-                  label_kwargs={"fontsize": 10}, title_kwargs={"fontsize": 9},
-                  hist_kwargs={"color": "0.3"}, color="0.3")
+    corner.corner(data, fig=fig, labels=labels, range=list(zip(fam.lows, fam.highs)),
+                  quantiles=[0.025, 0.975], bins=30, smooth=1.0, max_n_ticks=4,
+                  label_kwargs={"fontsize": 10}, hist_kwargs={"color": "0.3"}, color="0.3")
+    axes = np.array(fig.axes).reshape(k, k)
+    for i, n in enumerate(fam.names):
+        lo, hi = fam.interval_95[n]
+        state = "identified" if fam.identified[n] else "NOT identified"
+        axes[i, i].set_title(f"{state}\n95%: [{lo:.3g}, {hi:.3g}]", fontsize=9)
     handles = [Line2D([], [], color="0.3", label=f"family ({len(data)} draws)")]
     for point, colour, label in ((chosen, "tab:red", "chosen"), (truth, "tab:blue", "truth")):
         if point is None:
@@ -316,6 +320,16 @@ def _unpack(measurement) -> tuple[float, float | None, int | None]:
     raise ValueError(f"a measurement is (value, std) or (value, std, n), not {measurement!r}")
 
 
+def _exog(x: np.ndarray, terms) -> np.ndarray:
+    """:func:`model_matrix` without its generic product (the sampler's inner loop)."""
+    out = np.empty((x.shape[0], len(terms) + 1))
+    out[:, 0] = 1.0
+    for j, t in enumerate(terms, start=1):
+        out[:, j] = x[:, t[0]] if len(t) == 1 else (
+            x[:, t[0]] * x[:, t[1]] if len(t) == 2 else np.prod(x[:, list(t)], axis=1))
+    return out
+
+
 def _initial_walkers(log_prob, k: int, n_walkers: int, rng) -> np.ndarray:
     """Sampling-importance-resampling of uniform box points, jittered so that no two
     walkers coincide (emcee needs linearly independent walkers)."""
@@ -329,3 +343,21 @@ def _initial_walkers(log_prob, k: int, n_walkers: int, rng) -> np.ndarray:
     jittered = np.clip(chosen + rng.normal(0, 0.05, chosen.shape) * spread, -1 + 1e-9, 1 - 1e-9)
     ok = np.isfinite(log_prob(jittered))
     return np.where(ok[:, None], jittered, chosen)
+
+
+def _long_enough(kept: int, tau: np.ndarray) -> bool:
+    return bool(np.all(np.isfinite(tau)) and kept >= 50 * np.max(tau))
+
+
+def _autocorr_time(chain: np.ndarray) -> np.ndarray:
+    """Integrated autocorrelation time per parameter (steps) of a (steps, walkers, k)
+    chain: emcee's estimator (walker-averaged autocorrelation, Sokal's automatic window
+    c = 5), without its log warning for short chains (``autocorr_reliable`` says it)."""
+    from emcee.autocorr import auto_window, function_1d
+
+    tau = np.empty(chain.shape[2])
+    for d in range(chain.shape[2]):
+        f = np.mean([function_1d(chain[:, w, d]) for w in range(chain.shape[1])], axis=0)
+        taus = 2.0 * np.cumsum(f) - 1.0
+        tau[d] = taus[auto_window(taus, 5)]
+    return tau

@@ -1,0 +1,211 @@
+"""Identification on synthetic surrogates: the family of parameters consistent with the
+measurements (emcee on fitted response surfaces), its intervals and identified flags."""
+
+import json
+import time
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from dem_calib.analysis import fit_response_surface
+from dem_calib.analysis.identification import (family, likelihood_variance, measurement_se,
+                                               pair_plot, pure_error_std)
+from dem_calib.analysis.terms import model_matrix
+from dem_calib.doe import multilevel_factorial
+
+NAMES = ["soil-soil.static_friction", "soil-soil.rolling_friction"]
+LOWS, HIGHS = np.array([0.2, 0.05]), np.array([0.8, 0.35])
+
+
+def _design(seeds: int = 1) -> np.ndarray:
+    """3^2 face-centred design plus 3 centre runs (the 2-factor stand-in for a
+    Box-Behnken), every point run with ``seeds`` seeds."""
+    x = np.vstack([multilevel_factorial([3, 3]), np.zeros((3, 2))])
+    return np.vstack([x] * seeds)
+
+
+def _fit(fun, x, noise, rng):
+    """Quadratic surface fitted to ``fun`` plus seed noise at the design points."""
+    y = fun(x) + rng.normal(0, noise, len(x))
+    return fit_response_surface(pd.DataFrame(x, columns=NAMES), y)
+
+
+def _actual(coded):
+    return (HIGHS + LOWS) / 2 + np.asarray(coded) * (HIGHS - LOWS) / 2
+
+
+def _inside(fam, truth_coded):
+    t = _actual(truth_coded)
+    return {n: fam.interval_95[n][0] <= v <= fam.interval_95[n][1] for n, v in zip(NAMES, t)}
+
+
+def _widths(fam):
+    return np.array([fam.interval_95[n][1] - fam.interval_95[n][0] for n in NAMES])
+
+
+F1 = lambda x: 35 + 6 * x[:, 0] + 3 * x[:, 1] + x[:, 0] * x[:, 1] - 1.5 * x[:, 0] ** 2 + 0.8 * x[:, 1] ** 2  # noqa: E731
+F2 = lambda x: 12 + 2 * x[:, 0] - 5 * x[:, 1] + 0.5 * x[:, 0] ** 2  # noqa: E731
+VALLEY = lambda x: 20 + 15 * x[:, 0] + 12 * x[:, 1]  # noqa: E731
+BREAKER = lambda x: 30 + 10 * (x[:, 0] - x[:, 1])  # noqa: E731
+CURVED = lambda x: 25 + 10 * (x[:, 0] + x[:, 1] ** 2)  # noqa: E731
+
+
+def test_variance_is_measurement_plus_surrogate_plus_optional_seed_term():
+    rng = np.random.default_rng(3)
+    x = _design(seeds=2)
+    s = _fit(F1, x, 0.5, rng)
+    pts = rng.uniform(-1, 1, (5, 2))
+    se_mean = s.ols.get_prediction(model_matrix(pts, s.terms)).se_mean
+    assert np.allclose(likelihood_variance(s, pts), se_mean ** 2)
+    assert np.allclose(likelihood_variance(s, pts, se=0.3), 0.09 + se_mean ** 2)
+    assert np.allclose(likelihood_variance(s, pts, se=0.3, replicates=4),
+                       0.09 + se_mean ** 2 + s.std_dev ** 2 / 4)
+    assert np.allclose(likelihood_variance(s, pts, replicates=2, seed_std=0.7),
+                       se_mean ** 2 + 0.49 / 2)
+    # pure error: the scatter of the runs at each distinct design point (24 runs, 9 points)
+    groups = pd.DataFrame(x).assign(y=s.y).groupby([0, 1])["y"]
+    ss = float((groups.transform(lambda v: v - v.mean()) ** 2).sum())
+    assert pure_error_std(s) == pytest.approx(np.sqrt(ss / (len(x) - groups.ngroups)))
+    assert measurement_se((1.0, 0.4)) == 0.4
+    assert measurement_se((1.0, 0.4, 16)) == pytest.approx(0.1)
+    assert measurement_se((1.0, None)) == 0.0
+
+
+def test_two_responses_identify_both_parameters():
+    rng = np.random.default_rng(11)
+    x = _design()
+    surfaces = {"angle": _fit(F1, x, 0.4, rng), "mass": _fit(F2, x, 0.4, rng)}
+    truth = np.array([[0.35, -0.4]])
+    meas = {"angle": (F1(truth)[0] + 0.1, 0.3), "mass": (F2(truth)[0] - 0.2, 0.3)}
+    fam = family(surfaces, meas, NAMES, LOWS, HIGHS, seed=1)
+    assert all(_inside(fam, truth[0]).values())
+    assert fam.identified == {n: True for n in NAMES} and fam.unidentified == []
+    assert max(fam.width_fraction.values()) < 0.15
+    assert 0.15 < fam.acceptance_fraction < 0.8
+    assert fam.diagnostics["autocorr_reliable"]
+    for i, n in enumerate(NAMES):  # actual and coded columns agree
+        assert np.allclose(fam.samples[n], _actual(fam.samples[[f"{m}_coded" for m in NAMES]])[:, i])
+        assert LOWS[i] <= fam.interval_95[n][0] <= fam.median[n] <= fam.interval_95[n][1] <= HIGHS[i]
+    summary = json.loads(json.dumps(fam.to_dict(), allow_nan=False))
+    assert summary["parameters"][NAMES[0]]["identified"] is True
+    assert summary["measurements"]["angle"]["standard_error"] == 0.3
+
+
+def test_valley_is_a_family_and_a_second_response_breaks_it():
+    rng = np.random.default_rng(5)
+    x = _design()
+    valley = _fit(VALLEY, x, 0.5, rng)
+    breaker = _fit(BREAKER, x, 0.5, rng)
+    truth = np.array([[0.2, -0.1]])
+    meas = {"heap": (VALLEY(truth)[0], 0.5), "drum": (BREAKER(truth)[0], 0.5)}
+
+    one = family({"heap": valley}, {"heap": meas["heap"]}, NAMES, LOWS, HIGHS, seed=2)
+    coded = one.coded()
+    z = (valley.predict(coded) - meas["heap"][0]) / np.sqrt(likelihood_variance(valley, coded, 0.5))
+    assert np.mean(np.abs(z) < 3) > 0.99          # every draw fits the measurement ...
+    assert np.ptp(coded[:, 1]) > 1.8              # ... all along the valley
+    assert np.corrcoef(coded.T)[0, 1] < -0.95     # which runs mu ~ -0.8 mu_r
+    assert not all(one.identified.values())
+    assert not one.identified[NAMES[1]]
+    assert all(_inside(one, truth[0]).values())
+
+    both = family({"heap": valley, "drum": breaker}, meas, NAMES, LOWS, HIGHS, seed=2)
+    assert all(both.identified.values()) and all(_inside(both, truth[0]).values())
+    ratio = _widths(one) / _widths(both)
+    print(f"\nvalley widths (fraction of range) one response {one.width_fraction}, "
+          f"two {both.width_fraction}; narrower by {dict(zip(NAMES, ratio.round(1)))}")
+    assert np.all(ratio >= 3)
+
+
+def test_curved_valley_matches_the_exact_posterior_on_a_grid():
+    """One response in mu + mu_r^2: the family is a parabola with two branches
+    (mu_r > 0 and < 0); its marginals must match a brute-force grid posterior."""
+    rng = np.random.default_rng(8)
+    x = _design()
+    s = _fit(CURVED, x, 0.3, rng)
+    truth = np.array([[-0.3, 0.6]])
+    value, se = CURVED(truth)[0], 0.3
+    fam = family({"heap": s}, {"heap": (value, se)}, NAMES, LOWS, HIGHS, seed=4,
+                 max_steps=2000)
+    coded = fam.coded()
+    assert 0.35 < np.mean(coded[:, 1] > 0) < 0.65   # both branches
+    g = np.linspace(-1, 1, 401)
+    grid = np.array(np.meshgrid(g, g, indexing="ij")).reshape(2, -1).T
+    var = likelihood_variance(s, grid, se)
+    post = np.exp(-0.5 * ((s.predict(grid) - value) ** 2 / var + np.log(var))).reshape(401, 401)
+    for axis, i in ((1, 0), (0, 1)):
+        cdf = np.cumsum(post.sum(axis=axis))
+        cdf /= cdf[-1]
+        exact = np.interp([0.025, 0.5, 0.975], cdf, g)
+        mcmc = np.percentile(coded[:, i], [2.5, 50, 97.5])
+        assert np.allclose(mcmc, exact, atol=0.06), (i, mcmc, exact)
+    assert not fam.identified[NAMES[1]]
+
+
+def test_coverage_of_the_95_percent_intervals():
+    """20 truths drawn uniformly in the box (the prior), each with its own noisy design,
+    fitted surfaces and noisy measurement. With truths drawn from the prior and the noise
+    model right, the expected coverage is 95 %; 40 parameter-truth pairs give a binomial
+    sd of 3.4 %, so >= 85 % (34 of 40) fails with probability ~1 % for a correct method
+    (the seeds are fixed, so the test itself is deterministic)."""
+    rng = np.random.default_rng(2024)
+    x = _design()
+    inside, joint, times = [], [], []
+    for trial in range(20):
+        truth = rng.uniform(-1, 1, (1, 2))
+        surfaces = {"angle": _fit(F1, x, 0.5, rng), "mass": _fit(F2, x, 0.5, rng)}
+        meas = {"angle": (F1(truth)[0] + rng.normal(0, 0.5), 0.5),
+                "mass": (F2(truth)[0] + rng.normal(0, 0.5), 0.5)}
+        t0 = time.perf_counter()
+        fam = family(surfaces, meas, NAMES, LOWS, HIGHS, n_steps=600, burn=150, max_steps=600, seed=trial)
+        times.append(time.perf_counter() - t0)
+        hit = list(_inside(fam, truth[0]).values())
+        inside += hit
+        joint.append(all(hit))
+    rate = np.mean(inside)
+    print(f"\ncoverage of 95 % intervals: {rate:.1%} of {len(inside)} parameter-truth pairs, "
+          f"{np.mean(joint):.0%} of truths with both inside; family() {np.mean(times):.2f} s each")
+    assert rate >= 0.85
+
+
+def test_fixed_seed_reproduces_the_samples():
+    rng = np.random.default_rng(1)
+    x = _design()
+    surfaces = {"heap": _fit(VALLEY, x, 0.5, rng)}
+    meas = {"heap": (21.0, 0.5, 4)}
+    kw = dict(n_steps=300, burn=100, max_steps=600)
+    a = family(surfaces, meas, NAMES, LOWS, HIGHS, seed=7, **kw)
+    b = family(surfaces, meas, NAMES, LOWS, HIGHS, seed=7, **kw)
+    c = family(surfaces, meas, NAMES, LOWS, HIGHS, seed=8, **kw)
+    pd.testing.assert_frame_equal(a.samples, b.samples)
+    assert a.interval_95 == b.interval_95
+    assert a.interval_95 != c.interval_95
+    assert a.measurements["heap"]["standard_error"] == pytest.approx(0.25)
+
+
+def test_inputs_are_checked():
+    rng = np.random.default_rng(1)
+    s = _fit(VALLEY, _design(), 0.5, rng)
+    with pytest.raises(ValueError, match="no response surface"):
+        family({"heap": s}, {"drum": (1.0, 0.1)}, NAMES, LOWS, HIGHS)
+    with pytest.raises(ValueError, match="is over"):
+        family({"heap": s}, {"heap": (1.0, 0.1)}, ["a", "b"], LOWS, HIGHS)
+    with pytest.raises(ValueError, match="high"):
+        family({"heap": s}, {"heap": (1.0, 0.1)}, NAMES, HIGHS, LOWS)
+
+
+def test_pair_plot_renders(tmp_path):
+    rng = np.random.default_rng(5)
+    x = _design()
+    s = _fit(VALLEY, x, 0.5, rng)
+    truth = np.array([[0.2, -0.1]])
+    fam = family({"heap": s}, {"heap": (VALLEY(truth)[0], 0.5)}, NAMES, LOWS, HIGHS,
+                 n_steps=600, burn=200, seed=2)
+    chosen = dict(zip(NAMES, _actual([0.1, 0.05])))
+    fig = pair_plot(fam, chosen=chosen, truth=_actual(truth[0]))
+    path = tmp_path / "family.png"
+    fig.savefig(path, dpi=90)
+    assert path.stat().st_size > 10_000
+    labels = [ax.get_xlabel() for ax in fig.axes]
+    assert NAMES[0] in labels and NAMES[1] in labels

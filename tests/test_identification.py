@@ -209,3 +209,18 @@ def test_pair_plot_renders(tmp_path):
     assert path.stat().st_size > 10_000
     labels = [ax.get_xlabel() for ax in fig.axes]
     assert NAMES[0] in labels and NAMES[1] in labels
+
+
+def test_seed_term_for_replicated_verification_widens_the_family():
+    rng = np.random.default_rng(11)
+    x = _design()
+    surfaces = {"angle": _fit(F1, x, 0.4, rng), "mass": _fit(F2, x, 0.4, rng)}
+    meas = {"angle": (36.0, 0.2), "mass": (12.0, 0.2)}
+    kw = dict(n_steps=600, burn=150, max_steps=600, seed=3)
+    expected = family(surfaces, meas, NAMES, LOWS, HIGHS, **kw)
+    one_run = family(surfaces, meas, NAMES, LOWS, HIGHS, replicates=1, **kw)
+    six_runs = family(surfaces, meas, NAMES, LOWS, HIGHS, replicates=6,
+                      seed_std={"angle": 0.4, "mass": 0.4}, **kw)
+    assert np.all(_widths(one_run) > 1.2 * _widths(expected))
+    assert np.all(_widths(expected) < _widths(six_runs)) and np.all(_widths(six_runs) < _widths(one_run))
+    assert "seed variance / 6" in six_runs.diagnostics["noise"]

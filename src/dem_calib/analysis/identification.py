@@ -180,8 +180,7 @@ def family(surfaces: dict[str, ResponseSurface], measurements: dict[str, tuple],
     if missing:
         raise ValueError(f"no response surface for measurement(s) {missing}")
     seed_std = dict(seed_std or {})
-    terms = []
-    used = {}
+    terms, used, no_variance = [], {}, []
     for label in measurements:
         s = surfaces[label]
         if sorted(s.names) != sorted(names):
@@ -190,10 +189,13 @@ def family(surfaces: dict[str, ResponseSurface], measurements: dict[str, tuple],
         se = measurement_se(measurements[label])
         perm = [names.index(f) for f in s.names]
         cov = np.asarray(s.ols.cov_params(), dtype=float)
-        if not np.all(np.isfinite(cov)) and se == 0:
-            raise ValueError(f"surface {label!r} has no residual df (no prediction variance) "
-                             "and the measurement has no std: the likelihood is undefined")
-        cov = np.nan_to_num(cov)
+        if s.ols.df_resid <= 0 or not np.all(np.isfinite(cov)):
+            if se == 0:
+                raise ValueError(f"surface {label!r} has no residual df (no prediction "
+                                 "variance) and the measurement has no std: the likelihood "
+                                 "is undefined")
+            cov = np.zeros_like(cov)
+            no_variance.append(label)
         extra = se ** 2
         if replicates is not None:
             sigma = seed_std.get(label, s.std_dev)
@@ -250,6 +252,7 @@ def family(surfaces: dict[str, ResponseSurface], measurements: dict[str, tuple],
         "acceptance_fraction": float(np.mean(sampler.acceptance_fraction)),
         "autocorr_time": dict(zip(names, map(float, tau))),
         "autocorr_reliable": _long_enough(sampler.iteration - burn, tau),
+        "no_prediction_variance": no_variance,  # saturated fits: measurement error only
         "noise": "measurement standard error^2 + surrogate prediction variance x'Cov x"
                  + ("" if replicates is None else f" + seed variance / {replicates}"),
     }
@@ -267,14 +270,14 @@ def pair_plot(fam: Family, chosen=None, truth=None):
     ``truth`` (blue) marked; each is {name: actual value} or a sequence in ``names``
     order. The box of the design is the axis range. Returns the matplotlib Figure."""
     import corner
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure
     from matplotlib.lines import Line2D
 
     k = len(fam.names)
     data = fam.samples[fam.names].to_numpy()
     labels = [_axis_label(n) for n in fam.names]
     size = max(4.0, 2.6 * k)
-    fig = plt.figure(figsize=(size, size))
+    fig = Figure(figsize=(size, size))  # not pyplot-managed: nothing to close
     corner.corner(data, fig=fig, labels=labels, range=list(zip(fam.lows, fam.highs)),
                   quantiles=[0.025, 0.975], bins=30, smooth=1.0, max_n_ticks=4,
                   label_kwargs={"fontsize": 10}, hist_kwargs={"color": "0.3"}, color="0.3")

@@ -6,6 +6,7 @@ import functools
 import json
 import re
 
+import numpy as np
 import pandas as pd
 import pytest
 
@@ -18,7 +19,7 @@ from dem_calib.report.pdf import write_report
 from dem_calib.report.tables import write_tables
 from dem_calib.materials import prime_seed
 from dem_calib.runner import RETRY_SEED_STRIDE
-from fake_liggghts import FakeLauncher, fake_angle, fake_cohesion_deg, fake_crash, fake_liggghts_run
+from fake_liggghts import FakeLauncher, fake_angle, fake_angles, fake_cohesion_deg, fake_crash, fake_liggghts_run
 
 
 def _run(campaign, out, fake):
@@ -251,3 +252,24 @@ def test_loop_recalibrates_with_the_missing_cohesion(tmp_path):
     again = []
     _run(campaign, tmp_path / "out", functools.partial(fake_liggghts_run, calls=again, cohesive=True))
     assert again == []                                                        # every run reused
+
+
+def test_calibration_reports_the_family_and_its_intervals(tmp_path):
+    """One heap angle for three parameters: the fake's angle is 20 + 15 mu + 12 mu_r, so the
+    family is the plane of that angle and restitution is free. Every parameter gets a 95 %
+    interval; none is identified; the family's samples reproduce the measurement."""
+    campaign = load_campaign(write_campaign(tmp_path))
+    result = _run(campaign, tmp_path / "out", fake_liggghts_run)
+    cal = result.calibration
+    for name, p in cal["parameters"].items():
+        lo, hi = p["interval_95"]
+        rng = campaign.parameters[name]
+        assert rng.low <= lo < p["value"] < hi <= rng.high and p["identified"] is False
+    assert cal["parameters"]["soil-soil.restitution"]["width_fraction"] > 0.9       # the fake ignores it
+    assert set(cal["unidentified"]) == set(campaign.parameters)
+    assert "soil-soil.rolling_friction" in cal["parameters"] and \
+        "interval_95_liggghts" in cal["parameters"]["soil-soil.rolling_friction"]
+    write_tables(result)
+    fam = pd.read_csv(tmp_path / "out" / "family.csv")
+    angles = fake_angles(fam[["soil-soil.static_friction", "soil-soil.rolling_friction"]].to_numpy())
+    assert len(fam) > 500 and abs(np.median(angles) - 38.0) < 0.5 and np.percentile(np.abs(angles - 38), 95) < 3.0

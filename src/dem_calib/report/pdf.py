@@ -12,6 +12,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.backends.backend_pdf import PdfPages  # noqa: E402
 
+from ..analysis.identification import pair_plot  # noqa: E402
 from ..benchtests import bench_test  # noqa: E402
 from .heap_plot import plot_heap_profile  # noqa: E402
 from .loop_plot import residual_plot  # noqa: E402
@@ -67,8 +68,10 @@ def write_report(result) -> Path:
                  f"runs: {len(runs)}  failed: {result.failed}",
                  f"rolling friction convention of the campaign: {c.rolling_friction_convention}", ""]
         if cal:
-            lines += ["calibrated parameters:"] + [
+            lines += ["calibrated parameters (95 % interval of the family consistent with the measurements):"] + [
                 f"  {n:34s} {p['value']:.4g}" + (f"  (LIGGGHTS {p['value_liggghts']:.4g})" if "value_liggghts" in p else "")
+                + (f"  [{p['interval_95'][0]:.3g}, {p['interval_95'][1]:.3g}]" if p.get("interval_95") else "")
+                + ("" if p.get("identified", True) else ("  held" if p.get("held") else "  NOT identified"))
                 for n, p in cal["parameters"].items()]
             lines += ["", f"rule: {cal['rule_description']}", f"target reachable in the ranges: {cal['reachable']}",
                       f"predicted at the point: {cal['predicted']:.3f}  95% PI {cal['prediction_interval']}", ""]
@@ -87,6 +90,9 @@ def write_report(result) -> Path:
             lines += ["", "failed runs:"] + [f"  {r.key} {r.stage} point {r.point}: {r.failure}: {r.reason}"
                                               for r in failed.itertuples()]
         _text_page(pdf, "dem-calib calibration report", lines)
+        if result.family is not None:
+            chosen = {n: cal["parameters"][n]["value"] for n in result.family.names}
+            pdf.savefig(pair_plot(result.family, chosen=chosen))
         if len(runs):
             cols = ["stage", "point", "run_order", "replicate", "seed", *names] + \
                    [k for k in runs.columns if k.startswith("resp_angle_of_repose")] + ["status", "wall_s"]

@@ -10,7 +10,8 @@ from ..execution.store import write_json
 
 def write_tables(result) -> list[Path]:
     """runs.csv, screening_<stage>.csv (effects), ascent_<stage>.csv (path),
-    anova_<stage>_<response>.csv and calibration.json into the output folder."""
+    anova_<stage>_<response>.csv, family.csv (samples of the parameter sets consistent with
+    the measurements), calibration.json and loop.json into the output folder."""
     out = Path(result.out)
     written = [out / "runs.csv"]
     result.runs.to_csv(written[0], index=False)
@@ -23,6 +24,9 @@ def write_tables(result) -> list[Path]:
         path = out / f"anova_{stage}_{slug}{response}.csv"
         surface.anova.to_csv(path, index=False)
         written.append(path)
+    if result.family is not None:
+        written.append(out / "family.csv")
+        result.family.samples.to_csv(written[-1], index=False)
     for name, data in (("calibration.json", result.calibration), ("loop.json", result.loop)):
         if data:
             written.append(out / name)

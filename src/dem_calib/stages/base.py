@@ -51,6 +51,7 @@ class DesignResult(StageResult):
 @dataclass(frozen=True)
 class VerifyResult(StageResult):
     calibration: dict = field(default_factory=dict)   # calibration.json
+    family: object = None                             # analysis.identification.Family, or None
 
 
 @dataclass(frozen=True)
@@ -118,6 +119,12 @@ class CampaignResult:
     def calibration(self) -> dict:
         done = self._of(VerifyResult)
         return done[-1].calibration if done else {}
+
+    @property
+    def family(self):
+        """The family of parameter sets the latest verified calibration leaves."""
+        done = self._of(VerifyResult)
+        return done[-1].family if done else None
 
     @property
     def loop(self) -> dict:

@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from ..analysis.identification import family
 from ..measurements import calibration_targets, case_label, case_of
 from .base import CampaignResult, Stage, VerifyResult
 from .common import replicated, surface_of, target_label, target_runs, target_scale, target_tolerance
@@ -22,7 +23,52 @@ class Verify(Stage):
 
     def run(self, runner, before: CampaignResult) -> VerifyResult:
         runs, calibration_json = verify(runner, before, self.name, self.config)
-        return VerifyResult(self.name, runs, before.space_now, calibration_json)
+        fam = identify(runner.campaign, before, runner.progress, self.name)
+        return VerifyResult(self.name, runs, before.space_now, with_family(calibration_json, fam, runner.campaign), fam)
+
+
+def identify(campaign, result: CampaignResult, progress, name: str):
+    """The family of parameter sets consistent with every calibration target on its
+    latest surface (`analysis.identification.family`), or None when no target has one."""
+    targets = [m for m in calibration_targets(campaign) if surface_of(result, m) is not None]
+    if not targets:
+        return None
+    space = result.space
+    try:
+        fam = family({target_label(m): surface_of(result, m) for m in targets},
+                     {target_label(m): (m.value, m.std, m.n) for m in targets},
+                     space.names, space.lows, space.highs)
+    except ValueError as exc:              # a saturated surface and an exact measurement
+        progress.log(f"{name}: no parameter intervals: {exc}")
+        return None
+    progress.log(f"{name}: 95 % intervals " + "; ".join(
+        f"{n} {lo:.3g}..{hi:.3g}" + ("" if fam.identified[n] else " (NOT identified)")
+        for n, (lo, hi) in fam.interval_95.items()))
+    return fam
+
+
+def with_family(cal: dict, fam, campaign) -> dict:
+    """calibration.json with each calibrated parameter's 95 % interval (in the campaign's
+    rolling convention, and LIGGGHTS' beside it), its width as a fraction of the range
+    searched and whether it is identified; screened-out parameters are held, not
+    identified by the measurements."""
+    if fam is None:
+        return cal
+    params = {}
+    for n, entry in cal["parameters"].items():
+        if n in fam.interval_95:
+            lo, hi = fam.interval_95[n]
+            entry = entry | {"interval_95": [float(lo), float(hi)], "median": float(fam.median[n]),
+                             "width_fraction": float(fam.width_fraction[n]), "identified": bool(fam.identified[n])}
+            if n.endswith("rolling_friction"):
+                pair = n.rpartition(".")[0]
+                entry["interval_95_liggghts"] = [campaign.to_liggghts_rolling(pair, float(v)) for v in (lo, hi)]
+        else:
+            entry = entry | {"interval_95": None, "identified": False, "held": True}
+        params[n] = entry
+    summary = {k: v for k, v in fam.to_dict().items() if k != "parameters"}    # those are above
+    return cal | {"parameters": params, "family": summary,
+                  "unidentified": [n for n, p in params.items() if not p["identified"]]}
 
 
 def verify(runner, result: CampaignResult, name: str, stage) -> tuple[pd.DataFrame, dict]:

@@ -19,6 +19,25 @@ def disk(radius: float, z: float, segments: int = 64) -> Triangles:
     return np.array([[centre, rim[i], rim[i + 1]] for i in range(segments)])
 
 
+def annulus(r_inner: float, r_outer: float, z: float, segments: int = 64, rings: int = 4) -> Triangles:
+    """A horizontal ring (a disk with a central hole of `r_inner`) at height `z`, normals up
+    (a silo floor with its orifice). The inner rim has the vertices of `disk(r_inner, z,
+    segments)`, so a disk closing the hole meets it edge to edge; `rings` radial bands keep
+    the triangles from growing long and thin."""
+    if not 0.0 < r_inner < r_outer:
+        raise ValueError(f"annulus radii must satisfy 0 < r_inner < r_outer, got {r_inner}, {r_outer}")
+    phi = np.linspace(0.0, 2.0 * np.pi, segments + 1)
+    ring = lambda r: np.stack([r * np.cos(phi), r * np.sin(phi), np.full_like(phi, z)], axis=1)
+    radii = np.linspace(r_inner, r_outer, rings + 1)
+    tris = []
+    for a, b in zip(radii[:-1], radii[1:]):
+        lo, hi = ring(a), ring(b)
+        for i in range(segments):
+            tris.append([lo[i], hi[i], hi[i + 1]])
+            tris.append([lo[i], hi[i + 1], lo[i + 1]])
+    return np.array(tris)
+
+
 def frustum(r_bottom: float, r_top: float, z_bottom: float, z_top: float,
             segments: int = 64) -> Triangles:
     """The open lateral surface of a cone frustum around the z axis (a funnel or tube)."""

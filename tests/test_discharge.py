@@ -164,8 +164,13 @@ def test_parser_reads_a_synthetic_run(tmp_path, campaign):
     assert r["mass_flow_rate"] == pytest.approx(0.012, rel=0.02)
     assert r["discharged_fraction"] == pytest.approx(0.75, rel=0.01)
     assert r["bed_height"] == pytest.approx(0.02, abs=0.0005)
-    assert r["solid_fraction"] == pytest.approx(0.58, rel=0.03)
+    # the synthetic grains' centres fill r < 14 mm, 1 < z < 19 mm evenly: the measuring
+    # cylinder sees that density, the whole silo's (to the bed top) 0.58 of 1610 kg/m3
+    n = len(_bed()[0])
+    # (about 800 centres in the measuring cylinder: 4 % counting noise)
+    assert r["solid_fraction"] == pytest.approx(n * 4 / 3 * math.pi * 1e-9 / (math.pi * 0.014 ** 2 * 0.018), rel=0.1)
     assert r["bulk_density"] == pytest.approx(r["solid_fraction"] * 1610, rel=1e-6)
+    assert r["fill_density"] == pytest.approx(0.58 * 1610, rel=0.03)
     assert 0.7 < r["discharge_time"] < 1.0
 
 
@@ -192,7 +197,7 @@ def test_an_empty_run_folder_is_missing_output(tmp_path, campaign):
 
 def test_defaults_build_a_deck_from_template_and_material(campaign):
     s = discharge.Settings(template="discharge", material="soil")
-    assert s.wall == "steel" and s.orifice_diameter == pytest.approx(7 * 0.002)
+    assert s.wall == "steel" and s.orifice_diameter == pytest.approx(8 * 0.002)
     files = bench_test("discharge").files(s, deck_inputs(campaign, s, {}, 0))
     lint(files["in.deck"])
     assert set(files) == {"in.deck", "floor.stl", "tube.stl", "gate.stl"}
@@ -203,3 +208,17 @@ def test_beverloo_rate():
     assert discharge.beverloo_rate(900, 0.014, 0.002, c=0.58, k=1.5) == pytest.approx(
         0.58 * 900 * math.sqrt(9.81) * 0.011 ** 2.5)
     assert discharge.beverloo_rate(900, 0.002, 0.002) == 0.0
+
+
+def test_a_garbled_run_folder_is_missing_output(tmp_path, campaign):
+    _run_dir(tmp_path)
+    log = tmp_path / "log.liggghts"
+    log.write_text(log.read_text().replace("discharged", "disch"))
+    with pytest.raises(RunFailed) as err:
+        bench_test("discharge").parse(tmp_path, campaign.tests["silo"])
+    assert err.value.kind == "missing_output"
+    _run_dir(tmp_path)
+    (tmp_path / "discharge.txt").write_text((tmp_path / "discharge.txt").read_text() + "99999 0.1\n")
+    with pytest.raises(RunFailed) as err:
+        bench_test("discharge").parse(tmp_path, campaign.tests["silo"])
+    assert err.value.kind == "missing_output"

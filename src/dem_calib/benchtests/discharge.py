@@ -25,7 +25,8 @@ is empty or at `max_time` after opening.
   dead zones beside the orifice); `discharge_time` (s): from opening to 95 % of the
   finally discharged mass.
 
-The orifice must be wide enough not to arch: the default is 7 grain diameters, and under 4
+The orifice must be wide enough not to arch: the default is 8 grain diameters (at 7 the
+reference soil, rolling friction 0.44, arched after 4 % of a 3,000-grain bed), and under 4
 is refused. A flow that stalls before `min_discharged_fraction` has left fails as
 `jammed`; one still running at `max_time`, as `still_flowing`. Compare flow rates with
 Beverloo's law W = C rho_b sqrt(g) (D - k d)^(5/2) (`beverloo_rate`).
@@ -54,11 +55,11 @@ DISCHARGED_AT_END = 0.95     # discharge_time: until this fraction of the final 
 
 
 class Settings(TestSettings):
-    """Silo, orifice, fill and run control (m, s). Defaults: a 40 mm silo, a 14 mm orifice
-    (7 diameters of 1 mm-radius grains), 3,000 grains (a bed about 19 mm deep)."""
+    """Silo, orifice, fill and run control (m, s). Defaults: a 40 mm silo, a 16 mm orifice
+    (8 diameters of 1 mm-radius grains), 3,000 grains (a bed about 20 mm deep)."""
     template: Literal["discharge"]
     silo_radius: float = Field(default=0.020, gt=0, description="inner radius of the silo, m")
-    orifice_diameter: float = Field(default=0.014, gt=0, description="m")
+    orifice_diameter: float = Field(default=0.016, gt=0, description="m")
     n_particles: int = Field(default=3000, ge=200, le=200_000)
     timestep_fraction: float = Field(default=0.3, gt=0, le=0.45, description="of the Rayleigh time")
     settle_speed: float = Field(default=0.005, gt=0, description="mean grain speed counted as settled, m/s")
@@ -143,7 +144,8 @@ def measured_packing(atoms, silo_radius: float, height: float, clearance: float)
     inside = ((np.hypot(atoms.x, atoms.y) < r_in) & (atoms.z > z_lo) & (atoms.z < z_hi)).to_numpy()
     volume = math.pi * r_in ** 2 * (z_hi - z_lo)
     rad = atoms.radius.to_numpy()[inside]
-    return float(atoms["mass"].to_numpy()[inside].sum()) / volume, float((4.0 / 3.0 * math.pi * rad ** 3).sum()) / volume
+    mass = float(atoms["mass"].to_numpy()[inside].sum())
+    return mass / volume, float((4.0 / 3.0 * math.pi * rad ** 3).sum()) / volume
 
 
 def beverloo_rate(bulk_density: float, orifice_diameter: float, grain_diameter: float,
@@ -157,7 +159,8 @@ class Discharge(BenchTest):
     name = "discharge"
     Settings = Settings
     responses = {"mass_flow_rate": KG_S, "flow_rate_spread": KG_S, "bulk_density": KG_M3,
-                 "solid_fraction": ONE, "fill_density": KG_M3, "bed_height": M, "discharged_fraction": ONE, "discharge_time": S}
+                 "solid_fraction": ONE, "fill_density": KG_M3, "bed_height": M, "discharged_fraction": ONE,
+                 "discharge_time": S}
     failures = {"short_insertion": "insertion placed under 95 % of the grains",
                 "not_settled": "the bed still moved at max_fill_time",
                 "jammed": "the flow stopped before min_discharged_fraction of the mass had left",
@@ -222,8 +225,15 @@ class Discharge(BenchTest):
         m = marks(run_dir)
         if "final" not in m or "settled" not in m:
             raise RunFailed("missing_output", "the deck did not reach its final print")
-        final, settled = mark_values(m["final"]), mark_values(m["settled"])
-        inserted = mark_values(m.get("inserted", ["atoms", "0"]))["atoms"]
+        try:
+            final, settled = mark_values(m["final"]), mark_values(m["settled"])
+            inserted = mark_values(m.get("inserted", ["atoms", "0"]))["atoms"]
+            missing = ({"stopped", "discharged", "time", "open"} - set(final)) | (
+                {"filled", "mass", "ke", "time"} - set(settled))
+            if missing:
+                raise KeyError(", ".join(sorted(missing)))
+        except (KeyError, ValueError) as exc:
+            raise RunFailed("missing_output", f"a DEMCALIB line is short or garbled: {exc}") from None
         if inserted < 0.95 * s.n_particles:
             raise RunFailed("short_insertion", f"inserted {inserted:.0f} of {s.n_particles} grains")
         if settled["filled"] < 1:
@@ -232,7 +242,10 @@ class Discharge(BenchTest):
             atoms = read_dump(run_dir / "settled.dump").atoms
         except (OSError, ValueError) as exc:
             raise RunFailed("missing_output", f"settled.dump: {exc}") from None
-        samples = read_samples(run_dir, "discharge.txt", 2)
+        try:
+            samples = read_samples(run_dir, "discharge.txt", 2)
+        except ValueError as exc:                    # a line cut short by a crash
+            raise RunFailed("missing_output", f"discharge.txt: {exc}") from None
         t, mass = samples[:, 0], samples[:, 1]
         total = settled["mass"]
         fraction = final["discharged"] / total
@@ -253,5 +266,6 @@ class Discharge(BenchTest):
         except ValueError as exc:
             raise RunFailed("shallow_bed", str(exc)) from None
         return {"mass_flow_rate": flow.rate, "flow_rate_spread": flow.spread, "bulk_density": bulk,
-                "solid_fraction": solid, "fill_density": float(atoms["mass"].sum()) / (math.pi * s.silo_radius ** 2 * height),
+                "solid_fraction": solid,
+                "fill_density": float(atoms["mass"].sum()) / (math.pi * s.silo_radius ** 2 * height),
                 "bed_height": height, "discharged_fraction": fraction, "discharge_time": flow.discharge_time}

@@ -37,7 +37,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import Path
-from typing import ClassVar, Literal
+from typing import Literal
 
 import numpy as np
 from pydantic import Field, model_validator
@@ -45,10 +45,9 @@ from pydantic import Field, model_validator
 from ..decks import meshes
 from ..materials import rayleigh_time, sphere_mass
 from ..responses.dump import read_dump
-from .base import M, ONE, S, BenchTest, DeckInputs, TestSettings
+from .base import KG_M3, KG_S, M, ONE, S, BenchTest, DeckInputs, TestSettings
 from .common import RADIUS_SPREAD, RunFailed, mark_values, marks, read_samples, size_classes
 
-KG_S, KG_M3 = "kg/s", "kg/m3"
 PACKING_AT_INSERTION = 0.3   # solid fraction insert/pack reaches in the fill region
 FIT_WINDOW = (0.2, 0.8)      # of the finally discharged mass: the steady part of the flow
 DISCHARGED_AT_END = 0.95     # discharge_time: until this fraction of the final discharged mass

@@ -22,6 +22,11 @@ def fake_angle(friction: float, rolling: float) -> float:
     return 20.0 + 15.0 * friction + 12.0 * rolling
 
 
+def fake_angle_by_size(friction: float, rolling: float, n_particles: int) -> float:
+    """The heap angle with `rolling_by_size`: equal to `fake_angle` at 1,500 grains."""
+    return 20.0 + 15.0 * friction + 12.0 * rolling * 1500 / n_particles
+
+
 def _pp_value(deck: str, name: str) -> float:
     return float(re.search(rf"{name} peratomtypepair 2 (\S+)", deck).group(1))
 
@@ -33,10 +38,12 @@ def fake_cohesion_deg(cohesion_j_m3: float, n_particles: int) -> float:
 
 
 def fake_liggghts_run(run_dir: Path, timeout_s: float, calls: list | None = None,
-                      verify_bias: float = 0.0, cohesive: bool = False) -> Outcome:
+                      verify_bias: float = 0.0, cohesive: bool = False, rolling_by_size: bool = False) -> Outcome:
     """`verify_bias` (degrees) is added to runs with verification seeds, so that the
     design's surface is off by that much where the verification runs. With `cohesive`,
-    particle-particle cohesion in the deck adds `fake_cohesion_deg`."""
+    particle-particle cohesion in the deck adds `fake_cohesion_deg`. With `rolling_by_size`
+    the rolling friction's part of the angle scales with 1500 / n_particles, so that two
+    heap sizes tell friction from rolling friction (`fake_angle_by_size`)."""
     deck = (run_dir / "in.deck").read_text()
     for line in re.findall(r"property/global \w+ \w+ (.*)", deck):
         try:
@@ -45,7 +52,8 @@ def fake_liggghts_run(run_dir: Path, timeout_s: float, calls: list | None = None
             (run_dir / "screen.txt").write_text("ERROR: Expected floating point parameter in input script\n")
             return Outcome(1, 0.01, False)
     n = int(re.search(r"particles_in_region (\d+)", deck).group(1))
-    angle = fake_angle(_pp_value(deck, "coefficientFriction"), _pp_value(deck, "coefficientRollingFriction"))
+    mu, mu_r = _pp_value(deck, "coefficientFriction"), _pp_value(deck, "coefficientRollingFriction")
+    angle = fake_angle_by_size(mu, mu_r, n) if rolling_by_size else fake_angle(mu, mu_r)
     cohesion = re.search(r"cohesionEnergyDensity peratomtypepair 2 (\S+)", deck)
     angle += fake_cohesion_deg(float(cohesion.group(1)), n) if cohesive and cohesion else 0.0
     seed = int(re.search(r"insert/pack seed (\d+)", deck).group(1))

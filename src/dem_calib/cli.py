@@ -330,9 +330,31 @@ def _run_and_report(c, out: Path, jobs, executor) -> None:
                      f"met={check['met']}")
     if result.loop:
         progress.log(f"loop: {result.loop.get('conclusion')}")
+    if result.advice:
+        progress.log(f"advice: {result.advice['advice']}")
     progress.log("wrote " + ", ".join(str(p) for p in written))
     if result.failed or not cal.get("met", False):
         sys.exit(1)
+
+
+def _finished_campaign(folder: str, kind: str):
+    """The campaign a finished output folder holds (its campaign.json), with a stage of
+    `kind` added at the end if it had none."""
+    from .execution.store import read_json
+    from .schema import Campaign
+    data = read_json(Path(folder) / "campaign.json")
+    if not data:
+        raise UserError(f"{folder}: no campaign.json here; is it the --out folder of a dem-calib run?")
+    try:
+        c = Campaign.model_validate(data)
+        if not any(s.kind == kind for s in c.stages):
+            c = Campaign.model_validate(data | {"stages": [*data.get("stages", []), {"kind": kind}]})
+    except ValidationError as exc:
+        err = exc.errors()[0]
+        raise UserError(f"{Path(folder) / 'campaign.json'}: {'.'.join(map(str, err['loc']))}: "
+                        f"{err['msg'].removeprefix('Value error, ')} "
+                        "(the file is written by `dem-calib run`; run the campaign again)") from None
+    return c
 
 
 @main.command()
@@ -341,20 +363,21 @@ def _run_and_report(c, out: Path, jobs, executor) -> None:
 def diagnose(folder, jobs):
     """Close the loop on the finished campaign in FOLDER: misfit, candidate effects,
     loop.json. Every finished run is reused; a loop stage is added if the campaign had none."""
-    from .schema import Campaign, LoopStage
     from .execution.local import LocalExecutor
-    from .execution.store import read_json
-    data = read_json(Path(folder) / "campaign.json")
-    if not data:
-        raise UserError(f"{folder}: no campaign.json here; is it the --out folder of a dem-calib run?")
-    try:
-        c = Campaign.model_validate(data)
-    except ValidationError as exc:
-        err = exc.errors()[0]
-        raise UserError(f"{Path(folder) / 'campaign.json'}: {'.'.join(map(str, err['loc']))}: {err['msg']} "
-                        "(the file is written by `dem-calib run`; run the campaign again)") from None
-    if not any(isinstance(s, LoopStage) for s in c.stages):
-        c = c.model_copy(update={"stages": [*c.stages, LoopStage(kind="loop")]})
+    c = _finished_campaign(folder, "loop")
+    _run_and_report(c, Path(folder), jobs, LocalExecutor(jobs or c.engine.jobs))
+
+
+@main.command()
+@click.argument("folder", type=click.Path(file_okay=False))
+@click.option("--jobs", type=click.IntRange(1), default=None, help="Runs at once (default: engine.jobs).")
+def advise(folder, jobs):
+    """Which measurement to add, for the finished calibration in FOLDER: candidate
+    measurements simulated along the family of equally fitting parameter sets, ranked;
+    advise.json. Every finished run is reused; an advise stage is added if the campaign
+    had none."""
+    from .execution.local import LocalExecutor
+    c = _finished_campaign(folder, "advise")
     _run_and_report(c, Path(folder), jobs, LocalExecutor(jobs or c.engine.jobs))
 
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from typing import Annotated, Literal, Union
 
-from pydantic import Field, ValidationError, field_validator, model_validator
+from pydantic import ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from .benchtests import REGISTRY as BENCH_TESTS
 from .benchtests import SETTINGS_MODELS, responses_of
@@ -135,7 +135,35 @@ class LoopStage(StageConfig):
         return active
 
 
-Stage = Annotated[Union[PlackettBurmanStage, SteepestAscentStage, BoxBehnkenStage, VerifyStage, LoopStage],
+class Candidate(Strict):
+    """A measurement the advisor may propose: a bench test of the campaign (or of the
+    library, by template name, for the campaign's particle and wall materials), one of its
+    responses (default every one), and conditions that set its settings."""
+    model_config = ConfigDict(extra="forbid", frozen=True)
+    test: str
+    response: str | None = None
+    conditions: dict[str, float | int | str] = Field(default_factory=dict)
+
+
+class AdviseStage(StageConfig):
+    """The measurement that breaks the family: candidate measurements simulated at points
+    spread along the family of parameter sets the verified calibration leaves, ranked by
+    their span along it against seed noise and the interval widths they would leave."""
+    kind: Literal["advise"]
+    candidates: list[Candidate] | None = Field(default=None, description="default: every declared test not "
+                                               "measured, every unmeasured response of the measured cases, and "
+                                               "the library's drum and discharge tests for the measured pair")
+    seeds: int = Field(default=2, ge=2, le=10, description="seed replicates per candidate and point")
+    points: int = Field(default=3, ge=2, le=7, description="points along the family")
+
+    def check(self, earlier, n_parameters, active):
+        if not any(s.kind == "verify" for s in earlier):
+            raise ValueError("needs a verify stage before it (the family of the verified calibration)")
+        return active
+
+
+Stage = Annotated[Union[PlackettBurmanStage, SteepestAscentStage, BoxBehnkenStage, VerifyStage, LoopStage,
+                        AdviseStage],
                   Field(discriminator="kind")]
 
 

@@ -11,7 +11,7 @@ from ..execution.store import write_json
 def write_tables(result) -> list[Path]:
     """runs.csv, screening_<stage>.csv (effects), ascent_<stage>.csv (path),
     anova_<stage>_<response>.csv, family.csv (samples of the parameter sets consistent with
-    the measurements), calibration.json and loop.json into the output folder."""
+    the measurements), calibration.json, loop.json and advise.json into the output folder."""
     out = Path(result.out)
     written = [out / "runs.csv"]
     result.runs.to_csv(written[0], index=False)
@@ -27,7 +27,8 @@ def write_tables(result) -> list[Path]:
     if result.family is not None:
         written.append(out / "family.csv")
         result.family.samples.to_csv(written[-1], index=False)
-    for name, data in (("calibration.json", result.calibration), ("loop.json", result.loop)):
+    for name, data in (("calibration.json", result.calibration), ("loop.json", result.loop),
+                       ("advise.json", result.advice)):
         if data:
             written.append(out / name)
             write_json(written[-1], data)

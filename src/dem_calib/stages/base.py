@@ -60,6 +60,11 @@ class LoopResult(StageResult):
 
 
 @dataclass(frozen=True)
+class AdviceResult(StageResult):
+    advice: dict = field(default_factory=dict)        # advise.json
+
+
+@dataclass(frozen=True)
 class CampaignResult:
     """The results of a campaign's stages so far, in order; everything the next stage and
     the report writers read is derived from them."""
@@ -125,6 +130,11 @@ class CampaignResult:
         """The family of parameter sets the latest verified calibration leaves."""
         done = self._of(VerifyResult)
         return done[-1].family if done else None
+
+    @property
+    def advice(self) -> dict:
+        done = self._of(AdviceResult)
+        return done[-1].advice if done else {}
 
     @property
     def loop(self) -> dict:

@@ -1,0 +1,115 @@
+"""The advisor as a stage: which measurement to add so that the parameters the
+calibration leaves unidentified are pinned (`analysis.advice`).
+
+Candidate measurements (the campaign's declared tests that are not measured, the
+unmeasured readings of the measured cases, and the library's drum and discharge tests for
+the measured particle-wall pair, or the campaign's own list) are simulated at points
+spread along the family of the verified calibration, with a few seeds each, and ranked.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..analysis.advice import advise, family_points, rank
+from ..benchtests import bench_test
+from ..measurements import case_label, case_of
+from ..runner import Job, Runner
+from .base import AdviceResult, CampaignResult, Stage
+
+#: seed indices of the advisor's runs
+ADVISE_SEED_BASE = 500_000
+#: library tests proposed for a measured sphere material, when the campaign declares none
+LIBRARY = ("drum", "discharge")
+
+
+def candidate_cases(campaign, config) -> tuple[dict, list[tuple[tuple, list[str]]]]:
+    """(tests to add to the campaign, [(case, responses)]) of the candidates."""
+    measured = {(case_of(m), m.response) for m in campaign.measurements}
+    cases = [case_of(m) for m in campaign.measurements]
+    pairs = sorted({(campaign.tests[c[0]].material, campaign.tests[c[0]].wall) for c in cases})
+    extra, out = {}, []
+
+    def library_test(template, material, wall):
+        name = f"advise_{template}" if len(pairs) == 1 else f"advise_{template}_{material}_{wall}"
+        if name not in campaign.tests:
+            extra[name] = bench_test(template).Settings(template=template, material=material, wall=wall)
+        return name
+
+    if config.candidates is not None:
+        for cand in config.candidates:
+            name = cand.test if cand.test in campaign.tests else library_test(cand.test, *pairs[0])
+            responses = [cand.response] if cand.response else list(bench_test((campaign.tests | extra)[name].template).responses)
+            out.append(((name, tuple(sorted(cand.conditions.items()))), responses))
+        return extra, out
+    for case in dict.fromkeys(cases):
+        test = campaign.tests[case[0]]
+        out.append((case, [r for r in bench_test(test.template).responses if (case, r) not in measured]))
+    measured_tests = {c[0] for c in cases}
+    for name, test in campaign.tests.items():
+        if name not in measured_tests:
+            out.append(((name, ()), list(bench_test(test.template).responses)))
+    spheres = all(getattr(campaign.tests[c[0]], "flake", None) is None for c in cases)
+    declared = {t.template for t in campaign.tests.values()}
+    for material, wall in pairs if spheres else []:
+        for template in LIBRARY:
+            if template not in declared:
+                out.append(((library_test(template, material, wall), ()), list(bench_test(template).responses)))
+    return extra, [(case, responses) for case, responses in out if responses]
+
+
+class Advise(Stage):
+    kind = "advise"
+
+    def not_ready(self, before: CampaignResult) -> str | None:
+        return None if before.family is not None else "no family of a verified calibration before it; nothing to advise"
+
+    def run(self, runner, before: CampaignResult) -> AdviceResult:
+        campaign, cfg, fam, space = runner.campaign, self.config, before.family, before.space
+        extra, cases = candidate_cases(campaign, cfg)
+        extended = campaign.model_copy(update={"tests": campaign.tests | extra})
+        sub = Runner(extended, runner.out, runner.executor, runner.launcher, runner.progress)
+        coded = fam.coded()
+        points = family_points(coded, np.linspace(0.05, 0.95, cfg.points))
+        values = [space.values(p) for p in points]
+        jobs = [Job({"stage": self.name, "point": i, "replicate": r, "candidate": case_label(case)} | v,
+                    v, case, ADVISE_SEED_BASE + r)
+                for case, _ in cases for i, v in enumerate(values) for r in range(cfg.seeds)]
+        runs = sub.run_jobs(self.name, jobs)
+        params = before.calibration["parameters"]
+        chosen = np.array([params[n]["coded"] for n in space.names], dtype=float)
+        actual = fam.samples[list(space.names)]
+        ranked = []
+        for case, responses in cases:
+            label = case_label(case)
+            done = runs[(runs.candidate == label) & (runs.status == "done")]
+            for response in responses:
+                col = f"resp_{response}"
+                if col not in done or done[col].notna().sum() < 2:
+                    continue
+                per_point = [done[done.point == i][col].dropna().to_numpy() for i in range(len(points))]
+                ranked.append(advise(coded, actual, chosen, {"test": case[0], "response": response,
+                                                             "conditions": dict(case[1]), "runs": per_point}, points))
+        ranked = rank(ranked)
+        advice = {"family_points": [{n: round(float(x), 6) for n, x in v.items() if n in space.names} for v in values],
+                  "unidentified": list(before.calibration.get("unidentified", [])),
+                  "candidates": [a.to_dict() | {"rank": i + 1,
+                                                "template": extended.tests[a.test].template}
+                                 for i, a in enumerate(ranked)],
+                  "advice": sentence(ranked, before.calibration.get("unidentified", []))}
+        runner.progress.log(f"{self.name}: {advice['advice']}")
+        return AdviceResult(self.name, runs, before.space_now, advice)
+
+
+def sentence(ranked: list, unidentified: list[str]) -> str:
+    """What to measure next, in a sentence."""
+    if not ranked:
+        return "no candidate measurement could be simulated"
+    best = ranked[0]
+    what = f"{best.test}.{best.response}" + (f" at {best.conditions}" if best.conditions else "")
+    narrowed = ", ".join(f"{n} from {best.width_before[n]:.3g} to {best.width_after[n]:.3g}" for n in best.pins)
+    if not best.pins:
+        return (f"no candidate pins {', '.join(unidentified) or 'a parameter'}: the best, {what}, moves "
+                f"{best.z_span:.1f} times its seed noise along the family; measure at other conditions or another test")
+    return (f"measure {what} next: along the family of equally fitting parameter sets it moves "
+            f"{best.z_span:.1f} times its seed noise, and measured it would narrow the 95 % intervals of {narrowed}")

@@ -1,0 +1,103 @@
+"""The advisor on the fake LIGGGHTS: one heap angle leaves friction and rolling friction
+on a valley; the fake's rolling friction acts more on a smaller heap, so the advisor must
+rank the smaller heap first, and the joint calibration with it measured must pin both."""
+
+import functools
+import json
+
+import pytest
+from click.testing import CliRunner
+
+from dem_calib.cli import main
+from dem_calib.config import load_campaign
+from dem_calib.execution.local import LocalExecutor
+from dem_calib.pipeline import run_campaign
+from dem_calib.progress import Progress
+from dem_calib.report.tables import write_tables
+
+from campaign_text import CAMPAIGN, write_campaign
+from fake_liggghts import FakeLauncher, fake_angle_by_size, fake_liggghts_run
+
+FAKE = FakeLauncher(functools.partial(fake_liggghts_run, rolling_by_size=True))
+TRUTH = {"mu": 0.75, "mu_r": 0.5}
+MEASURED = (f"  - {{test: funnel, response: angle_of_repose, value: {fake_angle_by_size(0.75, 0.5, 1500):.4f}, "
+            "std: 1.0, n: 20}\n")
+SMALL = (f"  - {{test: funnel, response: angle_of_repose, value: {fake_angle_by_size(0.75, 0.5, 500):.4f}, "
+         "std: 1.0, n: 20, n_particles: 500}\n")
+ADVISE = ("  - {kind: advise, seeds: 3, candidates: [{test: funnel, response: angle_of_repose, "
+          "conditions: {n_particles: 500}}, {test: funnel, response: angle_of_repose, "
+          "conditions: {plate_radius: 0.025}}]}\n")
+
+
+def _text(measurements: str, advise: bool = False) -> str:
+    head, _, rest = CAMPAIGN.partition("measurements:\n")
+    head = head.replace("n_particles: 1500}", "n_particles: 1500, outlet_height: 0.08}")   # the fake's steep heaps
+    stages = rest[rest.index("stages:\n"):].replace("{kind: verify, replicates: 2, tolerance: 1.0}\n",
+                                                     "{kind: verify, replicates: 2, tolerance: 1.0}\n"
+                                                     + (ADVISE if advise else ""))
+    return head + "measurements:\n" + measurements + stages
+
+
+def _run(tmp_path, text):
+    campaign = load_campaign(write_campaign(tmp_path, text))
+    return run_campaign(campaign, tmp_path / "out", executor=LocalExecutor(2), progress=Progress(live=False),
+                        launcher=FAKE)
+
+
+def test_advisor_ranks_the_heap_that_breaks_the_valley_first(tmp_path):
+    result = _run(tmp_path, _text(MEASURED, advise=True))
+    advice = result.advice
+    first, second = advice["candidates"]
+    assert first["conditions"] == {"n_particles": 500} and second["conditions"] == {"plate_radius": 0.025}
+    assert first["z_span"] > 3 * max(second["z_span"], 1.0)
+    assert "soil-soil.rolling_friction" in first["pins"]
+    assert second["pins"] == [] and "n_particles" in advice["advice"]
+    assert "soil-soil.restitution" in advice["unidentified"]
+    assert len(advice["family_points"]) == 3
+    write_tables(result)
+    on_disk = json.loads((tmp_path / "out" / "advise.json").read_text())
+    assert on_disk["candidates"][0]["rank"] == 1 and on_disk["candidates"][0]["template"] == "funnel"
+
+
+def test_measuring_the_advised_heap_pins_the_rolling_friction(tmp_path):
+    """Solved jointly with the advised measurement, the 95 % intervals contain the truth;
+    the rolling friction's is at least 3 times narrower and identified, the friction's
+    narrower (the small heap reads 15 mu + 36 mu_r against the large heap's 15 mu + 12 mu_r,
+    so friction is pinned only through the rolling friction)."""
+    (tmp_path / "one").mkdir(), (tmp_path / "two").mkdir()
+    before = _run(tmp_path / "one", _text(MEASURED)).calibration["parameters"]
+    after = _run(tmp_path / "two", _text(MEASURED + SMALL)).calibration["parameters"]
+    for name, truth in (("soil-soil.static_friction", TRUTH["mu"]), ("soil-soil.rolling_friction", TRUTH["mu_r"])):
+        lo, hi = after[name]["interval_95"]
+        assert lo <= truth <= hi
+    width = lambda p: p["interval_95"][1] - p["interval_95"][0]
+    mu_r, mu = "soil-soil.rolling_friction", "soil-soil.static_friction"
+    assert width(after[mu_r]) < width(before[mu_r]) / 3 and after[mu_r]["identified"] and not before[mu_r]["identified"]
+    assert width(after[mu]) < 0.8 * width(before[mu])
+    assert after["soil-soil.restitution"]["identified"] is False          # nothing sees it
+
+
+def test_advise_command_on_a_folder_without_a_campaign(tmp_path):
+    result = CliRunner().invoke(main, ["advise", str(tmp_path)])
+    assert result.exit_code == 2 and "no campaign.json" in result.output
+
+
+@pytest.mark.parametrize("stages", ["[{kind: box_behnken, centre_points: 1}, {kind: advise}]"])
+def test_advise_needs_a_verified_calibration(tmp_path, stages):
+    text = CAMPAIGN.split("stages:\n")[0] + f"stages: {stages}\nengine: {{jobs: 2}}\n"
+    result = CliRunner().invoke(main, ["validate", str(write_campaign(tmp_path, text))])
+    assert result.exit_code == 2 and "needs a verify stage" in result.output
+
+
+def test_default_candidates_are_unmeasured_readings_declared_tests_and_the_library(tmp_path):
+    from dem_calib.schema import AdviseStage
+    from dem_calib.stages.advise import candidate_cases
+    text = _text(MEASURED).replace("tests:\n", "tests:\n  lift: {template: cylinder_lift, material: soil}\n")
+    campaign = load_campaign(write_campaign(tmp_path, text))
+    extra, cases = candidate_cases(campaign, AdviseStage(kind="advise"))
+    by_test = {case[0]: responses for case, responses in cases}
+    assert "angle_of_repose" not in by_test["funnel"] and "height_angle" in by_test["funnel"]
+    assert "runout" in by_test["lift"]
+    assert sorted(extra) == ["advise_discharge", "advise_drum"]
+    assert "mass_flow_rate" in by_test["advise_discharge"] and "dynamic_angle" in by_test["advise_drum"]
+    assert extra["advise_drum"].material == "soil" and extra["advise_drum"].wall == "steel"

@@ -273,3 +273,24 @@ def test_calibration_reports_the_family_and_its_intervals(tmp_path):
     fam = pd.read_csv(tmp_path / "out" / "family.csv")
     angles = fake_angles(fam[["soil-soil.static_friction", "soil-soil.rolling_friction"]].to_numpy())
     assert len(fam) > 500 and abs(np.median(angles) - 38.0) < 0.5 and np.percentile(np.abs(angles - 38), 95) < 3.0
+
+
+def test_loop_recalibrates_the_declared_parameters_when_they_explain_the_misfit(tmp_path):
+    """Verification seeds (and the loop's, which come after them) read 3 degrees higher
+    than the design's surface, so the calibrated point misses both plates; no candidate
+    effect acts on the fake, moving the declared frictions does: the loop recalibrates
+    them jointly on every measurement and the misfit falls back within the noise."""
+    text = LOOPED.replace("{kind: loop, replicates: 3}", "{kind: loop, replicates: 3, candidates: [cohesion, wall_friction]}"
+                          ).replace(", refine: 2}", "}")           # verification alone does not correct it
+    campaign = load_campaign(write_campaign(tmp_path, text))
+    loop = _run(campaign, tmp_path / "out", functools.partial(fake_liggghts_run, verify_bias=3.0)).loop
+    assert loop["misfit"]["p"] < 1e-3 and loop["chosen"] is None
+    assert "recalibrated jointly" in loop["conclusion"]
+    recal = loop["recalibration"]
+    assert set(recal["factors"]) == {"soil-soil.static_friction", "soil-soil.rolling_friction"}
+    assert set(recal["intervals"]) == set(recal["factors"])
+    assert loop["misfit_after"]["p"] > 0.05
+    assert loop["error_after"]["rms_percent"] < 0.3 * loop["error_before"]["rms_percent"]
+    after, before = loop["parameters_after"], loop["parameters_before"]
+    assert fake_angle(after["soil-soil.static_friction"], after["soil-soil.rolling_friction"]) == \
+        pytest.approx(fake_angle(before["soil-soil.static_friction"], before["soil-soil.rolling_friction"]) - 3.0, abs=1.0)

@@ -28,12 +28,17 @@ from ..measurements import calibration_targets, case_label, case_of, measurement
 from ..runner import Job
 from ..space import FactorSpace
 from .attribution import combined_sigma, misfit, score, stats_within
+from ..analysis.identification import family
+from ..effects import Candidate
 from ..effects import candidates as effect_candidates
 
 #: seed indices of the loop's runs: base and probes share them, checks get fresh ones
 LOOP_SEED_BASE, CHECK_SEED_BASE, DESIGN_SEED_BASE = 200_000, 300_000, 400_000
 #: point ids of the recalibration design's runs
 DESIGN_POINT_BASE = 1000
+#: no effect: the declared parameters recalibrated jointly on every measurement
+DECLARED_ONLY = Candidate("declared parameters", "setting:none", 0.0, 1.0, (0.0, 1.0),
+                          "the declared parameters recalibrated jointly on every measurement")
 #: probe step of a declared parameter, as a fraction of its range (large: the difference
 #: of two noisy means must stand out of the seed noise)
 PROBE_FRACTION = 0.5
@@ -176,12 +181,17 @@ class Loop:
         best = next(((d, c) for d, c in scored if d["p"] < self.stage.alpha and d["score"] > 0), None)
         if best is None:
             declared_only = out["candidates"][0]["chi2_declared_only"] if out["candidates"] else None
-            out["conclusion"] = ("the misfit is significant but no candidate effect explains it beyond its "
-                                 "penalty: nothing is added" + (
-                                     f"; moving the declared parameters alone leaves chi2 {declared_only:.1f} "
-                                     f"of {test['statistic']:.1f}: the calibration point is off, recalibrate "
-                                     "with more measurements than parameters" if declared_only is not None
-                                     and stats_within(declared_only, test["df"], self.stage.alpha) else ""))
+            out["conclusion"] = "the misfit is significant but no candidate effect explains it beyond its penalty"
+            if declared_only is not None and names and stats_within(declared_only, test["df"], self.stage.alpha):
+                # the calibration point is off: recalibrate on every measurement jointly
+                self.progress.log(f"{self.name}: moving the declared parameters alone leaves chi2 "
+                                  f"{declared_only:.1f} of {test['statistic']:.1f}; recalibrating them jointly")
+                out |= self.recalibrate(DECLARED_ONLY, names, sigma, before)
+                out["conclusion"] = (f"no effect is added: moving the declared parameters alone leaves chi2 "
+                                     f"{declared_only:.1f} of {test['statistic']:.1f}, so they were recalibrated "
+                                     "jointly on every measurement; " + out["conclusion"])
+            else:
+                out["conclusion"] += ": nothing is added"
             return pd.concat(self.frames, ignore_index=True), out
         (d, cand) = best
         out["chosen"] = d["name"]
@@ -198,7 +208,8 @@ class Loop:
         effect = runs["effect"] if "effect" in runs else pd.Series(np.nan, index=runs.index)
         mine = {f"probe {cand.label}", f"design with {cand.label}", f"with {cand.label}"}
         same_model = {"calibrated", *(f"probe {n}" for n in self.declared)}
-        keep = effect.isin(mine) | (False if cand.is_setting else effect.isin(same_model) | effect.isna())
+        switched = cand.is_setting and bool(cand.settings)       # another model: earlier runs are not its points
+        keep = effect.isin(mine) | (False if switched else effect.isin(same_model) | effect.isna())
         runs = runs[keep & (runs.status == "done")].copy()
         if not cand.is_setting:
             runs[cand.key] = runs[cand.key].fillna(cand.current) if cand.key in runs else cand.current
@@ -253,7 +264,7 @@ class Loop:
                 jobs += [Job(row, values, case, DESIGN_SEED_BASE + i, cand.settings) for case in fit_cases]
             self.frames.append(self.runner.run_jobs(self.name, jobs))
             surfaces = self.fit_surfaces(cand, space)
-            out |= {"design_points": len(design),
+            out |= {"design_points": len(design), "intervals": self.intervals(surfaces, space),
                     "surfaces": {self._label(i): {"runs": len(s.y), "r2": s.r2, "pred_r2": s.pred_r2}
                                  for i, s in surfaces.items()}}
             if surfaces:
@@ -289,9 +300,23 @@ class Loop:
         chosen = min(history, key=lambda h: h["misfit"]["statistic"])
         return {"parameters_after": chosen["parameters"], "error_after": chosen["error"],
                 "misfit_after": chosen["misfit"], "recalibration": out, "steps": history,
-                "conclusion": f"{cand.effect} added ({cand.description}); RMS error "
-                              f"{before['rms_percent']:.2f}% -> {chosen['error']['rms_percent']:.2f}% "
-                              f"on the calibration measurements"}
+                "conclusion": (f"{cand.effect} added ({cand.description})" if cand is not DECLARED_ONLY
+                               else cand.description) + f"; RMS error {before['rms_percent']:.2f}% -> "
+                              f"{chosen['error']['rms_percent']:.2f}% on the calibration measurements"}
+
+    def intervals(self, surfaces: dict, space: FactorSpace) -> dict | None:
+        """95 % intervals of the recalibrated parameters (the family of the extended
+        model on its surfaces), so the before/after says which ones stay unpinned."""
+        if not surfaces:
+            return None
+        ms = self.measurements
+        try:
+            fam = family({self._label(i): s for i, s in surfaces.items()},
+                         {self._label(i): (ms[i].value, ms[i].std, ms[i].n) for i in surfaces},
+                         space.names, space.lows, space.highs)
+        except ValueError:
+            return None
+        return fam.to_dict()["parameters"]
 
     def _label(self, i: int) -> str:
         m = self.measurements[i]

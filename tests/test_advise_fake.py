@@ -13,6 +13,7 @@ from dem_calib.config import load_campaign
 from dem_calib.execution.local import LocalExecutor
 from dem_calib.pipeline import run_campaign
 from dem_calib.progress import Progress
+from dem_calib.report.pdf import write_report
 from dem_calib.report.tables import write_tables
 
 from campaign_text import CAMPAIGN, write_campaign
@@ -55,6 +56,7 @@ def test_advisor_ranks_the_heap_that_breaks_the_valley_first(tmp_path):
     assert "soil-soil.restitution" in advice["unidentified"]
     assert len(advice["family_points"]) == 3
     write_tables(result)
+    assert write_report(result).stat().st_size > 0
     on_disk = json.loads((tmp_path / "out" / "advise.json").read_text())
     assert on_disk["candidates"][0]["rank"] == 1 and on_disk["candidates"][0]["template"] == "funnel"
 

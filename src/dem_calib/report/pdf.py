@@ -118,6 +118,8 @@ def write_report(result) -> Path:
                 plt.close(fig)
         if result.loop:
             _loop_pages(pdf, result.loop)
+        if result.advice:
+            _advice_page(pdf, result.advice)
         _heap_pages(pdf, result)
     return path
 
@@ -150,6 +152,19 @@ def _loop_pages(pdf: PdfPages, loop: dict) -> None:
     _text_page(pdf, "Closing the loop", lines)
     fig = residual_plot(loop)
     pdf.savefig(fig)
+
+
+def _advice_page(pdf: PdfPages, advice: dict) -> None:
+    """What to measure next, and every candidate's span and the widths it would leave."""
+    import textwrap
+    lines = textwrap.wrap(advice["advice"], 95) + ["", "unidentified now: " + (", ".join(advice["unidentified"]) or "none"),
+                                                    "", "candidates (z_span: span along the family / seed std):"]
+    for c in advice["candidates"]:
+        where = f" {c['conditions']}" if c["conditions"] else ""
+        lines.append(f"  {c['rank']:2d}. {c['test']}.{c['response']}{where}: z_span {c['z_span']:.1f}, "
+                     f"pins {', '.join(c['pins']) or 'nothing'}")
+        lines += [f"        {n}: 95 % width {c['width_before'][n]:.3g} -> {c['width_after'][n]:.3g}" for n in c["width_before"]]
+    _text_page(pdf, "What to measure next", lines[:110])
 
 
 def _heap_pages(pdf: PdfPages, result) -> None:

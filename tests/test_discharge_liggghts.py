@@ -5,7 +5,6 @@ friction rises, and the settled bed packs as poured spheres do."""
 
 import math
 import shutil
-import time
 from pathlib import Path
 
 import pytest
@@ -33,18 +32,19 @@ GRAIN_DIAMETER, GRAIN_DENSITY = 0.002, 1610.0
 
 @pytest.fixture(scope="module")
 def flows(tmp_path_factory):
-    """Responses of one real run per point, one after the other (one LIGGGHTS at a time)."""
+    """Responses of one real run per point, two LIGGGHTS at a time."""
     tmp = tmp_path_factory.mktemp("discharge")
     campaign = load_campaign(write_campaign(tmp, EXAMPLE.read_text()))
     launcher = Launcher()
+    specs = {name: build_run(campaign, "discharge", values, 0, launcher.version, settings_override=SETTINGS | settings)
+             for name, (values, settings) in POINTS.items()}
+    records = {s.key: r for s, r in LocalExecutor(2).map(list(specs.values()), tmp / "out", launcher, 300)}
     out = {}
-    for name, (values, settings) in POINTS.items():
-        spec = build_run(campaign, "discharge", values, 0, launcher.version, settings_override=SETTINGS | settings)
-        start = time.monotonic()
-        [(_, rec)] = LocalExecutor(1).map([spec], tmp / "out", launcher, 300)
+    for name, spec in specs.items():
+        rec = records[spec.key]
         assert rec["state"] == "done", (name, rec)
         out[name] = rec["responses"]
-        print(f"\n{name}: {time.monotonic() - start:.0f} s", {k: f"{v:.4g}" for k, v in rec["responses"].items()})
+        print(f"\n{name}: {rec['wall_s']:.0f} s", {k: f"{v:.4g}" for k, v in rec["responses"].items()})
     return out
 
 

@@ -1,6 +1,6 @@
 """The drum test on the real LIGGGHTS binary: 1,680 grains of 1 mm in a 40 mm drum 8 mm
 long at 15 rpm; the dynamic angle rises with particle-particle rolling friction and with end
-caps, and every grain stays in the drum. One LIGGGHTS at a time (about 35-65 s a run)."""
+caps, and every grain stays in the drum (about 35 s a run)."""
 
 import shutil
 from pathlib import Path
@@ -28,11 +28,11 @@ POINTS = {   # (test, values): LIGGGHTS' rolling convention
 
 @pytest.fixture(scope="module")
 def drums(tmp_path_factory):
-    """{name: (responses, run folder)}, one run per point, one LIGGGHTS at a time."""
+    """{name: (responses, run folder)}, one run per point, two LIGGGHTS at a time."""
     tmp = tmp_path_factory.mktemp("drum")
     campaign, launcher = load_campaign(EXAMPLE), Launcher()
     specs = {name: build_run(campaign, test, values, 0, launcher.version) for name, (test, values) in POINTS.items()}
-    records = {s.key: r for s, r in LocalExecutor(1).map(list(specs.values()), tmp / "out", launcher, 300)}
+    records = {s.key: r for s, r in LocalExecutor(2).map(list(specs.values()), tmp / "out", launcher, 300)}
     out = {}
     for name, spec in specs.items():
         rec = records[spec.key]

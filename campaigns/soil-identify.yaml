@@ -24,7 +24,7 @@ tests:
   discharge: {template: discharge, material: soil, wall: steel, silo_radius: 0.02, orifice_diameter: 0.016,
               n_particles: 3000}
 measurements:
-  - {test: lift, response: height_angle, value: 0.0, std: 1.0, n: 5}
+  - {test: lift, response: height_angle, value: 22.08, std: 1.0, n: 5}
 stages:
   - {kind: box_behnken, centre_points: 1}
   - {kind: verify, replicates: 3, tolerance: 1.0}

@@ -31,6 +31,9 @@ KG_S, KG_M3 = "kg/s", "kg/m3"
 
 #: failure kinds every parser may raise (a test adds its own in `failures`)
 COMMON_FAILURES = {"missing_output": "an output file the parser needs is absent or short"}
+#: the failure of a test that inserts its grains at random (`insert/pack` places fewer
+#: than asked, silently, when they do not fit)
+SHORT_INSERTION = {"short_insertion": "insertion placed under 95 % of the grains"}
 
 
 class TestSettings(BaseModel):

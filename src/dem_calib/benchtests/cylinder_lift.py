@@ -40,7 +40,7 @@ from ..materials import rayleigh_time, sphere_mass
 from ..responses.angle_of_repose import heap_angle, runout
 from ..responses.dump import read_dump
 from . import flake as flakes
-from .base import COUNT, DEG, M, ONE, S, BenchTest, DeckInputs, TestSettings
+from .base import COUNT, DEG, M, ONE, S, SHORT_INSERTION, BenchTest, DeckInputs, TestSettings
 from .common import RADIUS_SPREAD, RunFailed, mark_values, marks, size_classes
 
 
@@ -150,7 +150,7 @@ class CylinderLift(BenchTest):
     Settings = Settings
     responses = {"angle_of_repose": DEG, "angle_spread": DEG, "height_angle": DEG, "heap_height": M, "r98": M,
                  "runout": ONE, "column_height": M, "particles_on_plate": COUNT, "settle_time": S}
-    failures = {"short_insertion": "insertion placed under 95 % of the grains", "not_settled": "the heap still moved at max_time",
+    failures = SHORT_INSERTION | {"not_settled": "the heap still moved at max_time",
                 "column_stands": "the column did not slump", "heap_truncated": "the heap reached the plate edge",
                 "heap_lost": "grains left the plate"}
 

@@ -45,7 +45,7 @@ from pydantic import Field, model_validator
 from ..decks import meshes
 from ..materials import rayleigh_time, sphere_mass
 from ..responses.dump import read_dump
-from .base import KG_M3, KG_S, M, ONE, S, BenchTest, DeckInputs, TestSettings
+from .base import KG_M3, KG_S, M, ONE, S, SHORT_INSERTION, BenchTest, DeckInputs, TestSettings
 from .common import RADIUS_SPREAD, RunFailed, mark_values, marks, read_samples, size_classes
 
 PACKING_AT_INSERTION = 0.3   # solid fraction insert/pack reaches in the fill region
@@ -160,8 +160,7 @@ class Discharge(BenchTest):
     responses = {"mass_flow_rate": KG_S, "flow_rate_spread": KG_S, "bulk_density": KG_M3,
                  "solid_fraction": ONE, "fill_density": KG_M3, "bed_height": M, "discharged_fraction": ONE,
                  "discharge_time": S}
-    failures = {"short_insertion": "insertion placed under 95 % of the grains",
-                "not_settled": "the bed still moved at max_fill_time",
+    failures = SHORT_INSERTION | {"not_settled": "the bed still moved at max_fill_time",
                 "jammed": "the flow stopped before min_discharged_fraction of the mass had left",
                 "still_flowing": "grains still flowed at max_time",
                 "shallow_bed": "the settled bed is too shallow for the bulk density's measuring region"}

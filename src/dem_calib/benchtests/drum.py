@@ -37,7 +37,7 @@ from pydantic import Field, model_validator
 from ..decks import meshes
 from ..materials import rayleigh_time, sphere_mass
 from ..responses.dump import read_dump
-from .base import COUNT, DEG, ONE, BenchTest, DeckInputs, TestSettings
+from .base import COUNT, DEG, ONE, SHORT_INSERTION, BenchTest, DeckInputs, TestSettings
 from .common import RADIUS_SPREAD, RunFailed, mark_values, marks, size_classes
 
 PACKING_SETTLED = 0.5     # bulk solid fraction of the rolling bed (measured: see README)
@@ -189,8 +189,7 @@ class Drum(BenchTest):
     Settings = Settings
     responses = {"dynamic_angle": DEG, "dynamic_angle_spread": DEG, "fill_fraction_actual": ONE,
                  "wall_speed_ratio": ONE, "frames": COUNT, "particles": COUNT}
-    failures = {"short_insertion": "insertion placed under 95 % of the grains",
-                "not_settled": "the bed still moved when the drum was to start",
+    failures = SHORT_INSERTION | {"not_settled": "the bed still moved when the drum was to start",
                 "grains_lost": "grains left the drum or the simulation box",
                 "bed_slides": "the bed slides on the drum wall as a block instead of turning with it"}
 

@@ -17,7 +17,7 @@ from ..decks import meshes
 from ..materials import rayleigh_time, sphere_mass
 from ..responses.angle_of_repose import heap_angle
 from ..responses.dump import read_dump
-from .base import COUNT, DEG, M, S, BenchTest, DeckInputs, TestSettings
+from .base import COUNT, DEG, M, S, SHORT_INSERTION, BenchTest, DeckInputs, TestSettings
 from .common import RADIUS_SPREAD, RunFailed, mark_values, marks, size_classes
 
 PACKING_AT_INSERTION = 0.3  # solid fraction insert/pack reaches in the fill region
@@ -51,8 +51,7 @@ class Funnel(BenchTest):
     Settings = Settings
     responses = {"angle_of_repose": DEG, "angle_spread": DEG, "heap_height": M, "r98": M,
                  "height_angle": DEG, "particles_on_plate": COUNT, "settle_time": S}
-    failures = {"short_insertion": "insertion placed under 95 % of the grains",
-                "not_settled": "the heap still moved at max_time",
+    failures = SHORT_INSERTION | {"not_settled": "the heap still moved at max_time",
                 "funnel_jammed": "grains stayed in the funnel"}
 
     def build(self, s: Settings, inputs: DeckInputs) -> tuple[dict, dict[str, str]]:

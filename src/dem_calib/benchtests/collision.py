@@ -17,6 +17,11 @@ trajectory (`trajectory.txt`):
   `clears_plate` is 0 when that flight would meet the plate again before its foot;
 - `contact_time` (s): how long the particle touched the plate.
 
+A film piece (`flake`, `benchtests.flake`): one flat rigid clump of the material's
+spheres (`fix multisphere`) with the film's mass, falling parallel to the plate so that it
+lands flat; the trajectory is its centre of mass, and the contact is timed with the mass
+each sphere carries (the flake's over its sphere count).
+
 The timestep is the smaller of `timestep_fraction` Rayleigh times and 1/`steps_per_contact`
 of the Hertz contact time at the impact speed: restitution needs the contact resolved.
 """
@@ -25,7 +30,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Literal
+from typing import ClassVar, Literal
 
 import numpy as np
 from pydantic import Field
@@ -33,6 +38,7 @@ from pydantic import Field
 from ..decks import meshes
 from ..materials import rayleigh_time, sphere_mass
 from ..responses import lab
+from . import flake as flakes
 from .base import M, ONE, S, BenchTest, DeckInputs, TestSettings
 from .common import RunFailed, mark_values, marks
 from .trajectory import read_trajectory
@@ -50,6 +56,8 @@ class Settings(TestSettings):
     start_gap: float = Field(default=2.0, gt=0.1, le=20, description="start height above the plate, in radii")
     timestep_fraction: float = Field(default=0.3, gt=0, le=0.45, description="of the Rayleigh time, at most")
     steps_per_contact: int = Field(default=60, ge=10, le=2000, description="timesteps per Hertz contact, at least")
+    flake: flakes.Flake | None = Field(default=None, description="a film flake instead of a sphere")
+    KEYLESS_DEFAULTS: ClassVar[dict] = {"flake": None}
 
 
 def hertz_contact_time(radius: float, density: float, youngs: tuple[float, float],
@@ -90,24 +98,34 @@ class Collision(BenchTest):
         a, normal, tangent = _frame(s)
         v_impact = math.sqrt(2.0 * G * s.drop_height)
         gap = s.start_gap * r
+        density, half, y_half, shape = material.density, 12.0 * r, 4.0 * r, {"flake": False}
+        if s.flake is not None:
+            # the placement cube moves the centre by up to its half-diagonal in x-z
+            gap += math.sqrt(2.0) * 0.5 * flakes.PLACEMENT_CUBE
+            density = flakes.sphere_mass_equivalent(s.flake, material.density) / sphere_mass(r, 1.0)
+            half = 12.0 * r + s.flake.side
+            y_half = 0.5 * s.flake.side + 2.0 * r + flakes.PLACEMENT_CUBE
         # centre on the vertical through the origin; it touches the plate at z = r / cos(a)
         z_touch = r / math.cos(a)
         fall = gap / math.cos(a)                            # vertical distance to first touch
         start_speed = math.sqrt(v_impact ** 2 - 2.0 * G * fall) if v_impact ** 2 > 2.0 * G * fall else 0.0
-        t_c = hertz_contact_time(r, material.density, contact.youngs, contact.poisson, v_impact * math.cos(a))
-        dt = min(s.timestep_fraction * rayleigh_time(r, material.density, material.shear_modulus, material.poisson),
+        t_c = hertz_contact_time(r, density, contact.youngs, contact.poisson, v_impact * math.cos(a))
+        dt = min(s.timestep_fraction * rayleigh_time(r, density, material.shear_modulus, material.poisson),
                  t_c / s.steps_per_contact)
         t_approach = fall / max(start_speed, 1e-3)
         run_time = t_approach + 4.0 * t_c + 40.0 * dt
-        half = 12.0 * r                                     # plate half-length along the slope
-        corner = -half * np.array([tangent[0], 0.0, tangent[1]]) + np.array([0.0, -4.0 * r, 0.0])
+        if s.flake is not None:
+            run_time = t_approach * 1.5 + 8.0 * t_c + 40.0 * dt
+            shape = flakes.single_flake_context(s.flake, r, material.density, (0.0, 0.0, z_touch + fall),
+                                                s.plate_angle_deg, (0.0, 0.0, -start_speed))
+        corner = -half * np.array([tangent[0], 0.0, tangent[1]]) + np.array([0.0, -y_half, 0.0])
         # u (down the slope) x v (+y) is the outward normal
         plate = meshes.parallelogram(corner, 2.0 * half * np.array([tangent[0], 0.0, tangent[1]]),
-                                     np.array([0.0, 8.0 * r, 0.0]))
+                                     np.array([0.0, 2.0 * y_half, 0.0]))
         reach = half * max(math.cos(a), math.sin(a)) + 2.0 * r
-        ctx = contact.context() | {
+        ctx = contact.context() | shape | {
             "rolling_model": s.rolling_model,
-            "box_x": [-reach, reach], "box_y": [-5.0 * r, 5.0 * r],
+            "box_x": [-reach, reach], "box_y": [-y_half - r, y_half + r],
             "box_z": [-reach, max(reach, z_touch + fall + 4.0 * r)],
             "skin": r, "timestep": dt, "radius": r, "density": material.density,
             "start": [0.0, z_touch + fall], "start_speed": start_speed,

@@ -73,3 +73,41 @@ def flake_rayleigh_time(flake: Flake, radius_m: float, density_kg_m3: float, she
     n_spheres = flake.spheres_per_side ** 2
     density = mass(flake, density_kg_m3) / (n_spheres * 4.0 / 3.0 * math.pi * radius_m ** 3)
     return rayleigh_time(radius_m, density, shear_modulus_pa, poisson)
+
+
+#: a single flake is placed by `fix insert/pack` in a cube this wide around the wanted centre
+#: (m): this build refuses smaller insertion regions ("Unable to calculate region volume",
+#: measured below about 1e-9 m3); a fixed insertion seed keeps the place the same every run
+PLACEMENT_CUBE = 0.0011
+#: the fixed prime seeds of a single-flake deck (template, distribution, insertion)
+PLACEMENT_SEEDS = (15485863, 15485867, 32452843)
+
+
+def deck_context(flake: Flake, radius_m: float, density_kg_m3: float) -> dict:
+    """Template values of one flake for `particletemplate/multisphere`: its spheres
+    (x y z r each), mass and thin-plate inertia tensor."""
+    spheres = [c for centre in sphere_offsets(flake, radius_m) for c in (*centre, radius_m)]
+    return {"flake": True, "flake_nspheres": flake.spheres_per_side ** 2, "flake_spheres": spheres,
+            "flake_mass": mass(flake, density_kg_m3),
+            "flake_inertia": list(inertia_tensor(flake, density_kg_m3))}
+
+
+def single_flake_context(flake: Flake, radius_m: float, density_kg_m3: float, centre, tilt_deg: float,
+                         velocity=(0.0, 0.0, 0.0)) -> dict:
+    """Deck values placing one flake: its template, the insertion cube around `centre`
+    (x, y, z in m; the centre lands within PLACEMENT_CUBE / 2 of it, the same place every
+    run), its plane turned by `tilt_deg` about +y (the normal (sin, 0, cos) of a plate
+    descending toward +x) as a unit quaternion, and its initial velocity (m/s)."""
+    half = PLACEMENT_CUBE / 2.0
+    a = math.radians(tilt_deg) / 2.0
+    return deck_context(flake, radius_m, density_kg_m3) | {
+        "flake_region": [centre[0] - half, centre[0] + half, centre[1] - half, centre[1] + half,
+                         centre[2] - half, centre[2] + half],
+        "flake_quat": [math.cos(a), 0.0, math.sin(a), 0.0], "flake_velocity": list(velocity),
+        "flake_seeds": list(PLACEMENT_SEEDS)}
+
+
+def sphere_mass_equivalent(flake: Flake, density_kg_m3: float) -> float:
+    """The flake's mass per sphere (kg): what one sphere's contact carries when the flake
+    lands flat on all of them."""
+    return mass(flake, density_kg_m3) / flake.spheres_per_side ** 2

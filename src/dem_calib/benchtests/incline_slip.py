@@ -23,6 +23,11 @@ as a rigid clump would; a raft rather than one sphere because it is what a lump'
 looks like (the angle does not depend on its size). `sample: free` integrates rotation
 too and shows the roll-off.
 
+A film piece (`flake`, `benchtests.flake`): the sample is one flat rigid clump of the
+material's spheres (`fix multisphere`) with the film's mass, laid flat on the plate; it
+slides as the locked raft does (`sample` is then unused). Light flakes need the short
+timestep of their Rayleigh time at the film's mass (see `flake.flake_rayleigh_time`).
+
 The slip is detected after `slip_distance` (0.01 radii by default; the tangential spring
 creeps a few hundredths of that before): a raft accelerating from rest with
 g cos(phi) (tan(phi) - mu) needs about 0.04 s for it at 5 deg/s, about 0.2 deg late.
@@ -32,12 +37,13 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Literal
+from typing import ClassVar, Literal
 
 import numpy as np
 from pydantic import Field
 
 from ..materials import rayleigh_time
+from . import flake as flakes
 from .base import DEG, ONE, BenchTest, DeckInputs, TestSettings
 from .common import RunFailed, mark_values, marks
 from .trajectory import read_trajectory
@@ -53,6 +59,8 @@ class Settings(TestSettings):
     slip_distance: float = Field(default=0.01, gt=0, le=2.0, description="slide counted as slip, in radii")
     settle_time: float = Field(default=0.02, gt=0)
     timestep_fraction: float = Field(default=0.2, gt=0, le=0.45, description="of the Rayleigh time")
+    flake: flakes.Flake | None = Field(default=None, description="a film flake instead of the raft")
+    KEYLESS_DEFAULTS: ClassVar[dict] = {"flake": None}
 
 
 class InclineSlip(BenchTest):
@@ -75,9 +83,19 @@ class InclineSlip(BenchTest):
         rate = math.radians(s.tilt_rate_deg_s)
         settle_steps = max(1, round(s.settle_time / dt))
         print_dt = math.radians(0.01) / rate               # a sample every 0.01 degrees
-        ctx = contact.context() | {
+        box_half = (n + 12) * r
+        shape = {"flake": False}
+        if s.flake is not None:
+            dt = s.timestep_fraction * flakes.flake_rayleigh_time(s.flake, r, material.density,
+                                                                  material.shear_modulus, material.poisson)
+            # the centre starts at most 0.1 mm above resting on the plate (the placement cube)
+            z0 = r + 0.5 * flakes.PLACEMENT_CUBE + 5e-5
+            shape = flakes.single_flake_context(s.flake, r, material.density, (0.0, 0.0, z0), 0.0)
+            box_half = max(box_half, s.flake.side + 12.0 * r)
+            settle_steps = max(1, round(max(s.settle_time, 0.05) / dt))
+        ctx = contact.context() | shape | {
             "rolling_model": s.rolling_model, "locked": s.sample == "locked",
-            "box_half": (n + 12) * r, "start_x": 0.0, "skin": r, "timestep": dt, "radius": r, "density": material.density,
+            "box_half": box_half, "start_x": 0.0, "skin": r, "timestep": dt, "radius": r, "density": material.density,
             "positions": positions, "settle_steps": settle_steps, "tilt_start": settle_steps * dt,
             "tilt_rate": rate,
             "max_angle": math.radians(s.max_angle_deg), "stop_distance": 2.0 * r,

@@ -1,0 +1,81 @@
+"""Film flakes in the wall tests on the real binary (one LIGGGHTS at a time, about 25 s):
+one flat rigid clump (fix multisphere) of 3 x 3 spheres, 4 mm square, 10 um film.
+
+- incline_slip: the flake lies flat on the tilting plate and slides at tan(angle) = the
+  deck's film-steel friction (measured 0.401 at 0.40 at 5 deg/s; 0.354 at 0.35 and 0.555
+  at 0.55 at 10 deg/s).
+- collision: the flake falls parallel to the 45-degree plate and lands on all 9 spheres at
+  once. LIGGGHTS damps each sphere's contact with the whole clump's mass, so the flake's
+  normal restitution is far below the deck's coefficient (0.10 at 0.5, 0.77 at 0.9): it
+  rises with it, but it is not it. What comes back is the rebound of a rigid body: the
+  flake leaves the plate once, spinning, and its flight is the lab's reading."""
+
+import shutil
+
+import pytest
+
+from campaign_text import write_campaign
+from dem_calib.build import build_run
+from dem_calib.config import load_campaign
+from dem_calib.execution.launcher import Launcher
+from dem_calib.execution.local import LocalExecutor
+
+pytestmark = [pytest.mark.liggghts,
+              pytest.mark.skipif(shutil.which("liggghts") is None, reason="needs Debian's liggghts")]
+
+FLAKES = """\
+name: wall-flakes
+materials:
+  film: {density: 915, poisson: 0.21, shear_modulus: 1.12e6, radius: 0.0007}
+  steel: {density: 7850, poisson: 0.30, shear_modulus: 7.9e10}
+interactions:
+  film-steel: {restitution: 0.50, static_friction: 0.45, rolling_friction: 0.40}
+  film-film: {restitution: 0.40, static_friction: 0.52, rolling_friction: 0.57}
+parameters:
+  film-steel.restitution: {low: 0.3, high: 0.95}
+  film-steel.static_friction: {low: 0.2, high: 0.6}
+  film-steel.rolling_friction: {low: 0.2, high: 0.6}
+tests:
+  slip: {template: incline_slip, material: film, wall: steel, tilt_rate_deg_s: 10,
+         flake: {side: 0.004, spheres_per_side: 3, thickness: 1.0e-5}}
+  collision: {template: collision, material: film, wall: steel, drop_height: 0.150, plate_length: 0.140,
+              flake: {side: 0.004, spheres_per_side: 3, thickness: 1.0e-5}}
+measurements:
+  - {test: slip, response: slip_angle, value: 24.0}
+stages:
+  - {kind: box_behnken, centre_points: 1}
+engine: {jobs: 1, timeout_s: 300}
+"""
+
+
+def _run(tmp_path, test, points):
+    """{name: responses} of one real run per point, one LIGGGHTS at a time."""
+    campaign = load_campaign(write_campaign(tmp_path, FLAKES))
+    launcher = Launcher()
+    specs = {name: build_run(campaign, test, values, 0, launcher.version) for name, values in points.items()}
+    records = {s.key: r for s, r in LocalExecutor(1).map(list(specs.values()), tmp_path / "out", launcher, 300)}
+    out = {}
+    for name, spec in specs.items():
+        rec = records[spec.key]
+        assert rec["state"] == "done", (name, rec)
+        out[name] = rec["responses"]
+    return out
+
+
+def test_a_flake_slips_at_the_tangent_of_the_deck_friction(tmp_path):
+    mus = {"low": 0.30, "high": 0.50}
+    res = _run(tmp_path, "slip", {k: {"film-steel.static_friction": mu} for k, mu in mus.items()})
+    for k, mu in mus.items():
+        assert res[k]["static_friction"] == pytest.approx(mu, abs=0.015), (k, res[k])
+
+
+def test_a_flake_rebounds_once_and_its_restitution_rises_with_the_decks(tmp_path):
+    es = {"half": 0.5, "high": 0.9}
+    res = _run(tmp_path, "collision", {k: {"film-steel.restitution": e} for k, e in es.items()})
+    half, high = res["half"], res["high"]
+    # the clump's mass damps every sphere contact: far below the deck's value, rising with it
+    assert half["restitution"] < 0.5 * es["half"], half
+    assert 0.6 < high["restitution"] < es["high"], high
+    assert high["landing_distance"] > half["landing_distance"] + 0.05, (half, high)
+    # a rigid flat body: the contact lasts tens of microseconds, the rebound slows down-slope
+    assert high["contact_time"] < 1e-4 and 0.0 < high["tangential_ratio"] < 1.0, high

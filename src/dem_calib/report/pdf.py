@@ -155,16 +155,22 @@ def _loop_pages(pdf: PdfPages, loop: dict) -> None:
 
 
 def _advice_page(pdf: PdfPages, advice: dict) -> None:
-    """What to measure next, and every candidate's span and the widths it would leave."""
+    """What to measure next, and for the leading candidates their span along the family
+    and the 95 % interval widths they would leave (now -> after)."""
     import textwrap
-    lines = textwrap.wrap(advice["advice"], 95) + ["", "unidentified now: " + (", ".join(advice["unidentified"]) or "none"),
-                                                    "", "candidates (z_span: span along the family / seed std):"]
-    for c in advice["candidates"]:
-        where = f" {c['conditions']}" if c["conditions"] else ""
-        lines.append(f"  {c['rank']:2d}. {c['test']}.{c['response']}{where}: z_span {c['z_span']:.1f}, "
-                     f"pins {', '.join(c['pins']) or 'nothing'}")
-        lines += [f"        {n}: 95 % width {c['width_before'][n]:.3g} -> {c['width_after'][n]:.3g}" for n in c["width_before"]]
-    _text_page(pdf, "What to measure next", lines[:110])
+    cands = advice["candidates"]
+    names = list(cands[0]["width_before"]) if cands else []
+    lines = textwrap.wrap(advice["advice"], 95) + [
+        "", "unidentified now: " + (", ".join(advice["unidentified"]) or "none"), "",
+        "z_span: the reading's span along the family over its seed std; widths: 95 % interval now -> if measured", "",
+        f"{'':4s}{'reading':36s}{'z_span':>7s}" + "".join(f"{_short(n).split(' ')[-1]:>16s}" for n in names)]
+    for c in cands[:40]:
+        where = "[" + ",".join(f"{k}={v}" for k, v in c["conditions"].items()) + "]" if c["conditions"] else ""
+        widths = "".join(f"{c['width_before'][n]:.3g} -> {c['width_after'][n]:.3g}".rjust(16) for n in names)
+        lines.append(f"{c['rank']:3d} {(c['test'] + where + '.' + c['response'])[:35]:36s}{c['z_span']:7.1f}{widths}")
+    if len(cands) > 40:
+        lines.append(f"    ... {len(cands) - 40} more in advise.json")
+    _text_page(pdf, "What to measure next", lines)
 
 
 def _heap_pages(pdf: PdfPages, result) -> None:

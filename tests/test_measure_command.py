@@ -59,24 +59,26 @@ def test_collision_section_241_by_hand():
     assert s["impact_speed"]["mean"] == pytest.approx(vb)
 
 
-def test_collision_warns_about_an_impossible_flight():
-    # a 0.02 s flight over 0.17 m of plate: the rebound would be faster than the impact
+def test_collision_refuses_an_impossible_flight():
+    # a 0.02 s flight over 0.17 m of plate: the rebound would be faster than the impact,
+    # a restitution above 1: bad input (exit 2), the lab checks' reasons in the message
     result = _run("collision", "--drop-height-m", "0.2", "--landing-distance-m", "0.05",
                   "--plate-length-m", "0.17", "--flight-time-s", "0.02", "--fall-time-s", "0.5")
-    assert result.exit_code == 0, result.output
-    assert "warning: measured fall time" in result.output
+    assert result.exit_code == 2, result.output
+    assert "which is impossible" in result.output and "restitution" in result.output
+    assert "measured fall time" in result.output
     assert "gains energy" in result.output
 
 
 @pytest.mark.parametrize("args,message", [
-    (["slip", "--angle-deg", "95"], "must be in [0, 90)"),
+    (["slip", "--angle-deg", "95"], "--angle-deg 95 deg is not physical: it must be [0, 90] deg"),
     (["slip", "--angle-deg", "nan"], "finite"),
     (["roll", "--slope-length-m", "0.1", "--slope-angle-deg", "45", "--roll-distance-m", "0.1",
       "--height-m", "0.1"], "different slopes"),
     (["roll", "--slope-length-m", "0.1", "--slope-angle-deg", "45", "--roll-distance-m", "0.1",
       "--roll-distance-m", "0.2", "--height-m", "0.07", "--height-m", "0.07", "--height-m", "0.07"], "differ in count"),
     (["collision", "--drop-height-m", "-0.2", "--landing-distance-m", "0.01", "--plate-length-m", "0.17",
-      "--flight-time-s", "0.16"], "must be positive"),
+      "--flight-time-s", "0.16"], "--drop-height-m -0.2 m is negative"),
     (["slip", "--angle-deg", "abc"], "not a valid float"),
     (["slip"], "Missing option"),
 ])

@@ -13,7 +13,7 @@ from pathlib import Path
 import click
 from pydantic import ValidationError
 
-from .config import load_campaign
+from .config import CampaignErrors, check_campaign, load_campaign
 
 from .source import CampaignError
 from .decks.render import DeckError
@@ -80,14 +80,52 @@ def _check_decks(c, source) -> None:
                 raise CampaignError(source, None, f"tests: {test}", str(exc)) from None
 
 
+def _warn(c) -> None:
+    """Print a campaign's implausible values (to stderr, with file:line:field)."""
+    for w in getattr(c, "warnings", []):
+        click.echo(f"warning: {w}", err=True)
+
+
+def _load(campaign):
+    """load_campaign, its warnings printed."""
+    c = load_campaign(campaign)
+    _warn(c)
+    return c
+
+
+def _engine_error(source) -> CampaignError | None:
+    """The engine's executable cannot be found: an error naming engine.executable."""
+    import shutil
+    from .source import field_error, read_yaml
+    doc, data = read_yaml(source)
+    engine = data.get("engine") if isinstance(data.get("engine"), dict) else {}
+    exe = engine.get("executable", "liggghts")
+    if not isinstance(exe, str):
+        return None
+    if shutil.which(exe) or (Path(exe).is_file() and Path(exe).stat().st_mode & 0o111):
+        return None
+    return field_error(source, doc, ("engine", "executable"),
+                       f"{exe!r} is not found on PATH (a typo? Debian's LIGGGHTS is 'liggghts': "
+                       "apt-get install -y liggghts)")
+
+
 @main.command()
 @click.argument("campaign", type=click.Path(dir_okay=False))
 def validate(campaign):
-    """Check a campaign file: schema, ranges, templates and rendered decks."""
-    c = load_campaign(campaign)
+    """Check a campaign file: schema, ranges, plausibility, templates and rendered decks;
+    every error of the file at once, in file order, and every warning."""
+    c, errors, warnings = check_campaign(campaign)
+    for w in warnings:
+        click.echo(f"warning: {w}", err=True)
+    engine = _engine_error(campaign)
+    if engine and not any(e.field.startswith("engine") for e in errors):
+        errors.append(engine)
+    if errors:
+        raise CampaignErrors(sorted(errors, key=lambda e: (e.file != campaign, e.file, e.line or 0)))
     _check_decks(c, campaign)
     click.echo(f"{campaign}: ok ({len(c.parameters)} parameters, {len(c.tests)} tests, "
-               f"{len(c.measurements)} measurements, {len(c.stages)} stages)")
+               f"{len(c.measurements)} measurements, {len(c.stages)} stages"
+               + (f", {len(warnings)} warning{'s' if len(warnings) != 1 else ''}" if warnings else "") + ")")
 
 
 @main.command()
@@ -293,7 +331,7 @@ def run(campaign, out, jobs, executor_name, scheduler):
             not scheduler.strip() or any(ch.isspace() for ch in scheduler)):
         raise UserError(f"--scheduler {scheduler!r}: expected an address like tcp://host:8786 "
                         "or a scheduler file")
-    c = load_campaign(campaign)
+    c = _load(campaign)
     _check_decks(c, campaign)
     executor = _executor(executor_name, scheduler, jobs or c.engine.jobs, c.engine.mpi_ranks)
     _run_and_report(c, Path(out or Path("out") / c.name), jobs, executor)
@@ -314,6 +352,8 @@ def _run_and_report(c, out: Path, jobs, executor) -> None:
     try:
         with RunStore(out).lock():
             write_json(out / "campaign.json", c.model_dump(mode="json"))  # what `diagnose` reads
+            if getattr(c, "warnings", None):
+                write_json(out / "input_warnings.json", {"warnings": list(c.warnings)})
             result = run_campaign(c, out, jobs=jobs, progress=progress, executor=executor)
     except KeyboardInterrupt:
         progress.log("interrupted: finished runs are kept; run the same command again to resume")
@@ -390,15 +430,21 @@ def advise(folder, jobs):
 @click.option("--out", type=click.Path(file_okay=False), required=True)
 def simulate(campaign, test, sets, seed, out):
     """Run one bench test of CAMPAIGN once; write OUT/result.json."""
-    from .simulate import simulate_once, split_sets
-    c = load_campaign(campaign)
+    from .simulate import check_seed, simulate_once, split_sets
+    c = _load(campaign)
     pairs = {}
     for item in sets:
         key, sep, value = item.partition("=")
-        if not sep:
+        if not sep or not key.strip():
             raise UserError(f"--set {item!r}: expected KEY=VALUE")
+        if key.strip() in pairs:
+            raise UserError(f"--set {key.strip()}: given twice ({key.strip()}={pairs[key.strip()]} and "
+                            f"{item.strip()}); give each key once")
         pairs[key.strip()] = value.strip()
+    check_seed(seed)
     values, settings = split_sets(c, test, pairs, campaign)
+    for w in getattr(values, "warnings", []):
+        click.echo(f"warning: {w}", err=True)
     Path(out).mkdir(parents=True, exist_ok=True)
     try:
         result = simulate_once(c, test, values, settings, seed, Path(out))

@@ -10,7 +10,7 @@ from typing import Any
 
 from pydantic import ConfigDict, Field
 
-from .source import CampaignError, Strict
+from .source import CampaignError, Strict, decode_text
 
 
 class Measurement(Strict):
@@ -32,27 +32,79 @@ class Measurement(Strict):
 
 def read_measurements(path: Path) -> list[dict]:
     """Rows of `test,response,value,std,n[,conditions...]`; numbers parsed, blanks dropped."""
+    return read_measurement_rows(path)[0]
+
+
+def read_measurement_rows(path: Path) -> tuple[list[dict], list[int]]:
+    """The rows of a measurements CSV and each row's line in the file (1-based, the header
+    is line 1). Undecodable text, ragged rows, another delimiter, missing or non-finite
+    values and repeated rows are CampaignErrors naming the CSV's line."""
+    path = Path(path)
+    text = decode_text(path, "measurements CSV")
+    reader = csv.reader(text.splitlines(keepends=True))
     try:
-        with open(path, newline="") as fh:
-            rows = list(csv.DictReader(fh))
-    except OSError as exc:
-        raise CampaignError(path, None, "measurements", f"cannot read: {exc.strerror}") from None
-    out = []
-    for i, row in enumerate(rows, start=2):
+        header = next(reader, None)
+    except csv.Error as exc:
+        raise CampaignError(path, 1, "", f"not a readable CSV: {exc}") from None
+    if not header or not any(h.strip() for h in header):
+        raise CampaignError(path, 1, "measurements", "empty file: expected a header test,response,value,std,n")
+    header = [h.strip() for h in header]
+    if len(header) == 1 and header[0].count(";") >= 2:
+        raise CampaignError(path, 1, "", "the file is separated by semicolons (a spreadsheet's export in a "
+                            "comma-decimal locale?); dem-calib reads comma-separated CSV with a decimal "
+                            "point: test,response,value,std,n")
+    if len(header) == 1 and header[0].count("\t") >= 2:
+        raise CampaignError(path, 1, "", "the file is separated by tabs; dem-calib reads comma-separated "
+                            "CSV: test,response,value,std,n")
+    for required in ("test", "response", "value"):
+        if required not in header:
+            raise CampaignError(path, 1, required, f"header has no {required!r} column (it has "
+                                f"{', '.join(header)}); expected test,response,value,std,n")
+    dup = [h for h in header if header.count(h) > 1]
+    if dup:
+        raise CampaignError(path, 1, dup[0], "column appears twice in the header")
+    out, lines, seen = [], [], {}
+    while True:
+        try:
+            row = next(reader)
+        except StopIteration:
+            break
+        except csv.Error as exc:
+            raise CampaignError(path, reader.line_num, "", f"not a readable CSV row: {exc}") from None
+        line = reader.line_num
+        if not any(c.strip() for c in row):
+            continue
+        if len(row) != len(header):
+            raise CampaignError(path, line, "", f"row has {len(row)} fields, the header has {len(header)} "
+                                f"({','.join(header)}): a missing or extra comma (a decimal comma?)")
         clean = {}
-        for k, v in row.items():
-            if k is None or v is None or v.strip() == "":
+        for k, v in zip(header, row):
+            if v.strip() == "":
                 continue
-            clean[k.strip()] = _number(v.strip())
+            clean[k] = _number(v.strip())
         for required in ("test", "response", "value"):
             if required not in clean:
-                raise CampaignError(path, i, required, "missing value")
-        if not isinstance(clean["value"], float) or not math.isfinite(clean["value"]):
-            raise CampaignError(path, i, "value", f"not a number: {row['value']!r}")
+                raise CampaignError(path, line, required, "missing value")
+        for k in ("value", "std", "n"):
+            if k in clean and not isinstance(clean[k], float):
+                raise CampaignError(path, line, k, f"not a number: {clean[k]!r}")
+            if k in clean and not math.isfinite(clean[k]):
+                raise CampaignError(path, line, k, f"{clean[k]} is not a finite number")
+        if "n" in clean and float(clean["n"]).is_integer():
+            clean["n"] = int(clean["n"])
+        key = (clean["test"], clean["response"],
+               tuple(sorted((k, v) for k, v in clean.items() if k not in ("test", "response", "value", "std", "n",
+                                                                         "held_out", "target"))))
+        if key in seen:
+            raise CampaignError(path, line, "", f"repeats the measurement of line {seen[key]} (test "
+                                f"{clean['test']}, response {clean['response']}, same conditions): give one "
+                                "row per measurement, repeats as its std and n")
+        seen[key] = line
         out.append(clean)
+        lines.append(line)
     if not out:
         raise CampaignError(path, 1, "measurements", "no measurement rows")
-    return out
+    return out, lines
 
 
 def _number(text: str):

@@ -5,17 +5,21 @@ from __future__ import annotations
 
 from typing import Annotated, Literal, Union
 
-from pydantic import ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import ConfigDict, Field, PrivateAttr, ValidationError, field_validator, model_validator
 
 from .benchtests import REGISTRY as BENCH_TESTS
 from .benchtests import SETTINGS_MODELS, responses_of
 from .execution.launcher import ENGINE_FAILURES
 from .effects import EFFECTS
 from .materials import MIN_RESTITUTION
-from .measurements import Measurement
+from .measurements import Measurement, case_of
 from .source import Strict
 
 PROPERTIES = ("restitution", "static_friction", "rolling_friction", "cohesion")
+#: stage kinds that solve for, or step toward, the calibration targets
+NEEDS_TARGETS = ("plackett_burman", "steepest_ascent", "box_behnken", "verify")
+#: joins the model-level problems of one validation (config splits them again)
+PROBLEMS_SEP = "\n"
 
 
 class Material(Strict):
@@ -198,6 +202,12 @@ class Campaign(Strict):
     measurements: list[Measurement]
     stages: list[Stage]   # may be empty: a campaign of bench tests to `simulate` one by one
     engine: Engine = Engine()
+    #: implausible (not impossible) values, "file:line: field: message" (set by the loader)
+    _warnings: list[str] = PrivateAttr(default_factory=list)
+
+    @property
+    def warnings(self) -> list[str]:
+        return self._warnings
 
     @field_validator("materials", "tests")
     @classmethod
@@ -209,52 +219,106 @@ class Campaign(Strict):
 
     @model_validator(mode="after")
     def _consistent(self):
+        """Every model-level problem at once (joined by PROBLEMS_SEP), in section order."""
+        problems: list[str] = []
         for pair in self.interactions:
             a, sep, b = pair.partition("-")
             if not sep or a not in self.materials or b not in self.materials:
-                raise ValueError(f"interactions: pair {pair!r} must be <material>-<material> "
-                                 f"of {sorted(self.materials)}")
+                problems.append(f"interactions: pair {pair!r} must be <material>-<material> "
+                                f"of {sorted(self.materials)}")
         for key, rng in self.parameters.items():
             pair, _, prop = key.rpartition(".")
             if pair not in self.interactions or prop not in PROPERTIES:
-                raise ValueError(f"parameters: {key!r} must be <pair>.<property> with a pair of "
-                                 f"{sorted(self.interactions)} and a property of {list(PROPERTIES)}")
+                problems.append(f"parameters: {key!r} must be <pair>.<property> with a pair of "
+                                f"{sorted(self.interactions)} and a property of {list(PROPERTIES)}")
+                continue
             lo_ok = {"restitution": rng.low > MIN_RESTITUTION, "cohesion": rng.low >= 0}.get(prop, rng.low >= 0)
             if not lo_ok or (prop == "restitution" and rng.high > 1):
-                raise ValueError(f"parameters: {key}: range {rng.low}..{rng.high} is not physical "
-                                 f"for {prop}")
+                problems.append(f"parameters: {key}: range {rng.low}..{rng.high} is not physical "
+                                f"for {prop}")
         for name, test in self.tests.items():
             for role, m in BENCH_TESTS[test.template].roles(test).items():
                 if m not in self.materials:
-                    raise ValueError(f"tests: {name}: {role} {m!r} is not a declared material")
-        for m in self.measurements:
+                    problems.append(f"tests: {name}: {role} {m!r} is not a declared material")
+        seen_cases: dict = {}
+        for i, m in enumerate(self.measurements):
             if m.test not in self.tests:
-                raise ValueError(f"measurements: test {m.test!r} is not declared under tests")
+                problems.append(f"measurements: {i}: test {m.test!r} is not declared under tests "
+                                f"({', '.join(sorted(self.tests))})")
+                continue
             test = self.tests[m.test]
             unknown = set(m.conditions) - set(type(test).model_fields) - {"template", "material", "wall"}
             if unknown:
-                raise ValueError(f"measurements: condition {sorted(unknown)[0]!r} of test {m.test!r} is "
-                                 f"not one of its settings {sorted(set(type(test).model_fields) - {'template'})}")
+                problems.append(f"measurements: {i}: condition {sorted(unknown)[0]!r} of test {m.test!r} is "
+                                f"not one of its settings {sorted(set(type(test).model_fields) - {'template'})}")
+                continue
             try:
                 type(test).model_validate(test.model_dump() | m.conditions)
             except ValidationError as exc:
-                raise ValueError(f"measurements: conditions of test {m.test!r}: "
-                                 f"{exc.errors()[0]['msg']} ({exc.errors()[0]['loc'][0]})") from None
+                problems.append(f"measurements: {i}: conditions of test {m.test!r}: "
+                                f"{exc.errors()[0]['msg']} ({exc.errors()[0]['loc'][0]})")
+                continue
             known = responses_of(self.tests[m.test].template)
             if m.response not in known:
-                raise ValueError(f"measurements: response {m.response!r} of test {m.test!r} "
-                                 f"must be one of {known}")
-        self._stage_order()
+                problems.append(f"measurements: {i}: response {m.response!r} of test {m.test!r} "
+                                f"must be one of {known}")
+                continue
+            key = (case_of(m), m.response)
+            if key in seen_cases:
+                problems.append(f"measurements: {i}: repeats measurement {seen_cases[key]} (test {m.test}, "
+                                f"response {m.response}, same conditions): give one row per measurement, "
+                                "repeats as its std and n")
+            seen_cases.setdefault(key, i)
+        if not problems:
+            problems += self._parameters_seen()
+            problems += self._stage_order()
+        if problems:
+            raise ValueError(PROBLEMS_SEP.join(problems))
         return self
 
-    def _stage_order(self) -> None:
-        """Each stage has what it needs from the stages before it."""
-        active = len(self.parameters)
+    def _parameters_seen(self) -> list[str]:
+        """Every calibrated parameter is felt by at least one measured test's deck."""
+        targets = [m for m in self.measurements if m.target and not m.held_out]
+        if not targets or not self.parameters:
+            return []
+        seen: set[frozenset] = set()
+        names: list[str] = []
+        for name in dict.fromkeys(m.test for m in targets):
+            test = self.tests[name]
+            bench = BENCH_TESTS[test.template]
+            roles = bench.roles(test)
+            for a, b in bench.contact_roles(test):
+                if a in roles and b in roles:
+                    seen.add(frozenset((roles[a], roles[b])))
+                    names.append(f"{roles[a]}-{roles[b]}")
+        out = []
+        for key in self.parameters:
+            pair = key.rpartition(".")[0]
+            a, _, b = pair.partition("-")
+            if frozenset((a, b)) not in seen:
+                measured = ", ".join(sorted(dict.fromkeys(m.test for m in targets)))
+                out.append(f"parameters: {key}: no measured test sees the {pair} contact (the "
+                           f"calibration targets are of {measured}, whose decks use "
+                           f"{', '.join(dict.fromkeys(names))}): "
+                           "measure a test that does, or fix this value under interactions")
+        return out
+
+    def _stage_order(self) -> list[str]:
+        """Each stage has what it needs from the stages before it, and its measurements."""
+        active, out = len(self.parameters), []
+        has_targets = any(m.target and not m.held_out for m in self.measurements)
         for i, stage in enumerate(self.stages):
+            if stage.kind in NEEDS_TARGETS and not has_targets:
+                out.append(f"stages: {i}: {stage.kind}: needs a calibration target, and the campaign "
+                           "has no measurement to solve for (every one is held_out or target: false, "
+                           "or there are none)")
+                break
             try:
                 active = stage.check(self.stages[:i], len(self.parameters), active)
             except ValueError as exc:
-                raise ValueError(f"stages: {i}: {stage.kind}: {exc}") from None
+                out.append(f"stages: {i}: {stage.kind}: {exc}")
+                break
+        return out
 
     def pair_values(self) -> dict[str, dict[str, float]]:
         """Fixed contact values by pair, in LIGGGHTS' rolling-friction convention."""

@@ -6,6 +6,8 @@ from pathlib import Path
 
 from pydantic import ValidationError
 
+from . import plausible
+from .materials import prime_seed
 from .schema import Campaign, PROPERTIES
 
 from .source import CampaignError
@@ -15,11 +17,45 @@ from .execution.run import execute
 from .execution.store import write_json
 
 
+#: LIGGGHTS reads seeds as C ints
+INT_MAX = 2**31 - 1
+
+
+def max_seed_index() -> int:
+    """The largest seed index whose three prime seeds LIGGGHTS accepts."""
+    i = (INT_MAX - 10_006) // 900
+    while prime_seed(3 * i + 2) > INT_MAX:
+        i -= 1
+    return i
+
+
+def check_seed(seed_index: int) -> None:
+    """A seed index whose derived prime seeds exceed LIGGGHTS' INT_MAX is bad input."""
+    if seed_index > (top := max_seed_index()):
+        raise CampaignError("--seed", None, "", f"{seed_index}: its prime seeds exceed LIGGGHTS' largest seed "
+                            f"{INT_MAX}; use a seed index from 0 to {top}")
+
+
+class Values(dict):
+    """Parameter values of `--set`, with the warnings of implausible ones."""
+    warnings: list[str]
+
+
 def split_sets(campaign: Campaign, test: str, sets: dict[str, str], source: str) -> tuple[dict, dict]:
     """`--set KEY=VALUE` pairs -> (parameter values, test-setting overrides), validated."""
     if test not in campaign.tests:
         raise CampaignError(source, None, "--test", f"{test!r} is not one of {sorted(campaign.tests)}")
-    values, settings = {}, {}
+    values, settings = Values(), {}
+    values.warnings = []
+    fields = type(campaign.tests[test]).model_fields
+
+    def judge(key, quantity, number):
+        f = plausible.check(quantity, number, key)
+        if f and f.level == "error":
+            raise CampaignError(source, None, f"--set {key}", f.message)
+        if f:
+            values.warnings.append(f"{source}: --set {key}: {f.message}")
+
     for key, raw in sets.items():
         pair, _, prop = key.rpartition(".")
         if pair:
@@ -30,8 +66,21 @@ def split_sets(campaign: Campaign, test: str, sets: dict[str, str], source: str)
                 values[key] = float(raw)
             except ValueError:
                 raise CampaignError(source, None, f"--set {key}", f"not a number: {raw!r}") from None
+            judge(key, plausible.PROPERTY_QUANTITY[prop], values[key])
         else:
+            if key not in fields:
+                raise CampaignError(source, None, f"--set {key}", f"not a setting of test {test!r} "
+                                    f"({', '.join(sorted(set(fields) - {'template'}))}) nor a parameter "
+                                    "<pair>.<property>")
             settings[key] = raw
+            quantity = plausible.setting_quantity(key, fields[key].description)
+            if quantity:
+                try:
+                    number = float(raw)
+                except ValueError:
+                    number = None
+                if number is not None:
+                    judge(key, quantity, number)
     try:
         test_model = campaign.tests[test]
         type(test_model).model_validate(test_model.model_dump() | settings)

@@ -13,7 +13,7 @@ from typing import Any
 from pydantic import BaseModel, ConfigDict
 from ruamel.yaml import YAML
 from ruamel.yaml.constructor import DuplicateKeyError
-from ruamel.yaml.error import MarkedYAMLError
+from ruamel.yaml.error import MarkedYAMLError, YAMLError
 
 
 class CampaignError(Exception):
@@ -59,10 +59,7 @@ def read_yaml(path: str | Path, what: str = "campaign file") -> tuple[Any, dict]
     """The YAML document of `path` (ruamel nodes, which know their lines) and its plain
     data; unreadable files and syntax errors raise CampaignError."""
     path = Path(path)
-    try:
-        text = path.read_text()
-    except OSError as exc:
-        raise CampaignError(path, None, "", f"cannot read {what}: {exc.strerror}") from None
+    text = decode_text(path, what)
     try:
         doc = _yaml().load(text)
     except DuplicateKeyError as exc:
@@ -73,9 +70,31 @@ def read_yaml(path: str | Path, what: str = "campaign file") -> tuple[Any, dict]
         mark = exc.problem_mark or exc.context_mark
         raise CampaignError(path, mark.line + 1 if mark else None, "",
                             f"YAML syntax error: {exc.problem or exc.context}") from None
+    except YAMLError as exc:            # e.g. a control character: a binary or mis-encoded file
+        mark = getattr(exc, "mark", None) or getattr(exc, "problem_mark", None)
+        line = getattr(mark, "line", None)
+        raise CampaignError(path, line + 1 if isinstance(line, int) else None, "",
+                            f"not readable as YAML: {exc}") from None
     if not isinstance(doc, dict):
         raise CampaignError(path, 1, "", f"the {what} is empty or not a mapping of sections")
     return doc, _plain(doc)
+
+
+def decode_text(path: Path, what: str) -> str:
+    """A user file's text (UTF-8, a byte-order mark allowed); another encoding is a
+    CampaignError naming the line of the first byte that is not UTF-8."""
+    try:
+        raw = Path(path).read_bytes()
+    except OSError as exc:
+        raise CampaignError(path, None, "", f"cannot read {what}: {exc.strerror}") from None
+    try:
+        return raw.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        line = raw.count(b"\n", 0, exc.start) + 1
+        byte = raw[exc.start]
+        guess = raw[exc.start:exc.start + 1].decode("latin-1")
+        raise CampaignError(path, line, "", f"the {what} is not UTF-8 text (byte 0x{byte:02x}, {guess!r} in "
+                            "Latin-1/Windows-1252): save it as UTF-8") from None
 
 
 def field_error(path: str | Path, doc: Any, loc: tuple, message: str) -> CampaignError:

@@ -117,6 +117,16 @@ class BenchTest:
         out = {"material": s.material, "wall": s.wall}
         return out | {r: getattr(s, r) for r in self.extra_roles if getattr(s, r, None) is not None}
 
+    def contact_roles(self, s: TestSettings) -> list[tuple[str, str]]:
+        """Role pairs whose contact values the deck's grains feel (which calibrated
+        parameters a measurement of this test can see): the grains among themselves and
+        against the wall, and any other role among itself and against both."""
+        out = [("material", "material"), ("material", "wall")]
+        for r in self.extra_roles:
+            if getattr(s, r, None) is not None:
+                out += [(r, r), (r, "material"), (r, "wall")]
+        return out
+
     def build(self, s: TestSettings, inputs: DeckInputs) -> tuple[dict, dict[str, str]]:
         """The deck's template context (numbers and allowed words only) and its mesh files;
         a ValueError when the settings describe an impossible geometry."""

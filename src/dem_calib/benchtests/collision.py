@@ -91,6 +91,10 @@ class Collision(BenchTest):
                 "no_rebound": "the particle did not leave the plate",
                 "multiple_contacts": "the particle left and touched the plate again"}
 
+    def contact_roles(self, s):
+        """One sample against the wall: only the particle-wall contact is measured."""
+        return [("material", "wall")]
+
     def build(self, s: Settings, inputs: DeckInputs) -> tuple[dict, dict[str, str]]:
         """Deck context and the plate mesh for one collision."""
         material, contact = inputs.material, inputs.contact()

@@ -89,6 +89,10 @@ class InclineRoll(BenchTest):
                  "slope_slip": ONE, "stop_time": S}
     failures = {"not_stopped": "the ball still moved at the end", "ran_off": "the ball ran off the floor"}
 
+    def contact_roles(self, s):
+        """One sample against the wall: only the particle-wall contact is measured."""
+        return [("material", "wall")]
+
     def build(self, s: Settings, inputs: DeckInputs) -> tuple[dict, dict[str, str]]:
         """Deck context and the slope mesh for one roll."""
         material, contact = inputs.material, inputs.contact()

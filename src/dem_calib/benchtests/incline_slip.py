@@ -71,6 +71,10 @@ class InclineSlip(BenchTest):
     responses = {"slip_angle": DEG, "static_friction": ONE}
     failures = {"no_slip": "the raft did not slip before max_angle_deg"}
 
+    def contact_roles(self, s):
+        """One sample against the wall: only the particle-wall contact is measured."""
+        return [("material", "wall")]
+
     def build(self, s: Settings, inputs: DeckInputs) -> tuple[dict, dict[str, str]]:
         """Deck context for one tilt (the plate is a primitive wall: no mesh)."""
         material, contact = inputs.material, inputs.contact()

@@ -1,0 +1,254 @@
+"""Physical domains and plausible ranges of what users type, in one place.
+
+Every quantity a campaign, a measurement, `simulate --set` or `measure` takes has a
+physical domain (outside it the number cannot be meant: an error) and a plausible range
+(outside it the number is possible but more likely a slip: a warning). Both messages name
+the likely slip: a density in g/cm3, a radius in mm, an angle in radians, a friction
+typed as its angle, a restitution in percent.
+
+`check(quantity, value)` gives a `Finding` or None; `setting_quantity`,
+`response_quantity` and `PROPERTY_QUANTITY` say which quantity a field is.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, Callable
+
+from .materials import MIN_RESTITUTION
+
+
+@dataclass(frozen=True)
+class Finding:
+    level: str            # "error" or "warning"
+    message: str
+
+
+@dataclass(frozen=True)
+class Quantity:
+    what: str
+    unit: str
+    domain: tuple[float, float]           # physical: outside is an error
+    plausible: tuple[float, float]        # outside (inside the domain) is a warning
+    low_open: bool = False                # the domain excludes its lower end
+    hint: Callable[[float], str | None] = lambda v: None
+
+    def range_text(self, lo: float, hi: float, low_open: bool = False) -> str:
+        u = f" {self.unit}" if self.unit not in ("", "1") else ""
+        return f"{'above' if low_open else 'at least'} {lo:g}{u}" if math.isinf(hi) else \
+            f"{'(' if low_open else '['}{lo:g}, {hi:g}]{u}"
+
+
+def _unit(v: float, unit: str) -> str:
+    return f"{v:g} {unit}" if unit not in ("", "1") else f"{v:g}"
+
+
+def _mm(v: float) -> str | None:
+    return f"did you mean mm ({v / 1000:g} m)?" if v > 0 else None
+
+
+def _radians(v: float) -> str | None:
+    return f"radians? ({math.degrees(v):.3g} deg)" if 0 < v <= math.pi / 2 else None
+
+
+def _g_cm3(v: float) -> str | None:
+    return f"did you mean g/cm3 ({v * 1000:g} kg/m3)?" if 0 < v < 25 else None
+
+
+def _modulus(v: float) -> str | None:
+    return f"did you mean MPa ({v * 1e6:g} Pa) or GPa ({v * 1e9:g} Pa)?" if 0 < v < 1000 else None
+
+
+def _friction_angle(v: float) -> str | None:
+    if 1.5 < v < 90:
+        return f"an angle in degrees? (tan({v:g} deg) = {math.tan(math.radians(v)):.3g})"
+    return None
+
+
+def _percent(v: float) -> str | None:
+    return f"a percentage? ({v / 100:g})" if 1 < v <= 100 and v / 100 > MIN_RESTITUTION else None
+
+
+INF = math.inf
+
+QUANTITIES: dict[str, Quantity] = {
+    "density": Quantity("density", "kg/m3", (25, 25_000), (100, 20_000), hint=_g_cm3),
+    "shear_modulus": Quantity("shear modulus", "Pa", (100, 1e12), (1e4, 5e11), hint=_modulus),
+    "grain_radius": Quantity("grain radius", "m", (1e-6, 0.1), (1e-5, 0.02), hint=_mm),
+    "length": Quantity("length", "m", (0, 10), (0, 3), hint=_mm),
+    "speed": Quantity("speed", "m/s", (0, 50), (1e-4, 20), low_open=True,
+                      hint=lambda v: f"did you mean mm/s ({v / 1000:g} m/s)?"),
+    "angle": Quantity("angle", "deg", (0, 90), (2, 88), hint=_radians),
+    "setting_angle": Quantity("angle", "deg", (0, 90), (0, 90)),
+    "angle_spread": Quantity("angle spread", "deg", (0, 90), (0, 20)),
+    "time": Quantity("time", "s", (0, 1e4), (0, 100)),
+    "mass_flow": Quantity("mass flow rate", "kg/s", (0, 1e4), (0, 100)),
+    "fraction": Quantity("fraction", "1", (0, 1), (0, 1)),
+    "count": Quantity("count", "", (0, INF), (0, INF)),
+    "restitution": Quantity("restitution", "1", (MIN_RESTITUTION, 1), (MIN_RESTITUTION, 1), low_open=True,
+                            hint=_percent),
+    "measured_restitution": Quantity("restitution", "1", (0, 1), (0.05, 1), hint=_percent),
+    "static_friction": Quantity("static friction", "1", (0, 10), (0, 1.5), hint=_friction_angle),
+    "rolling_friction": Quantity("rolling friction", "1", (0, 10), (0, 1.0), hint=_friction_angle),
+    "cohesion": Quantity("cohesion energy density", "J/m3", (0, 1e8), (0, 1e6)),
+}
+
+#: contact properties (interactions, parameters, `--set <pair>.<property>`)
+PROPERTY_QUANTITY = {"restitution": "restitution", "static_friction": "static_friction",
+                     "rolling_friction": "rolling_friction", "cohesion": "cohesion"}
+
+#: material fields
+MATERIAL_QUANTITY = {"density": "density", "shear_modulus": "shear_modulus", "radius": "grain_radius"}
+
+_LENGTH_WORDS = ("radius", "height", "length", "diameter", "depth", "width", "distance", "clearance",
+                 "penetration", "margin", "burial_top", "burial_bottom")
+
+
+def setting_quantity(name: str, description: str | None = None) -> str | None:
+    """The quantity of a bench-test setting, by its name (and description), or None."""
+    desc = description or ""
+    if "in radii" in desc or "fraction" in name or "spread" in name:
+        return None
+    if name == "grain_radius":
+        return "grain_radius"
+    if name.endswith("_deg"):
+        return "setting_angle"
+    if name.endswith("_speed"):
+        return "speed"
+    if any(name.endswith(w) or name == w for w in _LENGTH_WORDS):
+        return "length"
+    return None
+
+
+_RESPONSE_BY_NAME = {"restitution": "measured_restitution", "static_friction": "static_friction",
+                     "rolling_friction": "rolling_friction", "rolling_friction_eq12": "rolling_friction",
+                     "pick_rate": "fraction", "exposed_rate": "fraction", "solid_fraction": "fraction",
+                     "fill_fraction_actual": "fraction", "discharged_fraction": "fraction",
+                     "clears_plate": "fraction", "rolled": "fraction"}
+_RESPONSE_BY_UNIT = {"deg": "angle", "m": "length", "s": "time", "kg/s": "mass_flow", "kg/m3": "density",
+                     "count": "count"}
+
+
+def response_quantity(name: str, unit: str) -> str | None:
+    """The quantity of a measured response of unit `unit` (a bench test's `responses`)."""
+    if name in _RESPONSE_BY_NAME:
+        return _RESPONSE_BY_NAME[name]
+    if unit == "deg" and name.endswith("_spread"):
+        return "angle_spread"
+    if unit in ("kg/s",) and name.endswith("_spread"):
+        return "mass_flow"
+    return _RESPONSE_BY_UNIT.get(unit)
+
+
+def is_number(v: Any) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def check(quantity: str, value: Any, name: str | None = None) -> Finding | None:
+    """An error outside the quantity's physical domain, a warning outside its plausible
+    range, with the likely slip; None when `value` is fine or not a number."""
+    if not is_number(value):
+        return None
+    v = float(value)
+    if not math.isfinite(v):
+        return Finding("error", f"{value} is not a finite number")
+    q = QUANTITIES[quantity]
+    what = name or q.what
+    lo, hi = q.domain
+    below = v <= lo if q.low_open else v < lo
+    if below or v > hi:
+        hint = q.hint(v)
+        if v < 0 and lo >= 0:
+            text = f"{what} {_unit(v, q.unit)} is negative: it must be {q.range_text(lo, hi, q.low_open)}"
+        else:
+            text = f"{what} {_unit(v, q.unit)} is not physical: it must be {q.range_text(lo, hi, q.low_open)}"
+        return Finding("error", text + (f": {hint}" if hint else ""))
+    plo, phi = q.plausible
+    if v < plo or v > phi:
+        hint = q.hint(v)
+        return Finding("warning", f"{what} {_unit(v, q.unit)} is implausible (usual range "
+                                  f"{q.range_text(plo, phi)})" + (f": {hint}" if hint else ""))
+    return None
+
+
+def campaign_findings(data: dict) -> list[tuple[str, tuple, str]]:
+    """(level, loc, message) of every number of a campaign's plain data outside its
+    domain (error) or plausible range (warning), and every non-finite number (error);
+    loc is the field's path, as pydantic's error locations are."""
+    from .benchtests import REGISTRY
+    out: list[tuple[str, tuple, str]] = []
+
+    def add(loc, quantity, value, name=None):
+        f = check(quantity, value, name)
+        if f:
+            out.append((f.level, loc, f.message))
+
+    def walk(node, loc):
+        if isinstance(node, dict):
+            for k, v in node.items():
+                walk(v, (*loc, k))
+        elif isinstance(node, list):
+            for i, v in enumerate(node):
+                walk(v, (*loc, i))
+        elif isinstance(node, float) and not math.isfinite(node):
+            out.append(("error", loc, f"{node} is not a finite number"))
+
+    walk(data, ())
+    finite = {loc for level, loc, _ in out}
+
+    def fine(loc):
+        return loc not in finite
+
+    materials = data.get("materials") if isinstance(data.get("materials"), dict) else {}
+    for name, m in materials.items():
+        if isinstance(m, dict):
+            for field, q in MATERIAL_QUANTITY.items():
+                if fine(("materials", name, field)):
+                    add(("materials", name, field), q, m.get(field), field)
+    inter = data.get("interactions") if isinstance(data.get("interactions"), dict) else {}
+    for pair, vals in inter.items():
+        if isinstance(vals, dict):
+            for prop, q in PROPERTY_QUANTITY.items():
+                if fine(("interactions", pair, prop)):
+                    add(("interactions", pair, prop), q, vals.get(prop), prop)
+    params = data.get("parameters") if isinstance(data.get("parameters"), dict) else {}
+    for key, rng in params.items():
+        prop = str(key).rpartition(".")[2]
+        if isinstance(rng, dict) and prop in PROPERTY_QUANTITY:
+            for end in ("low", "high"):
+                if fine(("parameters", key, end)):
+                    add(("parameters", key, end), PROPERTY_QUANTITY[prop], rng.get(end), f"{prop} {end}")
+    tests = data.get("tests") if isinstance(data.get("tests"), dict) else {}
+
+    def settings_of(template):
+        t = REGISTRY.get(template) if isinstance(template, str) else None
+        return t.Settings.model_fields if t else {}
+
+    for name, t in tests.items():
+        if not isinstance(t, dict):
+            continue
+        fields = settings_of(t.get("template"))
+        for field, value in t.items():
+            q = setting_quantity(field, fields[field].description) if field in fields else None
+            if q and fine(("tests", name, field)):
+                add(("tests", name, field), q, value, field)
+    rows = data.get("measurements") if isinstance(data.get("measurements"), list) else []
+    for i, m in enumerate(rows):
+        if not isinstance(m, dict):
+            continue
+        t = tests.get(m.get("test")) if isinstance(m.get("test"), str) else None
+        template = t.get("template") if isinstance(t, dict) else None
+        bench = REGISTRY.get(template) if isinstance(template, str) else None
+        if bench is None:
+            continue
+        unit = bench.responses.get(m.get("response"))
+        q = response_quantity(m.get("response"), unit) if unit else None
+        if q and fine(("measurements", i, "value")):
+            add(("measurements", i, "value"), q, m.get("value"), f"measured {m.get('response')}")
+        fields = bench.Settings.model_fields
+        for field, value in m.items():
+            sq = setting_quantity(field, fields[field].description) if field in fields else None
+            if sq and fine(("measurements", i, field)):
+                add(("measurements", i, field), sq, value, field)
+    return out

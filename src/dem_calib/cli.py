@@ -455,19 +455,41 @@ def simulate(campaign, test, sets, seed, out):
         sys.exit(1)
 
 
+def _n(count: int, word: str) -> str:
+    """'1 finished run', '3 finished runs'."""
+    return f"{count} {word}{'' if count == 1 else 's'}"
+
+
 @main.command()
 @click.argument("folder", type=click.Path(file_okay=False))
-def status(folder):
-    """Runs per state in a campaign's output FOLDER, failures with reasons, what is left."""
+@_JSON
+def status(folder, as_json):
+    """Runs per state in a campaign's output FOLDER: finished (done, failed), running or
+    interrupted, damaged; failures with reasons."""
     from .execution.store import RunStore
     if not (Path(folder) / "runs").is_dir():
         raise UserError(f"{folder}: no runs/ folder here; is it a campaign's --out folder?")
     s = RunStore(Path(folder)).summary()
-    total = sum(s["states"].values())
-    click.echo(f"{folder}: {total} finished runs: " +
-               ", ".join(f"{n} {state}" for state, n in sorted(s["states"].items())))
-    if s["unfinished"]:
-        click.echo(f"{len(s['unfinished'])} started but unfinished (will run again): " + " ".join(s["unfinished"]))
+    finished = sum(s["states"].values())
+    running = s["unfinished"] if s["driver_running"] else []
+    interrupted = [] if s["driver_running"] else s["unfinished"]
+    total = finished + len(s["unfinished"]) + len(s["damaged"])
+    if as_json:
+        click.echo(json.dumps({"folder": str(folder), "runs": total, "finished": finished,
+                               "states": s["states"], "running": running, "interrupted": interrupted,
+                               "damaged": s["damaged"], "failures": s["failures"],
+                               "driver_running": s["driver_running"]}, indent=2))
+        return
+    click.echo(f"{folder}: {_n(total, 'run folder')}")
+    click.echo(f"{_n(finished, 'finished run')}" + (": " + ", ".join(
+        f"{n} {state}" for state, n in sorted(s["states"].items())) if finished else ""))
+    if running:
+        click.echo(f"{len(running)} running (a dem-calib driver holds the folder): " + " ".join(running))
+    if interrupted:
+        click.echo(f"{len(interrupted)} started but unfinished (will run again): " + " ".join(interrupted))
+    if s["damaged"]:
+        click.echo(f"{len(s['damaged'])} damaged (status.json unreadable; delete the folder to run it "
+                   "again): " + " ".join(s["damaged"]))
     for f in s["failures"]:
         click.echo(f"failed {f['key']} {f['stage']} {f['test']}: {f['kind']}: {f['reason']}")
 

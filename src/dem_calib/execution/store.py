@@ -104,14 +104,19 @@ class RunStore:
             fh.close()
 
     def summary(self) -> dict:
-        """Runs per state, failures with their reasons, and run folders left unfinished."""
-        states, failures, unfinished = Counter(), [], []
+        """Runs per state, failures with their reasons, run folders left unfinished (being
+        run when a driver holds the folder, else interrupted), and run folders whose
+        status.json is damaged (unreadable, or no known state)."""
+        states, failures, unfinished, damaged = Counter(), [], [], []
         for p in sorted(self.runs.iterdir()):
-            if p.name.startswith("."):
+            if p.name.startswith(".") or not p.is_dir():
+                continue
+            if not (p / "status.json").exists():
+                unfinished.append(p.name)
                 continue
             status = read_json(p / "status.json")
-            if not status:
-                unfinished.append(p.name)
+            if not isinstance(status, dict) or status.get("state") not in FINISHED:
+                damaged.append(p.name)
                 continue
             states[status["state"]] += 1
             if status["state"] == "failed":
@@ -119,4 +124,18 @@ class RunStore:
                 failures.append({"key": p.name, "test": spec.get("test"), "kind": status.get("kind"),
                                  "reason": status.get("reason"),
                                  "stage": (spec.get("labels") or {}).get("stage")})
-        return {"states": dict(states), "failures": failures, "unfinished": unfinished}
+        return {"states": dict(states), "failures": failures, "unfinished": unfinished, "damaged": damaged,
+                "driver_running": self.busy()}
+
+    def busy(self) -> bool:
+        """Whether a driver holds this folder now (its lock is taken)."""
+        path = self.root / ".lock"
+        if not path.exists():
+            return False
+        with open(path, "a+") as fh:
+            try:
+                fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except BlockingIOError:
+                return True
+            fcntl.flock(fh, fcntl.LOCK_UN)
+        return False

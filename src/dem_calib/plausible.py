@@ -45,7 +45,7 @@ def _unit(v: float, unit: str) -> str:
 
 
 def _mm(v: float) -> str | None:
-    return f"did you mean mm ({v / 1000:g} m)?" if v > 0 else None
+    return f"did you mean mm ({v / 1000:g} m)?" if v >= 1 else None
 
 
 def _radians(v: float) -> str | None:

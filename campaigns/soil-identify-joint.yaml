@@ -5,7 +5,7 @@
 # calibration does not know, soil-soil mu 0.5, mu_r 0.2 (LIGGGHTS convention), e 0.5:
 # the mean of 3 seeds for each reading, with the std of a mean of 5 lab readings.
 name: soil-identify-joint
-description: The heap and the drum the advisor named, solved jointly: the friction family is broken.
+description: The heap and the drum the advisor named, solved jointly, break the friction family.
 rolling_friction_convention: liggghts
 materials:
   soil: {density: 1610, poisson: 0.36, shear_modulus: 1.0e6, radius: 0.001}

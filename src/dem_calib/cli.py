@@ -306,7 +306,8 @@ def _run_and_report(c, out: Path, jobs, executor) -> None:
     from .execution.store import RunStore, write_json
     from .pipeline import run_campaign
     from .progress import Progress
-    from .report.pdf import write_report
+    from .report.numbers import fmt_pm
+    from .report.pdf import response_unit, write_report
     from .report.tables import write_tables
     out.mkdir(parents=True, exist_ok=True)
     signal.signal(signal.SIGTERM, _interrupt)
@@ -325,8 +326,10 @@ def _run_and_report(c, out: Path, jobs, executor) -> None:
     written = write_tables(result) + [write_report(result)]
     cal = result.calibration
     for check in cal.get("verification", []):
-        progress.log(f"verification {check['test']}.{check['response']}: measured {check['measured']}, "
-                     f"simulated {check['simulated_mean']} +- {check['simulated_std']} (n={check['n']}), "
+        unit = response_unit(c, check["test"], check["response"])
+        progress.log(f"verification {check['test']}.{check['response']}: measured "
+                     f"{fmt_pm(check['measured'], check.get('measured_std'), unit, True)}, simulated "
+                     f"{fmt_pm(check['simulated_mean'], check['simulated_std'], unit, True)} (n={check['n']}), "
                      f"met={check['met']}")
     if result.loop:
         progress.log(f"loop: {result.loop.get('conclusion')}")

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import itertools
-import json
 from pathlib import Path
 
 import matplotlib
@@ -19,112 +18,330 @@ from .loop_plot import residual_plot  # noqa: E402
 from .surface_plots import (contour_plot, normal_probability_plot, pareto_chart,  # noqa: E402
                             predicted_vs_actual, residuals_vs_run_order, surface_3d_plot)
 
-_SHORT = {"restitution": "e", "static_friction": "mu_s", "rolling_friction": "mu_r", "cohesion": "coh"}
+from .layout import Book, Sheet  # noqa: E402
+from .numbers import PROPERTY_SYMBOLS, fmt, fmt_interval, fmt_p, fmt_pm, fmt_stat, missing, unit_of  # noqa: E402
 
 
 def _short(column: str) -> str:
-    """'soil-soil.static_friction_coded' -> 'soil-soil mu_s_coded' (table headers)."""
+    """'soil-soil.static_friction_coded' -> 'soil-soil mu_s coded' (table headers)."""
     pair, dot, rest = column.partition(".")
-    for prop, short in _SHORT.items():
+    for prop, short in PROPERTY_SYMBOLS.items():
         if dot and rest.startswith(prop):
-            return f"{pair} {short}{rest[len(prop):]}"
+            return f"{pair} {short}{rest[len(prop):].replace('_', ' ')}"
     return column
 
-A4 = (8.27, 11.69)
+
+def _text_page(book: Book, title: str, lines: list[str]) -> None:
+    sheet = Sheet(book, title, title)
+    for line in lines:
+        sheet.para(line, size=8, indent=0.02 * ((len(line) - len(line.lstrip())) // 2))
+    sheet.close()
 
 
-def _text_page(pdf: PdfPages, title: str, lines: list[str]) -> None:
-    fig = plt.figure(figsize=A4)
-    fig.text(0.06, 0.96, title, fontsize=15, weight="bold", va="top")
-    fig.text(0.06, 0.92, "\n".join(lines), fontsize=8.5, va="top", family="monospace")
-    pdf.savefig(fig)
-    plt.close(fig)
+def response_unit(campaign, test: str, response: str) -> str:
+    """The unit of a bench test's response ('1' when unknown)."""
+    try:
+        return bench_test(campaign.tests[test].template).responses.get(response, "1")
+    except (KeyError, ValueError):
+        return "1"
 
 
-def _table_page(pdf: PdfPages, title: str, frame, max_rows: int = 45, col_widths=None) -> None:
-    """The first `max_rows` rows of `frame` as a table; `col_widths` in fractions of the page."""
-    fig, ax = plt.subplots(figsize=A4)
-    ax.axis("off")
-    ax.set_title(title, fontsize=12, loc="left")
-    shown = frame.head(max_rows)
-    cells = [[f"{v:.4g}" if isinstance(v, float) else str(v) for v in row] for row in shown.to_numpy()]
-    table = ax.table(cellText=cells, colLabels=list(shown.columns), loc="upper center", cellLoc="right",
-                     colWidths=col_widths)
-    table.auto_set_font_size(False)
-    table.set_fontsize(6.5)
-    table.scale(1.0, 1.15)
-    pdf.savefig(fig)
-    plt.close(fig)
+def measured_responses(campaign) -> list[str]:
+    """The responses the campaign measures, in the order they first appear."""
+    out = []
+    for m in campaign.measurements:
+        if m.response not in out:
+            out.append(m.response)
+    return out
+
+
+def _conditions(cond: dict) -> str:
+    return ", ".join(f"{k} {v:g}" if isinstance(v, (int, float)) else f"{k} {v}" for k, v in (cond or {}).items())
 
 
 def write_report(result) -> Path:
-    """Write report.pdf into the campaign's output folder and return its path."""
+    """Write report.pdf into the campaign's output folder (and every page and figure as
+    PNG into figures/) and return its path."""
     out = Path(result.out)
     path = out / "report.pdf"
-    c, runs, cal = result.campaign, result.runs, result.calibration
-    names = list(c.parameters)
+    runs = result.runs
     with PdfPages(path) as pdf:
-        lines = [f"campaign: {c.name}", c.description, "",
-                 f"runs: {len(runs)}  failed: {result.failed}",
-                 f"rolling friction convention of the campaign: {c.rolling_friction_convention}", ""]
-        if cal:
-            lines += ["calibrated parameters (95 % interval of the family consistent with the measurements):"] + [
-                f"  {n:34s} {p['value']:.4g}" + (f"  (LIGGGHTS {p['value_liggghts']:.4g})" if "value_liggghts" in p else "")
-                + (f"  [{p['interval_95'][0]:.3g}, {p['interval_95'][1]:.3g}]" if p.get("interval_95") else "")
-                + ("" if p.get("identified", True) else ("  held" if p.get("held") else "  NOT identified"))
-                for n, p in cal["parameters"].items()]
-            lines += ["", f"rule: {cal['rule_description']}", f"target reachable in the ranges: {cal['reachable']}",
-                      f"predicted at the point: {cal['predicted']:.3f}  95% PI {cal['prediction_interval']}", ""]
-            for v in cal["verification"]:
-                lines.append(f"verification {v['test']}.{v['response']}: measured {v['measured']}, simulated "
-                             f"{v['simulated_mean']} +- {v['simulated_std']} (n={v['n']}), met={v['met']}")
-            lines += ["", "solution set:", *json.dumps(cal["solution_set"], indent=1, default=str).splitlines()[:25]]
-            if cal["surface_warnings"]:
-                lines += ["", "warnings:", *cal["surface_warnings"]]
-        retried = runs[runs.retried_after.notna()] if "retried_after" in runs else runs.iloc[0:0]
-        if len(retried):
-            lines += ["", f"runs again with a new seed after a failure: {len(retried)} "
-                      f"({', '.join(f'{k} x{n}' for k, n in retried.retried_after.value_counts().items())})"]
-        failed = runs[runs.status != "done"] if len(runs) else runs
-        if len(failed):
-            lines += ["", "failed runs:"] + [f"  {r.key} {r.stage} point {r.point}: {r.failure}: {r.reason}"
-                                              for r in failed.itertuples()]
-        _text_page(pdf, "dem-calib calibration report", lines)
+        book = Book(pdf, out / "figures")
+        _answer_page(book, result)
         if result.family is not None:
+            cal = result.calibration
             chosen = {n: cal["parameters"][n]["value"] for n in result.family.names}
-            pdf.savefig(pair_plot(result.family, chosen=chosen))
+            book.save(pair_plot(result.family, chosen=chosen), "family_pairs")
         if len(runs):
-            cols = ["stage", "point", "run_order", "replicate", "seed", *names] + \
-                   [k for k in runs.columns if k.startswith("resp_angle_of_repose")] + ["status", "wall_s"]
-            _table_page(pdf, "Runs", runs[[k for k in cols if k in runs.columns]]
-                        .rename(columns=_short))
+            _runs_table(book, result)
         for stage, effects in result.screening.items():
-            _table_page(pdf, f"Screening {stage}: main effects on {effects.attrs['response']} "
-                        f"(error df {effects.attrs['df_error']})", effects.round(4))
-            fig = pareto_chart(effects, alpha=effects.attrs["alpha"])
-            pdf.savefig(fig)
-            plt.close(fig)
+            _frame_page(book, f"Screening {stage}: main effects on {effects.attrs['response']} "
+                        f"(error df {effects.attrs['df_error']})", effects)
+            book.save(pareto_chart(effects, alpha=effects.attrs["alpha"]), f"pareto_{stage}")
         for stage, steps in result.ascent.items():
-            _table_page(pdf, f"Steepest ascent {stage}", steps.round(4)
-                        .rename(columns=_short))
+            _frame_page(book, f"Steepest ascent {stage}", steps.rename(columns=_short))
         for (stage, case, response), surface in result.surfaces.items():
-            _table_page(pdf, f"ANOVA {stage} {case}.{response}  R2={surface.r2:.3f} "
-                        f"adj R2={surface.adj_r2:.3f} pred R2={surface.pred_r2}", surface.anova)
+            unit = response_unit(result.campaign, case.partition("[")[0], response)
+            _anova_page(book, f"ANOVA {stage} {case}: {response}", surface, unit)
             pairs = itertools.combinations(surface.names, 2)
-            for fig in (*(plot(surface, x, y) for x, y in pairs for plot in (contour_plot, surface_3d_plot)),
-                        predicted_vs_actual(surface, response), normal_probability_plot(surface),
-                        residuals_vs_run_order(surface)):
-                pdf.savefig(fig)
-                plt.close(fig)
+            tag = f"{stage}_{case}_{response}"
+            for kind, fig in (*((f"{plot.__name__}_{x}_{y}", plot(surface, x, y)) for x, y in pairs
+                                for plot in (contour_plot, surface_3d_plot)),
+                              ("predicted_vs_actual", predicted_vs_actual(surface, response)),
+                              ("normal_probability", normal_probability_plot(surface)),
+                              ("residuals_vs_run_order", residuals_vs_run_order(surface))):
+                book.save(fig, f"{tag}_{kind}")
         if result.loop:
-            _loop_pages(pdf, result.loop)
+            _loop_pages(book, result.loop)
         if result.advice:
-            _advice_page(pdf, result.advice)
-        _heap_pages(pdf, result)
+            _advice_page(book, result.advice)
+        _heap_pages(book, result)
     return path
 
 
-def _loop_pages(pdf: PdfPages, loop: dict) -> None:
+def _answer_page(book: Book, result) -> None:
+    """Page 1: the calibrated parameters, the fixed contact values, the verification, the
+    runs and the warnings, rounded by report.numbers."""
+    c, runs, cal = result.campaign, result.runs, result.calibration
+    sheet = Sheet(book, f"Calibration of {c.name}", "answer")
+    if c.description:
+        sheet.para(c.description)
+    edem = c.rolling_friction_convention == "edem"
+    sheet.para("Rolling friction is given in the campaign's convention, "
+               + ("EDEM's (torque limit mu_r |Fn| R); the LIGGGHTS column is what a deck uses "
+                  "(mu_r |Fn| R*, R* = R/2 for two equal spheres: particle-particle values doubled)."
+                  if edem else "LIGGGHTS' (torque limit mu_r |Fn| R*, R* = R/2 for two equal spheres; "
+                  "EDEM's particle-particle value is half of it)."), size=7.5)
+    if not cal:
+        sheet.para("No calibration: the campaign has no verification stage, or it did not finish.")
+    else:
+        _parameter_table(sheet, c, cal, edem)
+    _fixed_table(sheet, c, cal, edem)
+    if cal:
+        _verification_table(sheet, c, cal)
+        _solution_sentences(sheet, c, cal)
+    _runs_summary(sheet, runs, result.failed)
+    warnings = (cal or {}).get("surface_warnings") or []
+    if warnings:
+        sheet.heading("Warnings")
+        for w in warnings:
+            sheet.para(w, bullet="-")
+    sheet.para("The material card (material.json, material.liggghts) holds these values for a production deck; "
+               "calibration.json holds everything above unrounded.", size=7.5)
+    sheet.close()
+
+
+def _parameter_table(sheet: Sheet, c, cal: dict, edem: bool) -> None:
+    sheet.heading("Calibrated parameters")
+    factors = cal.get("space", {}).get("factors", {})
+    header = ["pair", "property", "unit", "value"] + (["LIGGGHTS"] if edem else []) + \
+             ["95 % interval", "range searched", "identified by the measurements"]
+    rows = []
+    for n, p in cal["parameters"].items():
+        pair, _, prop = n.rpartition(".")
+        unit = unit_of(n)
+        if p.get("screened_out") or p.get("held"):
+            status = "held (screened out)" if p.get("screened_out") else "held: no interval"
+        else:
+            status = "identified" if p.get("identified", True) else "NOT identified"
+        lo_hi = factors.get(n)
+        row = [pair, prop.replace("_", " "), "-" if unit == "1" else unit, fmt(p["value"], unit)]
+        if edem:
+            row.append(fmt(p.get("value_liggghts"), unit) if "value_liggghts" in p else "same")
+        row += [fmt_interval(p.get("interval_95"), unit), fmt_interval(lo_hi, unit), status]
+        rows.append(row)
+    widths = [0.11, 0.15, 0.05, 0.08] + ([0.09] if edem else []) + [0.14, 0.13, 0.2]
+    sheet.table(header, rows, widths, align=["left", "left", "left"] + ["right"] * (len(header) - 4) + ["left"])
+    if edem and any("interval_95_liggghts" in p for p in cal["parameters"].values()):
+        sheet.para("Rolling-friction intervals in LIGGGHTS' convention: " + "; ".join(
+            f"{n} {fmt_interval(p['interval_95_liggghts'])}" for n, p in cal["parameters"].items()
+            if p.get("interval_95_liggghts")), size=7.5)
+
+
+def _fixed_table(sheet: Sheet, c, cal: dict, edem: bool) -> None:
+    sheet.heading("Fixed contact values")
+    calibrated = set((cal or {}).get("parameters", {}))
+    props = ["restitution", "static_friction", "rolling_friction", "cohesion"]
+    header = ["pair", "restitution", "static friction", "rolling friction"] + \
+             (["rolling friction (LIGGGHTS)"] if edem else []) + ["cohesion (J/m3)"]
+    rows = []
+    for pair, inter in c.interactions.items():
+        vals = inter.model_dump()
+        row = [pair]
+        for prop in props:
+            cell = "calibrated" if f"{pair}.{prop}" in calibrated else fmt(vals[prop], unit_of(prop))
+            row.append(cell)
+            if prop == "rolling_friction" and edem:
+                row.append(cell if cell == "calibrated" else fmt(c.to_liggghts_rolling(pair, vals[prop])))
+        rows.append(row)
+    sheet.table(header, rows, [0.18, 0.13, 0.13, 0.13] + ([0.16] if edem else []) + [0.14])
+    mats = ", ".join(f"{name} (G {fmt(m.shear_modulus, 'Pa', True)}, nu {fmt(m.poisson)}, "
+                     f"{fmt(m.density, 'kg/m3', True)})" for name, m in c.materials.items())
+    sheet.para(f"Materials: {mats}.", size=7.5)
+
+
+def _verification_table(sheet: Sheet, c, cal: dict) -> None:
+    sheet.heading("Verification: simulated at the calibrated values with fresh seeds")
+    header = ["measurement", "measured", "simulated mean +- std", "n", "error", "tolerance", "met"]
+    rows = []
+    for v in cal["verification"]:
+        unit = response_unit(c, v["test"], v["response"])
+        name = f"{v['test']} {v['response']}" + (f" ({_conditions(v['conditions'])})" if v["conditions"] else "")
+        if v.get("held_out"):
+            name += " [held out]"
+        err = "" if missing(v.get("error")) else (f"{fmt(v['error'], unit)} ({v['error_percent']:+.1f} %)")
+        met = {True: "yes", False: "NO", None: "-"}[v.get("met")]
+        rows.append([name, fmt_pm(v["measured"], v.get("measured_std"), unit, True),
+                     fmt_pm(v.get("simulated_mean"), v.get("simulated_std"), unit, True), str(v["n"]), err,
+                     fmt(v.get("tolerance"), unit), met])
+    sheet.table(header, rows, [0.27, 0.13, 0.16, 0.04, 0.13, 0.08, 0.05],
+                align=["left", "right", "right", "right", "right", "right", "left"])
+
+
+def _solution_sentences(sheet: Sheet, c, cal: dict) -> None:
+    first = next((v for v in cal["verification"] if v.get("target")), None)
+    unit = response_unit(c, first["test"], first["response"]) if first else "1"
+    lines = []
+    if cal.get("predicted") is not None:
+        lines.append(f"The response surface predicts {fmt(cal['predicted'], unit, True)} at the calibrated values "
+                     f"(95 % prediction interval {fmt_interval(cal.get('prediction_interval'), unit)}); the target is "
+                     + ("reachable" if cal.get("reachable") else "NOT reachable") + " within the ranges searched.")
+    lines.append(f"How the point was chosen: {cal['rule_description']}")
+    sol, factors = cal.get("solution_set") or {}, cal.get("space", {}).get("factors", {})
+    extent = sol.get("extent_coded") or {}
+    spans = []
+    for n, (a, b) in extent.items():
+        if n in factors:
+            lo, hi = factors[n]
+            mid, half = (lo + hi) / 2, (hi - lo) / 2
+            spans.append(f"{n} {fmt(mid + a * half, unit_of(n))} to {fmt(mid + b * half, unit_of(n))}")
+    if spans:
+        lines.append("Many parameter sets predict the target, not one: over that set " + "; ".join(spans)
+                     + " (calibration.json, solution_set).")
+    for line in lines:
+        sheet.para(line, size=7.5)
+
+
+def _runs_summary(sheet: Sheet, runs, failed: int) -> None:
+    sheet.heading("Runs")
+    if not len(runs):
+        sheet.para("No runs.")
+        return
+    per_stage = ", ".join(f"{n} {stage}" for stage, n in runs.stage.value_counts(sort=False).items())
+    text = f"{len(runs)} LIGGGHTS runs ({per_stage}); {len(runs) - failed} used, {failed} failed."
+    retried = runs[runs.retried_after.notna()] if "retried_after" in runs else runs.iloc[0:0]
+    if len(retried):
+        text += (f" Run again with a new seed after a failure: {len(retried)} ("
+                 + ", ".join(f"{k} x{n}" for k, n in retried.retried_after.value_counts().items()) + ").")
+    sheet.para(text)
+    bad = runs[runs.status != "done"]
+    for r in list(bad.itertuples())[:8]:
+        sheet.para(f"{r.stage} point {fmt(r.point, 'count')}: {r.failure}: {r.reason} (runs/{r.key})", size=7.5,
+                   bullet="-")
+    if len(bad) > 8:
+        sheet.para(f"and {len(bad) - 8} more failed runs: runs.csv and `dem-calib status` list them all.", size=7.5)
+
+
+def _runs_table(book: Book, result) -> None:
+    """Every run: the calibrated readings first, then the other responses; blank where a
+    value does not apply; continued over as many pages as needed."""
+    c, runs = result.campaign, result.runs
+    names = [n for n in c.parameters if n in runs.columns]
+    measured = [r for r in measured_responses(c) if f"resp_{r}" in runs.columns]
+    others = [k[5:] for k in runs.columns if k.startswith("resp_") and k[5:] not in measured]
+    responses = (measured + others)[:max(len(measured), 6)]
+    tests = list(runs.test.unique()) if "test" in runs else []
+    units = {r: response_unit(c, tests[0], r) if tests else "1" for r in responses}
+    header = ["stage", "point", "rep", "run order"] + [_short(n).replace(" ", "\n", 1) for n in names] + \
+             [r.replace("_", " ") + (f" ({units[r]})" if units[r] not in ("1", "count") else "")
+              + (" *" if r in measured else "") for r in responses] + ["status", "wall s"]
+    if len(tests) > 1:
+        header.insert(1, "test")
+    rows = []
+    for r in runs.to_dict("records"):
+        row = [r["stage"], fmt(r.get("point"), "count"), fmt(r.get("replicate"), "count"), fmt(r.get("run_order"), "count")]
+        if len(tests) > 1:
+            row.insert(1, str(r["test"]))
+        row += [fmt(r[n], unit_of(n)) for n in names]
+        row += [fmt(r.get(f"resp_{x}"), units[x]) for x in responses]
+        row += [r["status"] if r["status"] == "done" else f"{r['status']}: {r.get('failure') or ''}",
+                "" if missing(r.get("wall_s")) else f"{float(r['wall_s']):.1f}"]
+        rows.append(row)
+    widths = [0.1, 0.045, 0.035, 0.045] + ([0.07] if len(tests) > 1 else []) + [0.075] * len(names) + \
+             [0.075] * len(responses) + [0.07, 0.05]
+    sheet = Sheet(book, "Runs", "runs")
+    sheet.para("* the responses the campaign measures (calibrated readings). Factors in actual units, the "
+               "campaign's rolling convention; blank: not applicable (verification runs have no design order).",
+               size=7)
+    align = ["left"] + (["left"] if len(tests) > 1 else []) + ["right"] * (len(header) - 3 - (len(tests) > 1)) + \
+            ["left", "right"]
+    sheet.table(header, rows, widths, size=6.5, align=align)
+    sheet.close()
+
+
+def _frame_page(book: Book, title: str, frame) -> None:
+    """A data frame as a table, numbers to 4 significant digits, blank for missing."""
+    sheet = Sheet(book, title, title)
+    rows = [[fmt_stat(v) if isinstance(v, float) else ("" if v is None else str(v)) for v in row]
+            for row in frame.to_numpy()]
+    cols = [str(k).replace("_", " ") for k in frame.columns]
+    sheet.table(cols, rows, [min(0.15, 0.88 / max(1, len(cols)))] * len(cols), size=7)
+    sheet.close()
+
+
+def _anova_page(book: Book, title: str, surface, unit: str) -> None:
+    """ANOVA as Design-Expert prints it: Model first, the terms, Residual, Lack of Fit,
+    Pure Error and Cor Total; p '< 0.0001'; the model's and lack of fit's significance;
+    the fit statistics beneath."""
+    a = surface.anova.set_index("term")
+    model_label = {"linear": "Linear", "2fi": "2FI", "quadratic": "Quadratic"}.get(surface.model, surface.model)
+    sheet = Sheet(book, title, title)
+    sheet.para(f"ANOVA for the {model_label} model (coded factors: "
+               + ", ".join(f"{k} = {v}" for k, v in surface.factors.items()) + ").", size=8)
+    order = ["Model"] + [t for t in a.index if t not in ("Model", "Residual", "Lack of fit", "Pure error",
+                                                         "Cor total")] + \
+            ["Residual", "Lack of fit", "Pure error", "Cor total"]
+    rows, bold = [], set()
+    alpha = getattr(surface, "alpha", 0.05)
+    for t in order:
+        if t not in a.index:
+            continue
+        r = a.loc[t]
+        p = r.get("p")
+        note = ""
+        if not missing(p):
+            if t == "Model":
+                note = "significant" if p < alpha else "not significant"
+            elif t == "Lack of fit":
+                note = "significant (the model misses)" if p < alpha else "not significant"
+            elif p < alpha:
+                note = "*"
+        label = {"Lack of fit": "Lack of Fit", "Pure error": "Pure Error", "Cor total": "Cor Total"}.get(t, t)
+        if t in surface.factors:                         # Design-Expert's 'A-restitution'
+            label = f"  {t}-{_short(surface.factors[t])}"
+        elif t not in ("Model", "Residual", "Lack of fit", "Pure error", "Cor total"):
+            label = f"  {label}"
+        if t in ("Model", "Residual", "Cor total"):
+            bold.add(len(rows))
+        rows.append([label, fmt_stat(r.get("sum_sq")), fmt(r.get("df"), "count"), fmt_stat(r.get("mean_sq")),
+                     "" if missing(r.get("F")) else f"{float(r['F']):.2f}", fmt_p(p), note])
+    sheet.table(["Source", "Sum of Squares", "df", "Mean Square", "F-value", "p-value", ""], rows,
+                [0.14, 0.14, 0.05, 0.14, 0.1, 0.1, 0.2],
+                align=["left", "right", "right", "right", "right", "right", "left"], bold_rows=bold)
+    sheet.para(f"* significant at alpha {alpha:g}. Response unit: {unit}.", size=7)
+    stats = [("Std. Dev.", fmt_stat(surface.std_dev)), ("Mean", fmt_stat(surface.mean)),
+             ("C.V. %", "" if missing(surface.cv_percent) else f"{surface.cv_percent:.2f}"),
+             ("R2", f"{surface.r2:.4f}"), ("Adjusted R2", "" if missing(surface.adj_r2) else f"{surface.adj_r2:.4f}"),
+             ("Predicted R2", "undefined" if surface.pred_r2 is None else f"{surface.pred_r2:.4f}"),
+             ("Adeq Precision", "undefined" if surface.adeq_precision is None else f"{surface.adeq_precision:.2f}")]
+    sheet.space()
+    sheet.table(["Fit statistic", "value"], [list(s) for s in stats], [0.2, 0.12])
+    for w in surface.warnings:
+        sheet.para(w, size=7.5, bullet="-")
+    sheet.close()
+
+
+def _loop_pages(book: Book, loop: dict) -> None:
     """The loop's verdict, every candidate's score and the residuals before and after."""
     m = loop["misfit"]
     lines = [f"misfit of the calibrated model: chi2 = {m['statistic']:.2f} on {m['df']} df, p = {m['p']:.3g} "
@@ -149,12 +366,11 @@ def _loop_pages(pdf: PdfPages, loop: dict) -> None:
         lines += [f"  {p['test']}.{p['response']} {p['conditions']}: measured {p['measured']:.4g}, simulated "
                   + ("-" if p["simulated"] is None else f"{p['simulated']:.4g}, error {p['error_percent']:+.2f}%")
                   for p in e["per_measurement"]]
-    _text_page(pdf, "Closing the loop", lines)
-    fig = residual_plot(loop)
-    pdf.savefig(fig)
+    _text_page(book, "Closing the loop", lines)
+    book.save(residual_plot(loop), "loop_residuals")
 
 
-def _advice_page(pdf: PdfPages, advice: dict) -> None:
+def _advice_page(book: Book, advice: dict) -> None:
     """What to measure next, and every candidate's span and the widths it would leave."""
     import textwrap
     lines = textwrap.wrap(advice["advice"], 95) + ["", "unidentified now: " + (", ".join(advice["unidentified"]) or "none"),
@@ -164,10 +380,10 @@ def _advice_page(pdf: PdfPages, advice: dict) -> None:
         lines.append(f"  {c['rank']:2d}. {c['test']}.{c['response']}{where}: z_span {c['z_span']:.1f}, "
                      f"pins {', '.join(c['pins']) or 'nothing'}")
         lines += [f"        {n}: 95 % width {c['width_before'][n]:.3g} -> {c['width_after'][n]:.3g}" for n in c["width_before"]]
-    _text_page(pdf, "What to measure next", lines[:110])
+    _text_page(book, "What to measure next", lines)
 
 
-def _heap_pages(pdf: PdfPages, result) -> None:
+def _heap_pages(book: Book, result) -> None:
     """Heap profiles of the verification runs (or the first design runs)."""
     runs = result.runs
     if not len(runs):
@@ -183,5 +399,4 @@ def _heap_pages(pdf: PdfPages, result) -> None:
         if heap is None:
             continue
         fig = plot_heap_profile(heap, title=f"{row.stage} point {row.point} replicate {row.replicate} ({row.key})")
-        pdf.savefig(fig)
-        plt.close(fig)
+        book.save(fig, f"heap_{row.key}")

@@ -77,12 +77,43 @@ class Contact:
     cohesion_ed: tuple[float, float, float]
 
     def context(self) -> dict:
-        e_min, e_max = min(self.youngs), max(self.youngs)
         return {"youngs": list(self.youngs), "poisson": list(self.poisson),
                 "restitution": list(self.restitution), "friction": list(self.friction),
                 "rolling": list(self.rolling), "cohesion_ed": list(self.cohesion_ed),
-                "cohesion": any(c > 0 for c in self.cohesion_ed),
-                "soft_particles": e_min < SOFT_LIMIT_PA, "hard_particles": e_max > HARD_LIMIT_PA}
+                "cohesion": any(c > 0 for c in self.cohesion_ed), **modulus_flags(self.youngs)}
+
+    def property_lines(self) -> list[str]:
+        """The deck's `fix property/global` lines for these two types (as the templates
+        write them)."""
+        def matrix(v):
+            return [[v[0], v[1]], [v[1], v[2]]]
+        return property_lines(self.youngs, self.poisson, matrix(self.restitution), matrix(self.friction),
+                              matrix(self.rolling), matrix(self.cohesion_ed))
+
+
+def modulus_flags(youngs) -> dict[str, bool]:
+    """LIGGGHTS refuses Young's moduli below 5e6 Pa unless `soft_particles yes` and above
+    1e9 Pa unless `hard_particles yes`: which of the two a deck of these moduli needs."""
+    return {"soft_particles": min(youngs) < SOFT_LIMIT_PA, "hard_particles": max(youngs) > HARD_LIMIT_PA}
+
+
+def property_lines(youngs, poisson, restitution, friction, rolling, cohesion_ed) -> list[str]:
+    """`fix property/global` lines of an N-type deck: moduli and Poisson ratios per atom
+    type, pair values as symmetric N x N matrices (LIGGGHTS' rolling convention). The
+    cohesion line only when some pair has cohesion (the deck then adds `cohesion sjkr`).
+    Numbers are written as the templates render them (Python's float text)."""
+    n = len(youngs)
+
+    def flat(m):
+        return " ".join(str(float(m[i][j])) for i in range(n) for j in range(n))
+    lines = [f"fix m1 all property/global youngsModulus peratomtype {' '.join(str(float(e)) for e in youngs)}",
+             f"fix m2 all property/global poissonsRatio peratomtype {' '.join(str(float(p)) for p in poisson)}",
+             f"fix m3 all property/global coefficientRestitution peratomtypepair {n} {flat(restitution)}",
+             f"fix m4 all property/global coefficientFriction peratomtypepair {n} {flat(friction)}",
+             f"fix m5 all property/global coefficientRollingFriction peratomtypepair {n} {flat(rolling)}"]
+    if any(c > 0 for row in cohesion_ed for c in row):
+        lines.append(f"fix m6 all property/global cohesionEnergyDensity peratomtypepair {n} {flat(cohesion_ed)}")
+    return lines
 
 
 def contact(material, wall, pp: dict, pw: dict, ww: dict | None = None) -> Contact:

@@ -2,16 +2,22 @@
 
 from __future__ import annotations
 
+import json
 import re
 from pathlib import Path
 
+import pandas as pd
+
 from ..execution.store import write_json
+from .material import card_liggghts, material_card
 
 
 def write_tables(result) -> list[Path]:
     """runs.csv, screening_<stage>.csv (effects), ascent_<stage>.csv (path),
     anova_<stage>_<response>.csv, family.csv (samples of the parameter sets consistent with
-    the measurements), calibration.json, loop.json and advise.json into the output folder."""
+    the measurements), calibration.json, loop.json, advise.json, the material card
+    (material.json, material.liggghts) and page 1's tables (parameters.csv,
+    verification.csv) into the output folder."""
     out = Path(result.out)
     written = [out / "runs.csv"]
     result.runs.to_csv(written[0], index=False)
@@ -32,4 +38,42 @@ def write_tables(result) -> list[Path]:
         if data:
             written.append(out / name)
             write_json(written[-1], data)
+    written += write_material_json(result) + write_material_liggghts(result) + write_answer_tables(result)
+    return written
+
+
+def write_material_json(result) -> list[Path]:
+    """material.json: the contact parameters per pair in both rolling conventions, with
+    intervals where calibrated, the contact model, LIGGGHTS version, campaign hash and the
+    verification evidence."""
+    path = Path(result.out) / "material.json"
+    write_json(path, material_card(result))
+    return [path]
+
+
+def write_material_liggghts(result) -> list[Path]:
+    """material.liggghts: the `fix property/global` lines a production deck includes."""
+    path = Path(result.out) / "material.liggghts"
+    path.write_text(card_liggghts(material_card(result)))
+    return [path]
+
+
+def write_answer_tables(result) -> list[Path]:
+    """parameters.csv and verification.csv: page 1's tables, unrounded."""
+    cal, out, written = result.calibration or {}, Path(result.out), []
+    if cal.get("parameters"):
+        rows = [{"parameter": n, "value": p["value"], "value_liggghts": p.get("value_liggghts", p["value"]),
+                 "interval_low": (p.get("interval_95") or [None, None])[0],
+                 "interval_high": (p.get("interval_95") or [None, None])[1],
+                 "identified": p.get("identified"), "screened_out": p.get("screened_out")}
+                for n, p in cal["parameters"].items()]
+        written.append(out / "parameters.csv")
+        pd.DataFrame(rows).to_csv(written[-1], index=False)
+    if cal.get("verification"):
+        keys = ["test", "response", "measured", "measured_std", "simulated_mean", "simulated_std", "n", "error",
+                "error_percent", "tolerance", "met", "held_out"]
+        rows = [{k: v.get(k) for k in keys} | {"conditions": json.dumps(v.get("conditions") or {})}
+                for v in cal["verification"]]
+        written.append(out / "verification.csv")
+        pd.DataFrame(rows).to_csv(written[-1], index=False)
     return written

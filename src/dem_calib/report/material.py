@@ -1,0 +1,173 @@
+"""The material card: the contact parameters a production simulation takes from a
+calibration (material.json) and the `fix property/global` lines a LIGGGHTS deck includes
+(material.liggghts).
+
+Atom types follow the order of the campaign's `materials`. Pair values are the calibrated
+ones laid over the fixed ones (build.pair_values, as every bench-test deck got them);
+rolling friction in both conventions. A pair the campaign does not declare (steel-steel,
+say) never acted in a bench test: the card fills its matrix entry with the values of a
+declared pair of one of its materials and says so.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from pathlib import Path
+
+from ..benchtests.common import modulus_flags, property_lines
+from ..build import pair_values
+from ..materials import youngs_modulus
+from .numbers import fmt, fmt_interval, unit_of
+
+PROPERTIES = ("restitution", "static_friction", "rolling_friction", "cohesion")
+
+
+def campaign_hash(campaign) -> str:
+    """sha256 of the campaign as JSON (keys sorted): which campaign a card comes from."""
+    blob = json.dumps(campaign.model_dump(mode="json"), sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(blob.encode()).hexdigest()
+
+
+def liggghts_version(result) -> str | None:
+    """The LIGGGHTS version the runs recorded (runs/<key>/spec.json), the first found."""
+    runs = result.runs
+    if not len(runs) or "key" not in runs:
+        return None
+    done = runs[runs.status == "done"] if "status" in runs else runs
+    for key in list(done.key) + list(runs.key):
+        spec = Path(result.out) / "runs" / str(key) / "spec.json"
+        try:
+            version = json.loads(spec.read_text()).get("liggghts_version")
+        except (OSError, ValueError):
+            continue
+        if version:
+            return str(version)
+    return None
+
+
+def _pair_name(pairs: dict, a: str, b: str) -> str | None:
+    for name in (f"{a}-{b}", f"{b}-{a}"):
+        if name in pairs:
+            return name
+    return None
+
+
+def _rolling_models(campaign) -> list[str]:
+    models = []
+    for settings in campaign.tests.values():
+        m = getattr(settings, "rolling_model", None) or "epsd2"
+        if m not in models:
+            models.append(m)
+    return models or ["epsd2"]
+
+
+def material_card(result) -> dict:
+    """material.json's content."""
+    c, cal = result.campaign, result.calibration or {}
+    calibrated = cal.get("parameters", {})
+    values = {n: p["value"] for n, p in calibrated.items()}
+    in_liggghts = pair_values(c, values)                  # LIGGGHTS' rolling convention
+    materials = list(c.materials)
+    types = {name: i + 1 for i, name in enumerate(materials)}
+    pairs = {}
+    for i, a in enumerate(materials):
+        for b in materials[i:]:
+            declared = _pair_name(in_liggghts, a, b)
+            source = declared or next((p for p in in_liggghts if a in p.split("-") or b in p.split("-")), None)
+            if source is None:
+                continue
+            entry = {"types": [types[a], types[b]], "declared": declared is not None}
+            if declared is None:
+                entry["stand_in_for"] = source
+            for prop in PROPERTIES:
+                key = f"{source}.{prop}"
+                v = {"value_liggghts": float(in_liggghts[source][prop]), "unit": unit_of(prop)}
+                if prop == "rolling_friction":
+                    v["value"] = float(calibrated[key]["value"]) if key in calibrated else \
+                        float(getattr(c.interactions[source], prop))
+                    v["convention"] = c.rolling_friction_convention
+                else:
+                    v["value"] = v["value_liggghts"]
+                p = calibrated.get(key) if declared else None
+                v["calibrated"] = p is not None
+                if p is not None:
+                    v["interval_95"] = p.get("interval_95")
+                    if "interval_95_liggghts" in p:
+                        v["interval_95_liggghts"] = p["interval_95_liggghts"]
+                    v["identified"] = bool(p.get("identified", False))
+                    v["screened_out"] = bool(p.get("screened_out", False))
+                entry[prop] = dict(sorted(v.items()))
+            pairs[f"{a}-{b}"] = entry
+    mats = {}
+    for name, m in c.materials.items():
+        d = m.model_dump()
+        mats[name] = {"atom_type": types[name], "youngs_modulus": youngs_modulus(m.shear_modulus, m.poisson),
+                      "poisson": m.poisson, "shear_modulus": m.shear_modulus, "density": m.density,
+                      **({"radius": d["radius"]} if d.get("radius") else {})}
+    cohesion = any(pairs[p]["cohesion"]["value_liggghts"] > 0 for p in pairs)
+    models = _rolling_models(c)
+    pair_style = ("gran model hertz tangential history " + ("cohesion sjkr " if cohesion else "")
+                  + f"rolling_friction {models[0]}" + (" tangential_reduce on" if cohesion else ""))
+    evidence = [{k: v.get(k) for k in ("test", "response", "conditions", "measured", "measured_std", "simulated_mean",
+                                       "simulated_std", "n", "error", "error_percent", "tolerance", "met", "held_out")}
+                for v in cal.get("verification", [])]
+    return {"campaign": c.name, "campaign_sha256": campaign_hash(c), "liggghts_version": liggghts_version(result),
+            "calibrated": bool(calibrated), "met": cal.get("met"),
+            "rolling_friction_convention": c.rolling_friction_convention,
+            "contact_model": {"pair_style": pair_style, "rolling_model": models[0], "rolling_models_of_tests": models,
+                              "cohesion_model": "sjkr" if cohesion else None,
+                              "wall": f"wall/gran model hertz tangential history rolling_friction {models[0]}"},
+            "atom_types": types, "materials": mats,
+            "flags": modulus_flags([mats[n]["youngs_modulus"] for n in materials]),
+            "pairs": pairs, "evidence": evidence}
+
+
+def card_lines(card: dict) -> list[str]:
+    """The `fix property/global` lines of the card (LIGGGHTS' rolling convention)."""
+    names = sorted(card["atom_types"], key=card["atom_types"].get)
+    n = len(names)
+
+    def matrix(prop):
+        m = [[0.0] * n for _ in range(n)]
+        for entry in card["pairs"].values():
+            i, j = (t - 1 for t in entry["types"])
+            m[i][j] = m[j][i] = entry[prop]["value_liggghts"]
+        return m
+    mats = card["materials"]
+    return property_lines([mats[x]["youngs_modulus"] for x in names], [mats[x]["poisson"] for x in names],
+                          matrix("restitution"), matrix("static_friction"), matrix("rolling_friction"),
+                          matrix("cohesion"))
+
+
+def card_liggghts(card: dict) -> str:
+    """material.liggghts: comments naming the atom types and the values' provenance, the
+    soft/hard particle switches the moduli need, and the property lines."""
+    names = sorted(card["atom_types"], key=card["atom_types"].get)
+    out = [f"# dem-calib material card of campaign {card['campaign']} (campaign sha256 {card['campaign_sha256']})",
+           f"# calibrated with LIGGGHTS {card['liggghts_version'] or 'unknown'}; include after create_box "
+           f"(at least {len(names)} atom types)",
+           "# atom types: " + ", ".join(f"{card['atom_types'][x]} = {x}" for x in names),
+           f"# contact model: pair_style {card['contact_model']['pair_style']}",
+           "#                pair_coeff * *",
+           f"#   walls:       fix ... {card['contact_model']['wall']} ...",
+           "# rolling friction below is in LIGGGHTS' convention (torque limit mu_r |Fn| R*, R* = R/2 for equal spheres)"]
+    for pair, entry in card["pairs"].items():
+        if not entry["declared"]:
+            out.append(f"# {pair}: not declared by the campaign (never acted in a bench test); "
+                       f"{entry['stand_in_for']}'s values stand in")
+            continue
+        for prop in PROPERTIES:
+            v = entry[prop]
+            text = f"{prop} {fmt(v['value_liggghts'], v['unit'])}"
+            if v["calibrated"]:
+                text += (f" calibrated {fmt_interval(v.get('interval_95_liggghts') or v.get('interval_95'), v['unit'])}"
+                         + ("" if v.get("identified") else " NOT identified"))
+            out.append(f"# {pair} {text}")
+    flags = card["flags"]
+    if flags["soft_particles"]:
+        out.append("soft_particles  yes")
+    if flags["hard_particles"]:
+        out.append("hard_particles  yes")
+    out += card_lines(card)
+    return "\n".join(out) + "\n"

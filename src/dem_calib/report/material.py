@@ -160,6 +160,8 @@ def card_liggghts(card: dict) -> str:
         for prop in PROPERTIES:
             v = entry[prop]
             text = f"{prop} {fmt(v['value_liggghts'], v['unit'])}"
+            if v.get("convention") == "edem" and v["value"] != v["value_liggghts"]:
+                text += f" (EDEM's {fmt(v['value'])})"
             if v["calibrated"]:
                 text += (f" calibrated {fmt_interval(v.get('interval_95_liggghts') or v.get('interval_95'), v['unit'])}"
                          + ("" if v.get("identified") else " NOT identified"))

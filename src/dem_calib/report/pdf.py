@@ -18,7 +18,7 @@ from .loop_plot import residual_plot  # noqa: E402
 from .surface_plots import (contour_plot, normal_probability_plot, pareto_chart,  # noqa: E402
                             predicted_vs_actual, residuals_vs_run_order, surface_3d_plot)
 
-from .layout import Book, Sheet  # noqa: E402
+from .layout import A4, Book, Sheet  # noqa: E402
 from .numbers import PROPERTY_SYMBOLS, fmt, fmt_interval, fmt_p, fmt_pm, fmt_stat, missing, unit_of  # noqa: E402
 
 
@@ -31,7 +31,33 @@ def _short(column: str) -> str:
     return column
 
 
-def _text_page(book: Book, title: str, lines: list[str]) -> None:
+def _text_page(pdf: PdfPages, title: str, lines: list[str]) -> None:
+    """A monospace page of `lines` (the replication report's pages)."""
+    fig = plt.figure(figsize=A4)
+    fig.text(0.06, 0.96, title, fontsize=15, weight="bold", va="top")
+    fig.text(0.06, 0.92, "\n".join(lines), fontsize=8.5, va="top", family="monospace")
+    pdf.savefig(fig)
+    plt.close(fig)
+
+
+def _table_page(pdf: PdfPages, title: str, frame, max_rows: int = 45, col_widths=None) -> None:
+    """The first `max_rows` rows of `frame` as a grid table (the replication report's pages)."""
+    fig, ax = plt.subplots(figsize=A4)
+    ax.axis("off")
+    ax.set_title(title, fontsize=12, loc="left")
+    shown = frame.head(max_rows)
+    cells = [[f"{v:.4g}" if isinstance(v, float) else str(v) for v in row] for row in shown.to_numpy()]
+    table = ax.table(cellText=cells, colLabels=list(shown.columns), loc="upper center", cellLoc="right",
+                     colWidths=col_widths)
+    table.auto_set_font_size(False)
+    table.set_fontsize(6.5)
+    table.scale(1.0, 1.15)
+    pdf.savefig(fig)
+    plt.close(fig)
+
+
+def _lines_page(book: Book, title: str, lines: list[str]) -> None:
+    """`lines` wrapped to the page (leading spaces indent), over as many pages as needed."""
     sheet = Sheet(book, title, title)
     for line in lines:
         sheet.para(line, size=8, indent=0.02 * ((len(line) - len(line.lstrip())) // 2))
@@ -249,7 +275,7 @@ def _runs_table(book: Book, result) -> None:
     names = [n for n in c.parameters if n in runs.columns]
     measured = [r for r in measured_responses(c) if f"resp_{r}" in runs.columns]
     others = [k[5:] for k in runs.columns if k.startswith("resp_") and k[5:] not in measured]
-    responses = (measured + others)[:max(len(measured), 6)]
+    responses = (measured + others)[:max(len(measured), 5)]
     tests = list(runs.test.unique()) if "test" in runs else []
     units = {r: response_unit(c, tests[0], r) if tests else "1" for r in responses}
     header = ["stage", "point", "rep", "run order"] + [_short(n).replace(" ", "\n", 1) for n in names] + \
@@ -264,11 +290,11 @@ def _runs_table(book: Book, result) -> None:
             row.insert(1, str(r["test"]))
         row += [fmt(r[n], unit_of(n)) for n in names]
         row += [fmt(r.get(f"resp_{x}"), units[x]) for x in responses]
-        row += [r["status"] if r["status"] == "done" else f"{r['status']}: {r.get('failure') or ''}",
+        row += [r["status"] if r["status"] == "done" else str(r.get("failure") or r["status"]),
                 "" if missing(r.get("wall_s")) else f"{float(r['wall_s']):.1f}"]
         rows.append(row)
-    widths = [0.1, 0.045, 0.035, 0.045] + ([0.07] if len(tests) > 1 else []) + [0.075] * len(names) + \
-             [0.075] * len(responses) + [0.07, 0.05]
+    widths = [0.1, 0.04, 0.03, 0.04] + ([0.07] if len(tests) > 1 else []) + [0.068] * len(names) + \
+             [0.068] * len(responses) + [0.1, 0.035]
     sheet = Sheet(book, "Runs", "runs")
     sheet.para("* the responses the campaign measures (calibrated readings). Factors in actual units, the "
                "campaign's rolling convention; blank: not applicable (verification runs have no design order).",
@@ -326,7 +352,7 @@ def _anova_page(book: Book, title: str, surface, unit: str) -> None:
         rows.append([label, fmt_stat(r.get("sum_sq")), fmt(r.get("df"), "count"), fmt_stat(r.get("mean_sq")),
                      "" if missing(r.get("F")) else f"{float(r['F']):.2f}", fmt_p(p), note])
     sheet.table(["Source", "Sum of Squares", "df", "Mean Square", "F-value", "p-value", ""], rows,
-                [0.14, 0.14, 0.05, 0.14, 0.1, 0.1, 0.2],
+                [0.24, 0.13, 0.04, 0.13, 0.09, 0.09, 0.17],
                 align=["left", "right", "right", "right", "right", "right", "left"], bold_rows=bold)
     sheet.para(f"* significant at alpha {alpha:g}. Response unit: {unit}.", size=7)
     stats = [("Std. Dev.", fmt_stat(surface.std_dev)), ("Mean", fmt_stat(surface.mean)),
@@ -366,7 +392,7 @@ def _loop_pages(book: Book, loop: dict) -> None:
         lines += [f"  {p['test']}.{p['response']} {p['conditions']}: measured {p['measured']:.4g}, simulated "
                   + ("-" if p["simulated"] is None else f"{p['simulated']:.4g}, error {p['error_percent']:+.2f}%")
                   for p in e["per_measurement"]]
-    _text_page(book, "Closing the loop", lines)
+    _lines_page(book, "Closing the loop", lines)
     book.save(residual_plot(loop), "loop_residuals")
 
 
@@ -380,7 +406,7 @@ def _advice_page(book: Book, advice: dict) -> None:
         lines.append(f"  {c['rank']:2d}. {c['test']}.{c['response']}{where}: z_span {c['z_span']:.1f}, "
                      f"pins {', '.join(c['pins']) or 'nothing'}")
         lines += [f"        {n}: 95 % width {c['width_before'][n]:.3g} -> {c['width_after'][n]:.3g}" for n in c["width_before"]]
-    _text_page(book, "What to measure next", lines)
+    _lines_page(book, "What to measure next", lines)
 
 
 def _heap_pages(book: Book, result) -> None:

@@ -147,7 +147,7 @@ def _answer_page(book: Book, result) -> None:
         _verification_table(sheet, c, cal)
         _solution_sentences(sheet, c, cal)
     _runs_summary(sheet, runs, result.failed)
-    warnings = (cal or {}).get("surface_warnings") or []
+    warnings = list(dict.fromkeys((cal or {}).get("surface_warnings") or []))    # one per text
     if warnings:
         sheet.heading("Warnings")
         for w in warnings:

@@ -5,10 +5,14 @@ along it against their seed noise, and by how much they would narrow each parame
 
 The family is a sample (coded units) of the posterior on the surrogate. Its main extent
 is its first principal direction; the points are quantiles along it. A candidate's
-response between the points is interpolated along that direction, so every sample of the
-family gets a predicted reading; measuring the candidate then reweights the family by the
-likelihood of that reading at the chosen point (importance weights), and the weighted
-intervals are what the measurement would leave.
+reading is taken as its straight-line trend along that direction (fitted to the points'
+means: a few seeds at a few points are noisy, and a line through them does not chase the
+noise), so every sample of the family gets a predicted reading; measuring the candidate
+then reweights the family by the likelihood of that reading at the chosen point
+(importance weights), and the weighted intervals are what the measurement would leave.
+Off the main direction the candidate's sensitivity is not simulated: `width_after` is
+what it would leave of the family's main extent, an optimistic bound where the family is
+thick in another direction.
 """
 
 from __future__ import annotations
@@ -40,7 +44,7 @@ def family_points(coded: np.ndarray, quantiles=POINT_QUANTILES) -> np.ndarray:
 
 @dataclass(frozen=True)
 class Advice:
-    """One candidate measurement ranked: `z_span` is its mean's span over the points in
+    """One candidate measurement ranked: `z_span` is the span of its trend over the points in
     units of its seed standard deviation; `width_after` the 95 % interval widths (actual
     units) the family would keep if it were measured at the chosen point, `pins` the
     parameters it would narrow to under `pin_fraction` of their width now."""
@@ -88,15 +92,15 @@ def advise(coded: np.ndarray, actual: pd.DataFrame, chosen: np.ndarray, candidat
     dof = sum(max(len(r) - 1, 0) for r in runs)
     pooled = np.sqrt(sum(((r - r.mean()) ** 2).sum() for r in runs if len(r) > 1) / dof) if dof else np.nan
     ok = np.isfinite(means)
-    span = float(np.ptp(means[ok])) if ok.sum() > 1 else 0.0
     # a deterministic reading has no seed noise: its span counts against a 1 % floor
     noise = max(float(pooled) if np.isfinite(pooled) else 0.0, 0.01 * float(np.nanmean(np.abs(means)) or 1.0))
     before = _interval_widths(actual)
     centre, v = main_direction(coded)
     t_points, t_samples = (points - centre) @ v, (coded - centre) @ v
-    order = np.argsort(t_points[ok])
-    predicted = np.interp(t_samples, t_points[ok][order], means[ok][order])
-    at_chosen = float(np.interp((chosen - centre) @ v, t_points[ok][order], means[ok][order]))
+    slope, intercept = np.polyfit(t_points[ok], means[ok], 1) if ok.sum() > 1 else (0.0, float(np.nanmean(means)))
+    span = abs(slope) * float(np.ptp(t_points[ok])) if ok.sum() > 1 else 0.0
+    predicted = intercept + slope * t_samples
+    at_chosen = float(intercept + slope * ((chosen - centre) @ v))
     weights = np.exp(-0.5 * ((predicted - at_chosen) / noise) ** 2)
     after = _interval_widths(actual, weights) if weights.sum() > 0 else before
     pins = [n for n in before if before[n] > 0 and after[n] < pin_fraction * before[n]]

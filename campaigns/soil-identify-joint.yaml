@@ -4,6 +4,15 @@
 # The measurements are SYNTHETIC: simulated here (LIGGGHTS 3.8.0) from a hidden truth the
 # calibration does not know, soil-soil mu 0.5, mu_r 0.2 (LIGGGHTS convention), e 0.5:
 # the mean of 3 seeds for each reading, with the std of a mean of 5 lab readings.
+#
+# soil-identify.yaml with the drum's dynamic angle measured too, solved jointly. What it
+# gave here (LIGGGHTS 3.8.0, 2 cores: 26 + 6 runs, 10 minutes): both readings verified
+# (heap 22.01 +- 0.50 against 22.08, drum 37.01 +- 0.93 against 36.66); rolling friction
+# now identified, 0.16-0.33 (was 0.18-0.39), static friction still not, 0.31-0.86 (was
+# 0.31-0.89), the truth inside both. The drum reads rolling friction much as the heap
+# does (its surface: rolling friction's sum of squares 296 against static friction's 26)
+# and its Box-Behnken surface has 3 residual degrees of freedom, so the joint family
+# narrows little; the advisor predicted as much (0.58 -> 0.45 for static friction).
 name: soil-identify-joint
 description: The heap and the drum the advisor named, solved jointly, break the friction family.
 rolling_friction_convention: liggghts

@@ -3,7 +3,19 @@
 #
 # The measurements are SYNTHETIC: simulated here (LIGGGHTS 3.8.0) from a hidden truth the
 # calibration does not know, soil-soil mu 0.5, mu_r 0.2 (LIGGGHTS convention), e 0.5:
-# the mean of 3 seeds for each reading, with the std of a mean of 5 lab readings.
+# the mean of 3 seeds for each reading, with the std of a mean of 5 lab readings (heap
+# 22.08 deg; the drum's dynamic angle 36.66 +- 0.67 deg and the discharge's 0.02371 +-
+# 0.00071 kg/s at the same truth, for the advisor's candidates).
+#
+# What it gave here (LIGGGHTS 3.8.0, 1 core: 13 + 3 + 18 runs, 12 minutes): the heap is
+# reached (verified 22.70 +- 1.58 against 22.08), and the family leaves every parameter
+# unidentified: restitution 0.31-0.69, static friction 0.31-0.89, rolling friction
+# 0.18-0.39 (95 %; the truth inside each). The advisor ranks the drum's fill fraction,
+# the discharge's bulk density and the lift's column height first (span 5-6 times their
+# seed noise along the family) and says that none of them pins a parameter at these
+# conditions: the drum's dynamic angle moves 4.7 times its noise and would narrow static
+# friction only from 0.58 to 0.45. campaigns/soil-identify-joint.yaml measures the drum
+# too: see there.
 name: soil-identify
 description: One heap leaves a friction family; the advisor names the measurement that breaks it.
 rolling_friction_convention: liggghts

@@ -1,5 +1,5 @@
 """The discharge test on the real LIGGGHTS binary: 3,000 grains of 1 mm radius in a 40 mm
-flat-bottomed silo, one LIGGGHTS at a time. The flow rate through 12 and 16 mm orifices
+flat-bottomed silo. The flow rate through 12 and 16 mm orifices
 scales as Beverloo's law says, its coefficient is Beverloo's, it falls when the grains'
 friction rises, and the settled bed packs as poured spheres do."""
 
@@ -11,10 +11,8 @@ import pytest
 
 from campaign_text import write_campaign
 from dem_calib.benchtests import discharge
-from dem_calib.build import build_run
 from dem_calib.config import load_campaign
-from dem_calib.execution.launcher import Launcher
-from dem_calib.execution.local import LocalExecutor
+from real_runs import run_points
 
 pytestmark = [pytest.mark.liggghts,
               pytest.mark.skipif(shutil.which("liggghts") is None, reason="needs Debian's liggghts")]
@@ -32,19 +30,13 @@ GRAIN_DIAMETER, GRAIN_DENSITY = 0.002, 1610.0
 
 @pytest.fixture(scope="module")
 def flows(tmp_path_factory):
-    """Responses of one real run per point, two LIGGGHTS at a time."""
+    """Responses of one real run per point."""
     tmp = tmp_path_factory.mktemp("discharge")
     campaign = load_campaign(write_campaign(tmp, EXAMPLE.read_text()))
-    launcher = Launcher()
-    specs = {name: build_run(campaign, "discharge", values, 0, launcher.version, settings_override=SETTINGS | settings)
-             for name, (values, settings) in POINTS.items()}
-    records = {s.key: r for s, r in LocalExecutor(2).map(list(specs.values()), tmp / "out", launcher, 300)}
-    out = {}
-    for name, spec in specs.items():
-        rec = records[spec.key]
-        assert rec["state"] == "done", (name, rec)
-        out[name] = rec["responses"]
-        print(f"\n{name}: {rec['wall_s']:.0f} s", {k: f"{v:.4g}" for k, v in rec["responses"].items()})
+    points = {name: ("discharge", values, settings) for name, (values, settings) in POINTS.items()}
+    out = {name: r for name, (r, _) in run_points(campaign, None, points, tmp, settings=SETTINGS).items()}
+    for name, r in out.items():
+        print(f"\n{name}:", {k: f"{v:.4g}" for k, v in r.items()})
     return out
 
 

@@ -8,11 +8,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from dem_calib.build import build_run
 from dem_calib.config import load_campaign
-from dem_calib.execution.launcher import Launcher
-from dem_calib.execution.local import LocalExecutor
 from dem_calib.responses.dump import read_dump
+
+from real_runs import run_points
 
 pytestmark = [pytest.mark.liggghts,
               pytest.mark.skipif(shutil.which("liggghts") is None, reason="needs Debian's liggghts")]
@@ -28,17 +27,8 @@ POINTS = {   # (test, values): LIGGGHTS' rolling convention
 
 @pytest.fixture(scope="module")
 def drums(tmp_path_factory):
-    """{name: (responses, run folder)}, one run per point, two LIGGGHTS at a time."""
-    tmp = tmp_path_factory.mktemp("drum")
-    campaign, launcher = load_campaign(EXAMPLE), Launcher()
-    specs = {name: build_run(campaign, test, values, 0, launcher.version) for name, (test, values) in POINTS.items()}
-    records = {s.key: r for s, r in LocalExecutor(2).map(list(specs.values()), tmp / "out", launcher, 300)}
-    out = {}
-    for name, spec in specs.items():
-        rec = records[spec.key]
-        assert rec["state"] == "done", (name, rec)
-        out[name] = (rec["responses"], tmp / "out" / "runs" / spec.key)
-    return out
+    """{name: (responses, run folder)}, one run per point."""
+    return run_points(load_campaign(EXAMPLE), None, POINTS, tmp_path_factory.mktemp("drum"))
 
 
 def test_dynamic_angle_rises_with_rolling_friction(drums):

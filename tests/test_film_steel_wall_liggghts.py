@@ -1,4 +1,4 @@
-"""campaigns/film-steel-wall.yaml on the real binary (one LIGGGHTS at a time, about 85 s):
+"""campaigns/film-steel-wall.yaml on the real binary (about 85 s on one core):
 film flakes against steel calibrated jointly to the study's raw readings (Section 2.4.3:
 slip 24 degrees, collision S1 = 30 mm; t2 = 0.16 s only checked)."""
 
@@ -23,7 +23,7 @@ CAMPAIGN = Path(__file__).parents[1] / "campaigns" / "film-steel-wall.yaml"
 def calibration(tmp_path_factory):
     campaign = load_campaign(CAMPAIGN)
     out = tmp_path_factory.mktemp("film-steel")
-    return run_campaign(campaign, out, executor=LocalExecutor(1), progress=Progress(live=False)).calibration
+    return run_campaign(campaign, out, executor=LocalExecutor(2), progress=Progress(live=False)).calibration
 
 
 def test_the_solved_readings_are_reproduced(calibration):

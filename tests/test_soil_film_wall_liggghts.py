@@ -1,4 +1,4 @@
-"""campaigns/soil-film-wall.yaml on the real binary (one LIGGGHTS at a time, about 45 s):
+"""campaigns/soil-film-wall.yaml on the real binary (about 45 s on one core):
 soil against film calibrated jointly to the study's raw readings (Section 2.4.2: slip
 28.8 degrees, roll S = 120 mm, collision S1 = 13 mm; t2 = 0.16 s only checked)."""
 
@@ -22,7 +22,7 @@ CAMPAIGN = Path(__file__).parents[1] / "campaigns" / "soil-film-wall.yaml"
 def calibration(tmp_path_factory):
     campaign = load_campaign(CAMPAIGN)
     out = tmp_path_factory.mktemp("soil-film")
-    return run_campaign(campaign, out, executor=LocalExecutor(1), progress=Progress(live=False)).calibration
+    return run_campaign(campaign, out, executor=LocalExecutor(2), progress=Progress(live=False)).calibration
 
 
 def test_the_solved_readings_are_reproduced(calibration):

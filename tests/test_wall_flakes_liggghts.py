@@ -1,4 +1,4 @@
-"""Film flakes in the wall tests on the real binary (one LIGGGHTS at a time, about 25 s):
+"""Film flakes in the wall tests on the real binary (about 25 s):
 one flat rigid clump (fix multisphere) of 3 x 3 spheres, 4 mm square, 10 um film.
 
 - incline_slip: the flake lies flat on the tilting plate and slides at tan(angle) = the
@@ -15,10 +15,8 @@ import shutil
 import pytest
 
 from campaign_text import write_campaign
-from dem_calib.build import build_run
 from dem_calib.config import load_campaign
-from dem_calib.execution.launcher import Launcher
-from dem_calib.execution.local import LocalExecutor
+from real_runs import run_points
 
 pytestmark = [pytest.mark.liggghts,
               pytest.mark.skipif(shutil.which("liggghts") is None, reason="needs Debian's liggghts")]
@@ -49,17 +47,9 @@ engine: {jobs: 1, timeout_s: 300}
 
 
 def _run(tmp_path, test, points):
-    """{name: responses} of one real run per point, one LIGGGHTS at a time."""
+    """{name: responses} of one real run per point."""
     campaign = load_campaign(write_campaign(tmp_path, FLAKES))
-    launcher = Launcher()
-    specs = {name: build_run(campaign, test, values, 0, launcher.version) for name, values in points.items()}
-    records = {s.key: r for s, r in LocalExecutor(1).map(list(specs.values()), tmp_path / "out", launcher, 300)}
-    out = {}
-    for name, spec in specs.items():
-        rec = records[spec.key]
-        assert rec["state"] == "done", (name, rec)
-        out[name] = rec["responses"]
-    return out
+    return {name: r for name, (r, _) in run_points(campaign, test, points, tmp_path).items()}
 
 
 def test_a_flake_slips_at_the_tangent_of_the_deck_friction(tmp_path):

@@ -15,7 +15,8 @@ class Progress:
 
     def log(self, message: str) -> None:
         if self._bar is not None:
-            self._bar.console.log(message)
+            # a plain timestamped line (console.log would add its source location to each)
+            self._bar.console.print(f"{time.strftime('%H:%M:%S')} {message}", markup=False, highlight=False)
         else:
             print(f"{time.strftime('%Y-%m-%d %H:%M:%S')} {message}", file=self.stream, flush=True)
 
@@ -25,18 +26,19 @@ class Progress:
         if self.live:
             from rich.console import Console
             from rich.progress import (BarColumn, MofNCompleteColumn, Progress as Bar,
-                                       TextColumn, TimeElapsedColumn)
-            with Bar(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
-                     TimeElapsedColumn(), console=Console(file=self.stream)) as bar:
+                                       TextColumn, TimeElapsedColumn, TimeRemainingColumn)
+            # the time remaining comes from the durations of the runs finished so far
+            with Bar(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
+                     TextColumn("left"), TimeRemainingColumn(), console=Console(file=self.stream)) as bar:
                 self._bar = bar
                 task = bar.add_task(title, total=total)
                 try:
-                    yield lambda text: (bar.advance(task), bar.console.log(text))
+                    yield lambda text: (bar.advance(task), self.log(text))
                 finally:
                     self._bar = None
         else:
             done = [0]
-            self.log(f"{title}: {total} runs")
+            self.log(f"{title}: {total} run{'s' if total != 1 else ''}")
 
             def advance(text):
                 done[0] += 1

@@ -103,3 +103,15 @@ def test_default_candidates_are_unmeasured_readings_declared_tests_and_the_libra
     assert sorted(extra) == ["advise_discharge", "advise_drum"]
     assert "mass_flow_rate" in by_test["advise_discharge"] and "dynamic_angle" in by_test["advise_drum"]
     assert extra["advise_drum"].material == "soil" and extra["advise_drum"].wall == "steel"
+
+
+def test_a_saved_campaign_comes_back_in_its_own_order(tmp_path):
+    """diagnose and advise rebuild the campaign from campaign.json: its parameters must keep
+    their order (the design's factor order), or the design's runs no longer match."""
+    from dem_calib.cli import _finished_campaign, save_campaign
+    campaign = load_campaign(write_campaign(tmp_path, _text(MEASURED)))
+    assert list(campaign.parameters) != sorted(campaign.parameters)
+    save_campaign(campaign, tmp_path)
+    back = _finished_campaign(str(tmp_path), "advise")
+    assert list(back.parameters) == list(campaign.parameters) and back.tests == campaign.tests
+    assert [s.kind for s in back.stages] == [*(s.kind for s in campaign.stages), "advise"]

@@ -352,7 +352,7 @@ def _run_and_report(c, out: Path, jobs, executor) -> None:
     progress = Progress()
     try:
         with RunStore(out).lock():
-            write_json(out / "campaign.json", c.model_dump(mode="json"))  # what `diagnose` reads
+            save_campaign(c, out)
             if getattr(c, "warnings", None):
                 write_json(out / "input_warnings.json", {"warnings": list(c.warnings)})
             result = run_campaign(c, out, jobs=jobs, progress=progress, executor=executor)
@@ -378,6 +378,13 @@ def _run_and_report(c, out: Path, jobs, executor) -> None:
     progress.log("wrote " + ", ".join(str(p) for p in written))
     if result.failed or not cal.get("met", False):
         sys.exit(1)
+
+
+def save_campaign(c, out: Path) -> None:
+    """out/campaign.json, what `diagnose` and `advise` read: in the campaign's own order,
+    since the order of its parameters is the order of the design's factors."""
+    from .execution.store import write_json
+    write_json(out / "campaign.json", c.model_dump(mode="json"), sort_keys=False)
 
 
 def _finished_campaign(folder: str, kind: str):

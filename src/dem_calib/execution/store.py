@@ -25,11 +25,12 @@ class StoreBusy(RuntimeError):
     """Another driver holds this output folder."""
 
 
-def write_json(path: Path, data: dict) -> None:
-    """Write JSON atomically (temporary file in the same folder, fsync, rename)."""
+def write_json(path: Path, data: dict, sort_keys: bool = True) -> None:
+    """Write JSON atomically (temporary file in the same folder, fsync, rename); keys
+    sorted unless their order means something (a campaign's parameters are its factors)."""
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
     with os.fdopen(fd, "w") as fh:
-        json.dump(data, fh, indent=2, sort_keys=True, default=float)
+        json.dump(data, fh, indent=2, sort_keys=sort_keys, default=float)
         fh.flush()
         os.fsync(fh.fileno())
     os.replace(tmp, path)

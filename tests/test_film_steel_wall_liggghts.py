@@ -4,26 +4,18 @@ slip 24 degrees, collision S1 = 30 mm; t2 = 0.16 s only checked)."""
 
 import math
 import shutil
-from pathlib import Path
 
 import pytest
 
-from dem_calib.config import load_campaign
-from dem_calib.execution.local import LocalExecutor
-from dem_calib.pipeline import run_campaign
-from dem_calib.progress import Progress
+from wall_campaign import calibrate
 
 pytestmark = [pytest.mark.liggghts,
               pytest.mark.skipif(shutil.which("liggghts") is None, reason="needs Debian's liggghts")]
 
-CAMPAIGN = Path(__file__).parents[1] / "campaigns" / "film-steel-wall.yaml"
-
 
 @pytest.fixture(scope="module")
 def calibration(tmp_path_factory):
-    campaign = load_campaign(CAMPAIGN)
-    out = tmp_path_factory.mktemp("film-steel")
-    return run_campaign(campaign, out, executor=LocalExecutor(2), progress=Progress(live=False)).calibration
+    return calibrate("film-steel-wall", tmp_path_factory)
 
 
 def test_the_solved_readings_are_reproduced(calibration):

@@ -3,26 +3,18 @@ calibrated jointly against the study's raw lab readings (slip angle 26.5 degrees
 distance S = 158 mm, collision landing distance S1 = 9.8 mm)."""
 
 import shutil
-from pathlib import Path
 
 import pytest
 
-from dem_calib.config import load_campaign
-from dem_calib.execution.local import LocalExecutor
-from dem_calib.pipeline import run_campaign
-from dem_calib.progress import Progress
+from wall_campaign import calibrate
 
 pytestmark = [pytest.mark.liggghts,
               pytest.mark.skipif(shutil.which("liggghts") is None, reason="needs Debian's liggghts")]
 
-CAMPAIGN = Path(__file__).parents[1] / "campaigns" / "soil-steel-wall.yaml"
-
 
 @pytest.fixture(scope="module")
 def calibration(tmp_path_factory):
-    campaign = load_campaign(CAMPAIGN)
-    out = tmp_path_factory.mktemp("wall")
-    return run_campaign(campaign, out, executor=LocalExecutor(2), progress=Progress(live=False)).calibration
+    return calibrate("soil-steel-wall", tmp_path_factory)
 
 
 def test_every_raw_reading_is_reproduced(calibration):

@@ -1,11 +1,15 @@
 """Wall tests on the real binary: a campaign with the three single-particle tests, one
-with the film peel, and a helper that runs parameter points (two LIGGGHTS processes at a
-time)."""
+with the film peel, a helper that runs parameter points and one that calibrates a shipped
+wall campaign (two LIGGGHTS processes at a time)."""
+
+from pathlib import Path
 
 from dem_calib.config import load_campaign
 from dem_calib.build import build_run
 from dem_calib.execution.launcher import Launcher
 from dem_calib.execution.local import LocalExecutor
+from dem_calib.pipeline import run_campaign
+from dem_calib.progress import Progress
 
 from campaign_text import write_campaign
 
@@ -69,3 +73,10 @@ def run_points(tmp_path, test, points, campaign_text=WALL_CAMPAIGN):
         assert rec["state"] == "done", rec
         out.append(rec["responses"] | {"wall_s": rec.get("wall_s")})
     return out
+
+
+def calibrate(name: str, tmp_path_factory) -> dict:
+    """calibration.json of the shipped campaign `campaigns/<name>.yaml`, run afresh."""
+    campaign = load_campaign(Path(__file__).parents[1] / "campaigns" / f"{name}.yaml")
+    out = tmp_path_factory.mktemp(name)
+    return run_campaign(campaign, out, executor=LocalExecutor(2), progress=Progress(live=False)).calibration

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from typing import Annotated, Literal, Union
 
-from pydantic import ConfigDict, Field, PrivateAttr, ValidationError, field_validator, model_validator
+from pydantic import Field, PrivateAttr, ValidationError, field_validator, model_validator
 
 from .benchtests import REGISTRY as BENCH_TESTS
 from .benchtests import SETTINGS_MODELS, responses_of
@@ -143,7 +143,6 @@ class Candidate(Strict):
     """A measurement the advisor may propose: a bench test of the campaign (or of the
     library, by template name, for the campaign's particle and wall materials), one of its
     responses (default every one), and conditions that set its settings."""
-    model_config = ConfigDict(extra="forbid", frozen=True)
     test: str
     response: str | None = None
     conditions: dict[str, float | int | str] = Field(default_factory=dict)

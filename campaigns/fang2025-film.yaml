@@ -44,7 +44,7 @@ materials:
   film: {density: 915, poisson: 0.21, shear_modulus: 1.12e6, radius: 0.0007}   # Section 2.3; radius: the flakes' spheres
   steel: {density: 7850, poisson: 0.30, shear_modulus: 7.9e10}                 # 65Mn: the plate and the tube
 interactions:
-  film-steel: {restitution: 0.5, static_friction: 0.45, rolling_friction: 0.40}  # Section 2.4.3 (EDEM = LIGGGHTS for a wall)
+  film-steel: {calibration: ../out/film-steel-wall/calibration.json}   # film-steel-wall.yaml (2.4.3), run first
   film-film: {restitution: 0.4, static_friction: 0.52, rolling_friction: 0.57}   # Section 3.1 (rolling: EDEM)
 parameters:
   film-film.restitution: {low: 0.2, high: 0.6}        # Table 1

@@ -10,8 +10,9 @@
 # and ascent follow its first target only, so the wall tests cannot share a stage with the
 # heap; and the wall tests involve no soil-soil contact (one ball, or a raft whose spheres
 # do not move against each other), so calibrating them first and holding them here loses
-# nothing. The values below are copied from that
-# campaign's calibration.json: change them there and here together.
+# nothing. The soil-steel values are taken from that campaign's calibration.json
+# (out/soil-steel-wall, as scripts/reference-study.sh runs it): it must have run and
+# converged first, or this campaign is refused (exit 2) naming both files.
 #
 # What differs from the study, and why (measured on LIGGGHTS 3.8.0 here):
 # - Cohesion (SJKR energy density) is a fourth screened factor: the soil holds 9 %
@@ -68,7 +69,7 @@ materials:
   soil: {density: 1610, poisson: 0.36, shear_modulus: 1.0e6, radius: 0.001}   # Section 2.3
   steel: {density: 7850, poisson: 0.30, shear_modulus: 7.9e10}                # 65Mn
 interactions:
-  soil-steel: {restitution: 0.384, static_friction: 0.494, rolling_friction: 0.173}  # soil-steel-wall.yaml
+  soil-steel: {calibration: ../out/soil-steel-wall/calibration.json}   # soil-steel-wall.yaml
   soil-soil: {restitution: 0.52, static_friction: 0.74, rolling_friction: 0.22, cohesion: 20000}  # all calibrated below; 3.2's result
 parameters:
   soil-soil.restitution: {low: 0.4, high: 0.6}          # Table 4 (see above)

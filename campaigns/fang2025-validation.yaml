@@ -3,7 +3,9 @@
 # names are the ones campaigns/fang2025-study.yaml reads (`peel`, `picking`):
 #   dem-calib simulate campaigns/fang2025-validation.yaml --test peel --seed 0 --out out/peel-0
 #   dem-calib simulate campaigns/fang2025-validation.yaml --test picking --seed 0 --out out/picking-0
-# Materials and contacts are the study's, as in reference-materials.yaml (EDEM convention).
+# Every contact is the one dem-calib calibrated, taken from the calibrations' out folders
+# (scripts/reference-study.sh runs them first, in order); the study's own values are in
+# reference-materials.yaml (EDEM convention).
 #
 # The peel (Section 3.4): the study gives only the pull speed, 0.01 m/s; not the film's
 # size, its burial depth, nor whether 0.37 N is the peak or the mean. Drawn along its
@@ -37,11 +39,11 @@ materials:
   film: {density: 915, poisson: 0.21, shear_modulus: 1.12e6, radius: 0.0007}     # Section 2.3
   steel: {density: 7850, poisson: 0.30, shear_modulus: 7.9e10}                   # 65Mn, the elastic tooth
 interactions:
-  soil-steel: {restitution: 0.43, static_friction: 0.50, rolling_friction: 0.31}   # 2.4.1
-  soil-film: {restitution: 0.50, static_friction: 0.55, rolling_friction: 0.46}    # 2.4.2
-  film-steel: {restitution: 0.50, static_friction: 0.45, rolling_friction: 0.40}   # 2.4.3
-  film-film: {restitution: 0.40, static_friction: 0.52, rolling_friction: 0.57}    # 3.1
-  soil-soil: {restitution: 0.52, static_friction: 0.74, rolling_friction: 0.22}    # 3.2
+  soil-steel: {calibration: ../out/soil-steel-wall/calibration.json}   # 2.4.1
+  soil-film: {calibration: ../out/soil-film-wall/calibration.json}     # 2.4.2
+  film-steel: {calibration: ../out/film-steel-wall/calibration.json}   # 2.4.3
+  film-film: {calibration: ../out/fang2025-film/calibration.json}      # 3.1
+  soil-soil: {calibration: ../out/fang2025-soil/calibration.json}      # 3.2
 tests:
   # expected peak: 0.55 x W, W about 0.67 N -> about 0.37 N. Seeds 0, 1: W 0.659 / 0.664 N,
   # peak 0.345 / 0.366 N (0.95 / 1.00 mu W; 0.355 +- 0.015 N against the lab's 0.37 N),

@@ -3,6 +3,10 @@ the corners of the declared ranges, two seeds, and every design point of the fir
 stage. A change that keeps these keeps every finished campaign folder reusable (the key
 hashes the rendered deck, the meshes, the settings, the seed and the LIGGGHTS version)."""
 
+import json
+import re
+import shutil
+import tempfile
 from pathlib import Path
 
 from dem_calib.config import load_campaign
@@ -19,9 +23,32 @@ def campaign_files() -> list[Path]:
     return sorted(p for p in CAMPAIGNS.glob("*.yaml") if p.name != "fang2025-study.yaml")
 
 
+#: what a campaign that takes pairs from other campaigns' calibration.json gets here, so
+#: that its keys do not depend on those campaigns' results
+STAND_IN = {"restitution": 0.5, "static_friction": 0.5, "rolling_friction": 0.2, "cohesion": 0.0}
+
+
+def load_with_stand_ins(path: Path):
+    """The campaign, each `calibration: FILE` it names answered by a stand-in calibration
+    (STAND_IN, converged) in a copy of the campaigns folder."""
+    refs = dict(re.findall(r"^  ([a-z]+-[a-z]+): \{calibration: (\S+?)\}", path.read_text(), re.M))
+    if not refs:
+        return load_campaign(path)
+    with tempfile.TemporaryDirectory() as tmp:
+        copy = Path(tmp) / path.parent.name
+        shutil.copytree(path.parent, copy)
+        for pair, ref in refs.items():
+            file = copy / ref
+            file.parent.mkdir(parents=True, exist_ok=True)
+            cal = json.loads(file.read_text()) if file.exists() else {"campaign": "stand-in", "met": True, "parameters": {}}
+            cal["parameters"] |= {f"{pair}.{p}": {"value": v} for p, v in STAND_IN.items()}
+            file.write_text(json.dumps(cal))
+        return load_campaign(copy / path.name)
+
+
 def keys_of(path: Path) -> dict[str, str]:
     """label -> run key for one campaign file."""
-    c = load_campaign(path)
+    c = load_with_stand_ins(path)
     space = FactorSpace.of(c)
     cases = {("test", (t, ())) for t in c.tests} | {("case", case_of(m)) for m in c.measurements}
     out = {}

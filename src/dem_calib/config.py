@@ -17,6 +17,7 @@ from .measurements import read_measurement_rows
 from .plausible import campaign_findings
 from .schema import PROBLEMS_SEP, Campaign
 from .source import CampaignError, field_error, read_yaml
+from .upstream import take_calibrated
 
 
 class CampaignErrors(CampaignError):
@@ -57,6 +58,7 @@ def check_campaign(path: str | Path) -> tuple[Campaign | None, list[CampaignErro
         except CampaignError as exc:
             errors.append(exc)
             data["measurements"] = None
+    upstream_errors, upstream_warnings = take_calibrated(data, doc, path)
 
     def locate(loc: tuple, message: str) -> CampaignError:
         if (csv_lines is not None and len(loc) >= 2 and loc[0] == "measurements"
@@ -65,7 +67,7 @@ def check_campaign(path: str | Path) -> tuple[Campaign | None, list[CampaignErro
         return field_error(path, doc, loc, message)
 
     findings = campaign_findings(data)
-    warnings = [str(locate(loc, msg)) for level, loc, msg in findings if level == "warning"]
+    warnings = upstream_warnings + [str(locate(loc, msg)) for level, loc, msg in findings if level == "warning"]
     flagged = [(_data_loc(data, loc), locate(loc, msg)) for level, loc, msg in findings if level == "error"]
     if errors:                                  # the CSV is unreadable: the rest cannot be checked
         return None, _in_order(errors + [e for _, e in flagged], path), warnings
@@ -81,7 +83,7 @@ def check_campaign(path: str | Path) -> tuple[Campaign | None, list[CampaignErro
                 if any(_overlaps(dloc, f) for f, _ in flagged):
                     continue                    # the plausibility error says it with its hint
                 errors.append(locate(mloc, mmsg))
-    errors += [e for _, e in flagged]
+    errors += [e for _, e in flagged] + upstream_errors
     return (None if errors else campaign), _in_order(errors, path), warnings
 
 

@@ -37,6 +37,11 @@ def edem_to_liggghts_rolling(mu_r_edem: float, particle_particle: bool) -> float
     return 2.0 * mu_r_edem if particle_particle else mu_r_edem
 
 
+def liggghts_to_edem_rolling(mu_r_liggghts: float, particle_particle: bool) -> float:
+    """The inverse of `edem_to_liggghts_rolling`."""
+    return mu_r_liggghts / 2.0 if particle_particle else mu_r_liggghts
+
+
 def prime_seed(index: int) -> int:
     """A distinct prime seed above 10,000 for every index (LIGGGHTS insists on primes).
 

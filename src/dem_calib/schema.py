@@ -36,6 +36,11 @@ class Interaction(Strict):
     static_friction: float = Field(ge=0)
     rolling_friction: float = Field(ge=0)
     cohesion: float = Field(default=0.0, ge=0, description="cohesion energy density, J/m3")
+    calibration: str | None = Field(default=None, description="the calibration.json the values were taken from")
+
+    def values(self) -> dict[str, float]:
+        """The contact values by property (campaign's rolling convention)."""
+        return self.model_dump(exclude={"calibration"})
 
 
 class Range(Strict):
@@ -323,7 +328,7 @@ class Campaign(Strict):
         """Fixed contact values by pair, in LIGGGHTS' rolling-friction convention."""
         out = {}
         for pair, inter in self.interactions.items():
-            vals = inter.model_dump()
+            vals = inter.values()
             vals["rolling_friction"] = self.to_liggghts_rolling(pair, vals["rolling_friction"])
             out[pair] = vals
         return out

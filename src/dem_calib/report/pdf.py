@@ -192,7 +192,7 @@ def _fixed_table(sheet: Sheet, c, cal: dict, edem: bool) -> None:
              (["rolling friction (LIGGGHTS)"] if edem else []) + ["cohesion (J/m3)"]
     rows = []
     for pair, inter in c.interactions.items():
-        vals = inter.model_dump()
+        vals = inter.values()
         row = [pair]
         for prop in props:
             cell = "calibrated" if f"{pair}.{prop}" in calibrated else fmt(vals[prop], unit_of(prop))
@@ -201,6 +201,9 @@ def _fixed_table(sheet: Sheet, c, cal: dict, edem: bool) -> None:
                 row.append(cell if cell == "calibrated" else fmt(c.to_liggghts_rolling(pair, vals[prop])))
         rows.append(row)
     sheet.table(header, rows, [0.18, 0.13, 0.13, 0.13] + ([0.16] if edem else []) + [0.14])
+    taken = [f"{pair} from {inter.calibration}" for pair, inter in c.interactions.items() if inter.calibration]
+    if taken:
+        sheet.para("Taken from other campaigns' calibrations: " + "; ".join(taken) + ".", size=7.5)
     mats = ", ".join(f"{name} (G {fmt(m.shear_modulus, 'Pa', True)}, nu {fmt(m.poisson)}, "
                      f"{fmt(m.density, 'kg/m3', True)})" for name, m in c.materials.items())
     sheet.para(f"Materials: {mats}.", size=7.5)

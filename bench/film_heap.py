@@ -1,0 +1,84 @@
+"""The film heap's levers: what each costs and what it does to the seed-to-seed scatter
+of the cylinder-lift reading (campaigns/fang2025-film.yaml), at the point its Box-Behnken
+calibrated (e 0.58, mu_r 0.80 EDEM, mu 0.89).
+
+Levers, each at four seeds:
+- `base`: the campaign as it is, 400 flakes of 10 um film (timestep 2.3e-6 s);
+- `mass x10`, `mass x100`: the flakes' film 10 and 100 times thicker (heavier). The
+  timestep grows with the square root of the mass. For a heap of frictional, non-cohesive
+  grains the weight enters only through rho g r / G, the overlap under load, so a heavier
+  film is the same lever as a softer one (G / 10 = mass x 10); what it does to the angle is
+  measured here, not assumed;
+- `1200` and `2400` flakes (mass x100, the tube widened to keep the column's aspect).
+Both readings come from every run: the sector slope (`angle_of_repose`) and atan(H/R98)
+(`height_angle`). Usage: python bench/film_heap.py [seeds, default 4]
+"""
+
+from __future__ import annotations
+
+import sys
+import tempfile
+from pathlib import Path
+
+import pandas as pd
+
+sys.path.insert(0, str(Path(__file__).parent))
+from common import header  # noqa: E402
+
+from dem_calib.build import build_run  # noqa: E402
+from dem_calib.config import load_campaign  # noqa: E402
+from dem_calib.execution.launcher import Launcher  # noqa: E402
+from dem_calib.execution.local import LocalExecutor  # noqa: E402
+
+CAMPAIGN = Path(__file__).parents[1] / "campaigns" / "fang2025-film.yaml"
+POINT = {"film-film.restitution": 0.58, "film-film.rolling_friction": 0.80, "film-film.static_friction": 0.89}
+FLAKE = {"side": 0.004, "spheres_per_side": 3}
+LEVERS = {   # name -> cylinder_lift settings over the campaign's
+    "base": {},
+    "mass x10": {"flake": FLAKE | {"thickness": 1.0e-4}},
+    "mass x100": {"flake": FLAKE | {"thickness": 1.0e-3}},
+    "1200, mass x100": {"flake": FLAKE | {"thickness": 1.0e-3}, "n_particles": 1200, "cylinder_radius": 0.0216},
+    "2400, mass x100": {"flake": FLAKE | {"thickness": 1.0e-3}, "n_particles": 2400, "cylinder_radius": 0.0272},
+}
+
+
+def main(n_seeds: int = 4) -> None:
+    campaign = load_campaign(CAMPAIGN)
+    launcher = Launcher()
+    specs = [build_run(campaign, "lift", POINT, seed, launcher.version, labels={"lever": lever, "seed": seed},
+                       settings_override=over)
+             for lever, over in LEVERS.items() for seed in range(n_seeds)]
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        root = Path(tmp)
+        for spec, record in LocalExecutor(2).map(specs, root, launcher, 3600):
+            responses = record.get("responses") or {}
+            rows.append({"lever": spec.labels["lever"], "seed": spec.labels["seed"], "state": record["state"],
+                         "wall_s": record.get("wall_s"), "timestep_s": _timestep(root / "runs" / spec.key),
+                         "angle": responses.get("angle_of_repose"), "height_angle": responses.get("height_angle"),
+                         "on_plate": responses.get("particles_on_plate")})
+            print(rows[-1], file=sys.stderr, flush=True)
+    report(pd.DataFrame(rows))
+
+
+def _timestep(run_dir: Path) -> float | None:
+    for line in (run_dir / "in.deck").read_text().splitlines():
+        if line.startswith("timestep"):
+            return float(line.split()[1])
+    return None
+
+
+def report(runs: pd.DataFrame) -> None:
+    print(header(f"bench/film_heap.py: film heap levers at e 0.58, mu_r 0.80 (EDEM), mu 0.89 ({CAMPAIGN.name})"))
+    print(runs.round(3).to_string(index=False))
+    done = runs[runs.state == "done"]
+    table = done.groupby("lever", sort=False).agg(
+        runs=("seed", "size"), timestep_s=("timestep_s", "first"), wall_s_mean=("wall_s", "mean"),
+        angle_mean=("angle", "mean"), angle_sd=("angle", "std"),
+        height_angle_mean=("height_angle", "mean"), height_angle_sd=("height_angle", "std"))
+    print("# per lever (sd: seed-to-seed standard deviation, degrees; wall time with two runs at a time):")
+    print(table.round(3).to_string())
+
+
+if __name__ == "__main__":
+    main(int(sys.argv[1]) if len(sys.argv) > 1 else 4)

@@ -245,40 +245,80 @@ replication:
       dem-calib's fit of Table 2 at e 0.4, mu_r 0.57, against the study's simulated 43 deg.
       Table 2's 11 runs sit on only 6 distinct points, as many as the quadratic has
       coefficients, so the surface passes through them with no test of its form.
-  # ---- contacts the study measured with film (Sections 2.4.2-2.4.3); no dem-calib campaign yet
+  # ---- contacts the study measured with film (Sections 2.4.2-2.4.3): soil-film-wall and film-steel-wall
   - quantity: soil-film restitution
     section: "2.4.2"
     study: 0.5
-    source: {kind: none, reason: no dem-calib campaign calibrates soil-film contacts yet (reference-materials.yaml uses the study's values)}
-    note: A speed ratio of an oblique impact (0.71 / 1.37 m/s), as for soil-steel.
+    source: {kind: parameter, output: soil-film-wall, name: soil-film.restitution}
+    note: >-
+      A speed ratio of an oblique impact (0.71 / 1.37 m/s), as for soil-steel, not the
+      normal restitution a deck takes; dem-calib matches the landing distance S1 = 13 mm
+      (row below), which asks a speed ratio near 0.52.
   - quantity: soil-film static friction
     section: "2.4.2"
     study: 0.55
-    source: {kind: none, reason: no dem-calib campaign calibrates soil-film contacts yet; the peel test responds to it}
-    note: tan(28.8 deg) = 0.55 by Eq. 11.
+    source: {kind: parameter, output: soil-film-wall, name: soil-film.static_friction}
+    note: tan(28.8 deg) = 0.55 by Eq. 11; dem-calib matches the simulated raft's slip angle.
   - quantity: soil-film rolling friction
     section: "2.4.2"
     study: 0.46
-    source: {kind: none, reason: no dem-calib campaign calibrates soil-film contacts yet}
+    source: {kind: parameter, output: soil-film-wall, name: soil-film.rolling_friction}
     note: >-
       Eq. 12 with H 100, L 140 mm, 45 deg, S 120 mm gives 0.457; the study calls it a
-      "dynamic friction coefficient" measured by the "slip method". Eq. 12 reads high
-      against a simulated roll, as for soil-steel.
+      "dynamic friction coefficient" measured by the "slip method". Eq. 12 assumes no loss
+      where the slope meets the floor; a simulated ball loses much there, so it reads
+      high, as for soil-steel.
+  - quantity: soil-film slip angle, simulated at the calibrated point
+    section: "2.4.2"
+    unit: deg
+    study: 28.8
+    source: {kind: verification, output: soil-film-wall, test: slip, response: slip_angle}
+    note: The lab reading (soil grains on film laid on glass); the study does not simulate it.
+  - quantity: soil-film roll distance S, simulated at the calibrated point
+    section: "2.4.2"
+    unit: m
+    study: 0.120
+    source: {kind: verification, output: soil-film-wall, test: roll, response: roll_distance}
+    note: The lab reading; the study only reduces it with Eq. 12.
+  - quantity: soil-film landing distance S1, simulated at the calibrated point
+    section: "2.4.2"
+    unit: m
+    study: 0.013
+    source: {kind: verification, output: soil-film-wall, test: collision, response: landing_distance}
+    note: The lab reading; the study only reduces it with Eqs. 13-16.
   - quantity: film-steel restitution
     section: "2.4.3"
     study: 0.5
-    source: {kind: none, reason: no dem-calib campaign calibrates film-steel contacts yet}
-    note: A speed ratio (0.83 / 1.67 m/s); 1.67 m/s is not the free-fall speed from the stated 150 mm (1.72 m/s).
+    source: {kind: parameter, output: film-steel-wall, name: film-steel.restitution}
+    note: >-
+      A speed ratio (0.83 / 1.67 m/s; 1.67 m/s is not the free-fall speed from the stated
+      150 mm, 1.72 m/s). dem-calib's film is a flake, whose sphere contacts LIGGGHTS damps
+      with the whole clump's mass: the deck value is a model parameter, not the film's
+      restitution.
   - quantity: film-steel static friction
     section: "2.4.3"
     study: 0.45
-    source: {kind: none, reason: no dem-calib campaign calibrates film-steel contacts yet}
+    source: {kind: parameter, output: film-steel-wall, name: film-steel.static_friction}
     note: tan(24 deg) = 0.445; the text cites "Equation (6)" (the tooth pitch) for it, meaning Eq. 11.
   - quantity: film-steel rolling friction
     section: "2.4.3"
     study: 0.40
-    source: {kind: none, reason: no dem-calib campaign calibrates film-steel contacts yet}
-    note: Eq. 12 with H 100, L 140 mm, 45 deg, S 150 mm gives 0.40.
+    source: {kind: parameter, output: film-steel-wall, name: film-steel.rolling_friction}
+    note: >-
+      Eq. 12 with H 100, L 140 mm, 45 deg, S 150 mm gives 0.40. A flake slides rather than
+      rolls, so neither the slip nor the landing pins it: dem-calib reports it unidentified.
+  - quantity: film-steel slip angle, simulated at the calibrated point
+    section: "2.4.3"
+    unit: deg
+    study: 24.0
+    source: {kind: verification, output: film-steel-wall, test: slip, response: slip_angle}
+    note: The lab reading (film pieces on 65Mn steel), simulated with a flake.
+  - quantity: film-steel landing distance S1, simulated at the calibrated point
+    section: "2.4.3"
+    unit: m
+    study: 0.030
+    source: {kind: verification, output: film-steel-wall, test: collision, response: landing_distance}
+    note: The lab reading (a film piece dropped 150 mm onto the 45-degree plate), simulated with a flake.
 
 validation:
   - quantity: film-picking torque on the elastic teeth, simulated

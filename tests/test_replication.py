@@ -111,8 +111,9 @@ def test_outputs_not_given_leave_empty_values_and_name_their_source(table):
         row = table.loc[quantity]
         assert math.isnan(row.dem_calib) and math.isnan(row.difference), quantity
         assert row.source == source
-    row = table.loc["soil-film static friction"]
-    assert math.isnan(row.dem_calib) and row.source.startswith("none: no dem-calib campaign")
+    row = table.loc["soil-film static friction"]     # the wall campaigns' rows name their outputs
+    assert math.isnan(row.dem_calib) and row.source == ("soil-film-wall: calibration.json "
+                                                        "soil-film.static_friction (soil-film-wall not run yet)")
 
 
 def _terms(coded: pd.DataFrame) -> pd.DataFrame:
@@ -184,7 +185,8 @@ def test_command_writes_the_csv_and_the_pdf(outputs, tmp_path):
     assert written.loc["film peel force, simulated"].dem_calib == pytest.approx(0.03)
     assert written.loc["soil-soil restitution"].difference == pytest.approx(0.08)
     assert (tmp_path / "rep" / "replication.pdf").read_bytes().startswith(b"%PDF")
-    assert "outputs not given (their values are empty): fang2025-film, soil-steel-wall\n" in result.output
+    assert ("outputs not given (their values are empty): fang2025-film, film-steel-wall, soil-film-wall, "
+            "soil-steel-wall\n") in result.output
 
 
 STUDY_ROWS = """study: test

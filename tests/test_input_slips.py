@@ -185,17 +185,17 @@ def test_largest_seed_index_is_accepted():
 
 
 MEASURE_SLIPS = [
-    ("flight time of 5 s", ["collision", "--drop-height-m", "0.2", "--landing-distance-m", "0.0098",
-                            "--plate-length-m", "0.17", "--flight-time-s", "5"], 2,
+    ("flight time of 5 s", ["collision", "--drop-height", "0.2", "--landing-distance", "0.0098",
+                            "--plate-length", "0.17", "--flight-time", "5"], 2,
      ["restitution 12.4, which is impossible"]),
-    ("drop height in mm", ["collision", "--drop-height-m", "200", "--landing-distance-m", "0.0098",
-                           "--plate-length-m", "0.17", "--flight-time-s", "0.16"], 2,
-     ["--drop-height-m 200 m is not physical", "did you mean mm (0.2 m)?"]),
-    ("slip angle above 90", ["slip", "--angle-deg", "95"], 2, ["--angle-deg 95 deg is not physical"]),
-    ("negative slip angle", ["slip", "--angle-deg", "-26.5"], 2, ["--angle-deg -26.5 deg is negative"]),
-    ("slip angle in radians", ["slip", "--angle-deg", "0.46"], 0, ["warning: ", "radians? (26.4 deg)"]),
-    ("roll distance in mm", ["roll", "--slope-length-m", "0.1", "--slope-angle-deg", "45",
-                             "--roll-distance-m", "158"], 2, ["did you mean mm (0.158 m)?"]),
+    ("drop height in mm", ["collision", "--drop-height", "200", "--landing-distance", "0.0098",
+                           "--plate-length", "0.17", "--flight-time", "0.16"], 2,
+     ["--drop-height 200 m is not physical", "did you mean mm (0.2 m)?"]),
+    ("slip angle above 90", ["slip", "--angle", "95"], 2, ["--angle 95 deg is not physical"]),
+    ("negative slip angle", ["slip", "--angle", "-26.5"], 2, ["--angle -26.5 deg is negative"]),
+    ("slip angle in radians", ["slip", "--angle", "0.46"], 0, ["warning: ", "radians? (26.4 deg)"]),
+    ("roll distance in mm", ["roll", "--slope-length", "0.1", "--slope-angle", "45",
+                             "--roll-distance", "158"], 2, ["did you mean mm (0.158 m)?"]),
 ]
 
 
@@ -209,11 +209,11 @@ def test_measure_slip(args, code, fragments):
 
 
 def test_measure_one_reading_has_no_std_and_prints_rows():
-    result = _invoke(["measure", "slip", "--angle-deg", "26.6", "--json"])
+    result = _invoke(["measure", "slip", "--angle", "26.6", "--json"])
     out = json.loads(result.output)
     assert out["summary"]["static_friction"]["std"] is None
     assert {"test": "incline_slip", "response": "slip_angle", "value": 26.6, "std": None, "n": 1} in out["rows"]
-    text = _invoke(["measure", "slip", "--angle-deg", "26.6", "--angle-deg", "27.0"]).output
+    text = _invoke(["measure", "slip", "--angle", "26.6", "--angle", "27.0"]).output
     assert "test,response,value,std,n" in text and "incline_slip,slip_angle,26.8,0.283,2" in text
 
 

@@ -22,7 +22,7 @@ def _json(*args):
 
 
 def test_slip_mean_std_and_count_of_repeats():
-    out = _json("slip", "--angle-deg", "26.6", "--angle-deg", "27.0", "--angle-deg", "26.2")
+    out = _json("slip", "--angle", "26.6", "--angle", "27.0", "--angle", "26.2")
     mu = [math.tan(math.radians(a)) for a in (26.6, 27.0, 26.2)]
     s = out["summary"]["static_friction"]
     assert s["mean"] == pytest.approx(sum(mu) / 3)
@@ -31,15 +31,15 @@ def test_slip_mean_std_and_count_of_repeats():
 
 
 def test_slip_text_output():
-    result = _run("slip", "--angle-deg", "26.6")
+    result = _run("slip", "--angle", "26.6")
     assert result.exit_code == 0
     assert "static_friction: 0.5008" in result.output   # tan 26.6 deg = 0.50076
 
 
 def test_roll_reproduces_section_241_and_broadcasts_the_geometry():
     # H = 0.0707 m, L = 0.1 m, 45 deg, S = 0.158 m: 0.0707 / (0.07071 + 0.158) = 0.3091
-    out = _json("roll", "--slope-length-m", "0.1", "--slope-angle-deg", "45", "--height-m", "0.0707",
-                "--roll-distance-m", "0.158", "--roll-distance-m", "0.150")
+    out = _json("roll", "--slope-length", "0.1", "--slope-angle", "45", "--height", "0.0707",
+                "--roll-distance", "0.158", "--roll-distance", "0.150")
     values = out["values"]["rolling_friction_eq12"]
     assert values == pytest.approx([0.0707 / (0.1 * math.cos(math.pi / 4) + s) for s in (0.158, 0.150)])
     assert out["summary"]["roll_distance"]["mean"] == pytest.approx(0.154)
@@ -48,8 +48,8 @@ def test_roll_reproduces_section_241_and_broadcasts_the_geometry():
 
 def test_collision_section_241_by_hand():
     # V_B = sqrt(2 g 0.2); V_Bx = (0.17 cos 45 + 0.0098) / 0.16; V_Bz = -(0.17 sin 45 - g 0.16^2/2) / 0.16
-    out = _json("collision", "--drop-height-m", "0.2", "--landing-distance-m", "0.0098",
-                "--plate-length-m", "0.17", "--flight-time-s", "0.16")
+    out = _json("collision", "--drop-height", "0.2", "--landing-distance", "0.0098",
+                "--plate-length", "0.17", "--flight-time", "0.16")
     vb = math.sqrt(2 * G * 0.2)
     vx = (0.17 * math.cos(math.pi / 4) + 0.0098) / 0.16
     vz = -(0.17 * math.sin(math.pi / 4) - G * 0.16 ** 2 / 2) / 0.16
@@ -62,8 +62,8 @@ def test_collision_section_241_by_hand():
 def test_collision_refuses_an_impossible_flight():
     # a 0.02 s flight over 0.17 m of plate: the rebound would be faster than the impact,
     # a restitution above 1: bad input (exit 2), the lab checks' reasons in the message
-    result = _run("collision", "--drop-height-m", "0.2", "--landing-distance-m", "0.05",
-                  "--plate-length-m", "0.17", "--flight-time-s", "0.02", "--fall-time-s", "0.5")
+    result = _run("collision", "--drop-height", "0.2", "--landing-distance", "0.05",
+                  "--plate-length", "0.17", "--flight-time", "0.02", "--fall-time", "0.5")
     assert result.exit_code == 2, result.output
     assert "which is impossible" in result.output and "restitution" in result.output
     assert "measured fall time" in result.output
@@ -71,15 +71,15 @@ def test_collision_refuses_an_impossible_flight():
 
 
 @pytest.mark.parametrize("args,message", [
-    (["slip", "--angle-deg", "95"], "--angle-deg 95 deg is not physical: it must be [0, 90] deg"),
-    (["slip", "--angle-deg", "nan"], "finite"),
-    (["roll", "--slope-length-m", "0.1", "--slope-angle-deg", "45", "--roll-distance-m", "0.1",
-      "--height-m", "0.1"], "different slopes"),
-    (["roll", "--slope-length-m", "0.1", "--slope-angle-deg", "45", "--roll-distance-m", "0.1",
-      "--roll-distance-m", "0.2", "--height-m", "0.07", "--height-m", "0.07", "--height-m", "0.07"], "differ in count"),
-    (["collision", "--drop-height-m", "-0.2", "--landing-distance-m", "0.01", "--plate-length-m", "0.17",
-      "--flight-time-s", "0.16"], "--drop-height-m -0.2 m is negative"),
-    (["slip", "--angle-deg", "abc"], "not a valid float"),
+    (["slip", "--angle", "95"], "--angle 95 deg is not physical: it must be [0, 90] deg"),
+    (["slip", "--angle", "nan"], "finite"),
+    (["roll", "--slope-length", "0.1", "--slope-angle", "45", "--roll-distance", "0.1",
+      "--height", "0.1"], "different slopes"),
+    (["roll", "--slope-length", "0.1", "--slope-angle", "45", "--roll-distance", "0.1",
+      "--roll-distance", "0.2", "--height", "0.07", "--height", "0.07", "--height", "0.07"], "differ in count"),
+    (["collision", "--drop-height", "-0.2", "--landing-distance", "0.01", "--plate-length", "0.17",
+      "--flight-time", "0.16"], "--drop-height -0.2 m is negative"),
+    (["slip", "--angle", "abc"], "not a valid float"),
     (["slip"], "Missing option"),
 ])
 def test_bad_input_exits_2_with_a_message(args, message):

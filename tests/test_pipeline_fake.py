@@ -294,3 +294,22 @@ def test_loop_recalibrates_the_declared_parameters_when_they_explain_the_misfit(
     after, before = loop["parameters_after"], loop["parameters_before"]
     assert fake_angle(after["soil-soil.static_friction"], after["soil-soil.rolling_friction"]) == \
         pytest.approx(fake_angle(before["soil-soil.static_friction"], before["soil-soil.rolling_friction"]) - 3.0, abs=1.0)
+
+
+def test_report_lists_the_input_warnings(tmp_path, monkeypatch):
+    """An implausible (not impossible) value is printed by `run` and listed on page 1, also
+    when the report is rebuilt from the output folder (input_warnings.json)."""
+    from dem_calib.report import layout
+    campaign = load_campaign(write_campaign(tmp_path, CAMPAIGN.replace("cohesion: 50000", "cohesion: 5.0e6")))
+    assert len(campaign.warnings) == 1 and "interactions.soil-soil.cohesion" in campaign.warnings[0]
+    result = _run(campaign, tmp_path / "out", fake_liggghts_run)
+    drawn = []
+    real = layout.Sheet.para
+    monkeypatch.setattr(layout.Sheet, "para", lambda self, text, *a, **k: (drawn.append(text), real(self, text, *a, **k)))
+    write_report(result)
+    assert campaign.warnings[0] in drawn
+    (tmp_path / "out" / "input_warnings.json").write_text(json.dumps({"warnings": campaign.warnings}))
+    campaign._warnings = []                         # as rebuilt from campaign.json by diagnose
+    drawn.clear()
+    write_report(result)
+    assert campaign.warnings == [] and any("interactions.soil-soil.cohesion" in t for t in drawn)

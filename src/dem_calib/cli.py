@@ -31,19 +31,25 @@ class UserError(click.ClickException):
 USER_ERRORS = (CampaignError, DeckError, EngineMissing, StoreBusy)
 
 
-def _debug(ctx, param, value):
-    if value:
-        ctx.meta["dem_calib.debug"] = True
+def _flag(key: str):
+    def callback(ctx, param, value):
+        if value:
+            ctx.meta[key] = True
+    return callback
 
 
 class Commands(click.Group):
-    """Every command gets --debug, handled here once: a user mistake becomes one message
-    and exit 2, with no traceback unless --debug."""
+    """Every command gets --json and --debug, handled here once: --json prints the
+    command's result as JSON (`_say`); a user mistake becomes one message and exit 2, with
+    no traceback unless --debug."""
 
     def add_command(self, cmd, name=None):
         if not isinstance(cmd, click.Group):
+            cmd.params.append(click.Option(["--json"], is_flag=True, expose_value=False, is_eager=True,
+                                           callback=_flag("dem_calib.json"),
+                                           help="Print the result as JSON (progress stays on stderr)."))
             cmd.params.append(click.Option(["--debug"], is_flag=True, expose_value=False, is_eager=True,
-                                           callback=_debug, help="Show tracebacks."))
+                                           callback=_flag("dem_calib.debug"), help="Show tracebacks."))
         super().add_command(cmd, name)
 
     def invoke(self, ctx):
@@ -53,6 +59,20 @@ class Commands(click.Group):
             if not ctx.meta.get("dem_calib.debug"):
                 raise exc if isinstance(exc, UserError) else UserError(str(exc)) from None
             raise exc.__cause__ if isinstance(exc, UserError) and exc.__cause__ else exc
+
+
+def _as_json() -> bool:
+    return bool(click.get_current_context().meta.get("dem_calib.json"))
+
+
+def _say(data, text: str) -> None:
+    """A command's result: `text` for a person, or `data` as JSON with --json."""
+    click.echo(json.dumps(data, indent=2, default=str) if _as_json() else text)
+
+
+def _default_out(out, *parts) -> Path:
+    """--out, or out/<parts> (every command that writes files defaults the same way)."""
+    return Path(out) if out else Path("out", *parts)
 
 
 def _interrupt(signum, frame):
@@ -121,11 +141,17 @@ def validate(campaign):
     if engine and not any(e.field.startswith("engine") for e in errors):
         errors.append(engine)
     if errors:
-        raise CampaignErrors(sorted(errors, key=lambda e: (e.file != campaign, e.file, e.line or 0)))
+        errors = sorted(errors, key=lambda e: (e.file != campaign, e.file, e.line or 0))
+        if _as_json():
+            _say({"campaign": campaign, "ok": False, "errors": [str(e) for e in errors], "warnings": warnings}, "")
+            sys.exit(2)
+        raise CampaignErrors(errors)
     _check_decks(c, campaign)
-    click.echo(f"{campaign}: ok ({len(c.parameters)} parameters, {len(c.tests)} tests, "
-               f"{len(c.measurements)} measurements, {len(c.stages)} stages"
-               + (f", {len(warnings)} warning{'s' if len(warnings) != 1 else ''}" if warnings else "") + ")")
+    counts = {"parameters": len(c.parameters), "tests": len(c.tests), "measurements": len(c.measurements),
+              "stages": len(c.stages)}
+    _say({"campaign": campaign, "ok": True, **counts, "errors": [], "warnings": warnings},
+         f"{campaign}: ok (" + ", ".join(_n(v, k.rstrip("s")) for k, v in counts.items())
+         + (f", {_n(len(warnings), 'warning')}" if warnings else "") + ")")
 
 
 @main.command()
@@ -137,19 +163,20 @@ def validate(campaign):
               show_default=True, help="Polynomial order; auto picks it from Design-Expert's fit summary.")
 @click.option("--target", type=float, default=None, help="Solve the surface for this response value.")
 @click.option("--reduce", "reduce_terms", is_flag=True, help="Backward elimination of terms with p > 0.1 (hierarchical).")
-@click.option("--out", type=click.Path(file_okay=False), required=True, help="Folder for anova.csv and fit.json.")
+@click.option("--out", type=click.Path(file_okay=False), default=None,
+              help="Folder for anova.csv and fit.json (default: out/fit-<table name>).")
 def fit(table, factors, response, model, target, reduce_terms, out):
     """Fit a response surface to TABLE (CSV, factors in actual units); write OUT/anova.csv
     and OUT/fit.json. Exit 1 when --target is outside what the ranges can give."""
-    from .analysis.table_fit import TableError, fit_table, parse_factor, summary_text, write_fit
+    from .analysis.table_fit import TableError, fit_document, fit_table, parse_factor, summary_text, write_fit
     try:
         result = fit_table(table, [parse_factor(f) for f in factors], response, model=model,
                            reduce_terms=reduce_terms, target=target)
-        written = write_fit(result, out)
+        written = write_fit(result, _default_out(out, f"fit-{Path(table).stem}"))
     except TableError as exc:
         raise UserError(str(exc)) from exc
-    click.echo(summary_text(result))
-    click.echo("wrote " + ", ".join(str(p) for p in written))
+    _say(fit_document(result) | {"written": [str(p) for p in written]},
+         summary_text(result) + "\nwrote " + ", ".join(str(p) for p in written))
     if result.solution is not None and not result.solution.reachable:
         sys.exit(1)
 
@@ -167,13 +194,13 @@ def design(campaign, out):
         designs = stage_designs(c)
     except ValueError as exc:
         raise UserError(f"{campaign}: {exc}") from None
-    for d in designs:
-        click.echo(f"{d.stage}: {d.note}")
-        if d.table is not None:
-            click.echo(d.table.to_string(index=False))
-    written = write_designs(designs, Path(out or Path("out") / c.name))
-    if written:
-        click.echo("wrote " + ", ".join(str(p) for p in written))
+    written = write_designs(designs, _default_out(out, c.name))
+    text = "\n".join(f"{d.stage}: {d.note}" + ("" if d.table is None else "\n" + d.table.to_string(index=False))
+                     for d in designs)
+    _say({"designs": [{"stage": d.stage, "note": d.note,
+                       "runs": None if d.table is None else d.table.to_dict("records")} for d in designs],
+          "written": [str(p) for p in written]},
+         text + ("\nwrote " + ", ".join(str(p) for p in written) if written else ""))
 
 
 @main.group(cls=Commands)
@@ -182,52 +209,46 @@ def measure():
     Repeat an option for repeated readings; a single value holds for every repeat."""
 
 
-def _reduce(fn, as_json: bool, **readings):
+def _reduce(fn, **readings):
     from .measure import text
     try:
         r = fn(**readings)
     except ValueError as exc:
         raise UserError(str(exc)) from None
-    click.echo(json.dumps(r.as_dict(), indent=2) if as_json else text(r))
-
-
-_JSON = click.option("--json", "as_json", is_flag=True, help="Machine-readable output.")
+    _say(r.as_dict(), text(r))
 
 
 @measure.command()
-@click.option("--angle-deg", multiple=True, type=float, required=True, help="Slip angle, degrees (Eq. 11).")
-@_JSON
-def slip(angle_deg, as_json):
+@click.option("--angle", "angle_deg", multiple=True, type=float, required=True, help="Slip angle, degrees (Eq. 11).")
+def slip(angle_deg):
     """Static friction = tan(slip angle) of a sample on a tilting plate."""
     from . import measure as m
-    _reduce(m.slip, as_json, angle_deg=angle_deg)
+    _reduce(m.slip, angle_deg=angle_deg)
 
 
 @measure.command()
-@click.option("--slope-length-m", multiple=True, type=float, required=True, help="L: release point to the slope's foot, m.")
-@click.option("--slope-angle-deg", multiple=True, type=float, required=True, help="theta, degrees.")
-@click.option("--roll-distance-m", multiple=True, type=float, required=True, help="S: roll on the flat, m.")
-@click.option("--height-m", multiple=True, type=float, help="H, m (checked against L sin theta).")
-@_JSON
-def roll(slope_length_m, slope_angle_deg, roll_distance_m, height_m, as_json):
+@click.option("--slope-length", "slope_length_m", multiple=True, type=float, required=True, help="L: release point to the slope's foot, m.")
+@click.option("--slope-angle", "slope_angle_deg", multiple=True, type=float, required=True, help="theta, degrees.")
+@click.option("--roll-distance", "roll_distance_m", multiple=True, type=float, required=True, help="S: roll on the flat, m.")
+@click.option("--height", "height_m", multiple=True, type=float, help="H, m (checked against L sin theta).")
+def roll(slope_length_m, slope_angle_deg, roll_distance_m, height_m):
     """Rolling friction by Eq. 12, H / (L cos theta + S), of a ball rolled off a slope."""
     from . import measure as m
-    _reduce(m.roll, as_json, slope_length_m=slope_length_m, slope_angle_deg=slope_angle_deg,
+    _reduce(m.roll, slope_length_m=slope_length_m, slope_angle_deg=slope_angle_deg,
             roll_distance_m=roll_distance_m, height_m=height_m or None)
 
 
 @measure.command()
-@click.option("--drop-height-m", multiple=True, type=float, required=True, help="H1: drop above the impact point, m.")
-@click.option("--landing-distance-m", multiple=True, type=float, required=True, help="S1: landing beyond the plate's foot, m.")
-@click.option("--plate-length-m", multiple=True, type=float, required=True, help="S2: impact point to the floor along the plate, m.")
-@click.option("--flight-time-s", multiple=True, type=float, required=True, help="t2: rebound to landing, s.")
-@click.option("--plate-angle-deg", multiple=True, type=float, default=(45.0,), show_default=True, help="alpha, degrees.")
-@click.option("--fall-time-s", multiple=True, type=float, help="t1: release to impact, s (checked against sqrt(2 H1 / g)).")
-@_JSON
-def collision(drop_height_m, landing_distance_m, plate_length_m, flight_time_s, plate_angle_deg, fall_time_s, as_json):
+@click.option("--drop-height", "drop_height_m", multiple=True, type=float, required=True, help="H1: drop above the impact point, m.")
+@click.option("--landing-distance", "landing_distance_m", multiple=True, type=float, required=True, help="S1: landing beyond the plate's foot, m.")
+@click.option("--plate-length", "plate_length_m", multiple=True, type=float, required=True, help="S2: impact point to the floor along the plate, m.")
+@click.option("--flight-time", "flight_time_s", multiple=True, type=float, required=True, help="t2: rebound to landing, s.")
+@click.option("--plate-angle", "plate_angle_deg", multiple=True, type=float, default=(45.0,), show_default=True, help="alpha, degrees.")
+@click.option("--fall-time", "fall_time_s", multiple=True, type=float, help="t1: release to impact, s (checked against sqrt(2 H1 / g)).")
+def collision(drop_height_m, landing_distance_m, plate_length_m, flight_time_s, plate_angle_deg, fall_time_s):
     """Normal restitution and speed ratio of a drop onto an inclined plate (Eqs. 13-16)."""
     from . import measure as m
-    _reduce(m.collision, as_json, drop_height_m=drop_height_m, landing_distance_m=landing_distance_m,
+    _reduce(m.collision, drop_height_m=drop_height_m, landing_distance_m=landing_distance_m,
             plate_length_m=plate_length_m, flight_time_s=flight_time_s, plate_angle_deg=plate_angle_deg,
             fall_time_s=fall_time_s or None)
 
@@ -244,7 +265,7 @@ def collision(drop_height_m, landing_distance_m, plate_length_m, flight_time_s, 
               help="up-cut: the tip moves forward at its lowest point (the study's Eq. 1); "
                    "down-cut: backward, turning like the ground wheels.")
 @click.option("--out", type=click.Path(file_okay=False), default=None,
-              help="Folder for kinematics.json, trajectory.csv and trajectories.png.")
+              help="Folder for kinematics.json, trajectory.csv and trajectories.png (default: out/kinematics).")
 def kinematics(forward_speed, rpm, radius, teeth, depth, penetration, rotation, out):
     """Tooth-tip trajectory of the elastic-tooth picking wheel and its design numbers
     (reference study Eqs. 1-10): omega, lambda, pitch, protrusion height h0, depth check."""
@@ -254,13 +275,13 @@ def kinematics(forward_speed, rpm, radius, teeth, depth, penetration, rotation, 
         d = design(forward_speed, rpm, radius, teeth, depth, penetration, rotation)
     except ValueError as exc:
         raise UserError(str(exc)) from exc
-    click.echo(table_text(d))
-    if out:
-        try:
-            written = write_kinematics(d, Path(out))
-        except OSError as exc:
-            raise UserError(f"--out {out}: {exc.strerror or exc}") from None
-        click.echo("wrote " + ", ".join(str(p) for p in written))
+    out = _default_out(out, "kinematics")
+    try:
+        written = write_kinematics(d, out)
+    except OSError as exc:
+        raise UserError(f"--out {out}: {exc.strerror or exc}") from None
+    _say(d.as_dict() | {"written": [str(p) for p in written]},
+         table_text(d) + "\nwrote " + ", ".join(str(p) for p in written))
     if d.depth_ok is False:
         sys.exit(1)
 
@@ -268,8 +289,8 @@ def kinematics(forward_speed, rpm, radius, teeth, depth, penetration, rotation, 
 @main.command()
 @click.argument("study", type=click.Path(dir_okay=False))
 @click.argument("outputs", nargs=-1, metavar="[NAME=]OUT_DIR...")
-@click.option("--out", type=click.Path(file_okay=False), required=True,
-              help="Folder for replication.csv and replication.pdf.")
+@click.option("--out", type=click.Path(file_okay=False), default=None,
+              help="Folder for replication.csv and replication.pdf (default: out/replication).")
 def replicate(study, outputs, out):
     """Set a study's published values (STUDY.yaml) beside dem-calib's outputs: campaign
     folders (named by their campaign) and `simulate` folders (named by their test, or
@@ -282,16 +303,19 @@ def replicate(study, outputs, out):
         named = sep and name and not Path(arg).exists()
         names.append(name if named else None)
         folders.append(folder if named else arg)
+    out = _default_out(out, "replication")
     try:
-        table, written, missing = replicate_study(study, folders, names, Path(out))
+        table, written, missing = replicate_study(study, folders, names, out)
     except OSError as exc:
         raise UserError(f"--out {out}: {exc.strerror or exc}") from None
     shown = table[table.group.isin(["replication", "validation"])]
-    click.echo(shown[["quantity", "study", "dem_calib", "difference_percent"]].to_string(
-        index=False, na_rep="-", float_format=lambda v: f"{v:.4g}"))
+    text = shown[["quantity", "study", "dem_calib", "difference_percent"]].to_string(
+        index=False, na_rep="-", float_format=lambda v: f"{v:.4g}")
     if missing:
-        click.echo("outputs not given (their values are empty): " + ", ".join(missing))
-    click.echo("wrote " + ", ".join(str(p) for p in written))
+        text += "\noutputs not given (their values are empty): " + ", ".join(missing)
+    records = json.loads(table.to_json(orient="records"))       # NaN -> null
+    _say({"rows": records, "outputs_missing": missing, "written": [str(p) for p in written]},
+         text + "\nwrote " + ", ".join(str(p) for p in written))
 
 
 def _executor(name: str, scheduler: str | None, jobs: int, mpi_ranks: int):
@@ -334,7 +358,7 @@ def run(campaign, out, jobs, executor_name, scheduler):
     c = _load(campaign)
     _check_decks(c, campaign)
     executor = _executor(executor_name, scheduler, jobs or c.engine.jobs, c.engine.mpi_ranks)
-    _run_and_report(c, Path(out or Path("out") / c.name), jobs, executor)
+    _run_and_report(c, _default_out(out, c.name), jobs, executor)
 
 
 def _run_and_report(c, out: Path, jobs, executor) -> None:
@@ -376,6 +400,12 @@ def _run_and_report(c, out: Path, jobs, executor) -> None:
     if result.advice:
         progress.log(f"advice: {result.advice['advice']}")
     progress.log("wrote " + ", ".join(str(p) for p in written))
+    if _as_json():
+        _say({"out": str(out), "met": bool(cal.get("met", False)), "runs": len(result.runs),
+              "failed": int(result.failed), "verification": cal.get("verification", []),
+              "unidentified": cal.get("unidentified", []),
+              "loop": (result.loop or {}).get("conclusion"), "advice": (result.advice or {}).get("advice"),
+              "written": [str(p) for p in written]}, "")
     if result.failed or not cal.get("met", False):
         sys.exit(1)
 
@@ -437,7 +467,8 @@ def advise(folder, jobs):
 @click.option("--set", "sets", multiple=True, metavar="KEY=VALUE",
               help="A parameter (soil-soil.static_friction=0.8) or a test setting (n_particles=2000).")
 @click.option("--seed", type=click.IntRange(0), default=0, help="Seed index (a prime seed is derived).")
-@click.option("--out", type=click.Path(file_okay=False), required=True)
+@click.option("--out", type=click.Path(file_okay=False), default=None,
+              help="Folder for the run and result.json (default: out/<campaign name>-<test>-<seed>).")
 def simulate(campaign, test, sets, seed, out):
     """Run one bench test of CAMPAIGN once; write OUT/result.json."""
     from .simulate import check_seed, simulate_once, split_sets
@@ -455,12 +486,18 @@ def simulate(campaign, test, sets, seed, out):
     values, settings = split_sets(c, test, pairs, campaign)
     for w in getattr(values, "warnings", []):
         click.echo(f"warning: {w}", err=True)
-    Path(out).mkdir(parents=True, exist_ok=True)
+    out = _default_out(out, f"{c.name}-{test}-{seed}")
+    out.mkdir(parents=True, exist_ok=True)
     try:
-        result = simulate_once(c, test, values, settings, seed, Path(out))
+        result = simulate_once(c, test, values, settings, seed, out)
     except ValueError as exc:                    # the bench test's geometry is impossible
         raise CampaignError(campaign, None, f"tests: {test}", str(exc)) from None
-    click.echo(json.dumps({k: result[k] for k in ("status", "reason", "responses", "key")}, indent=2))
+    from .benchtests import bench_test
+    from .report.numbers import fmt
+    units = bench_test(c.tests[test].template).responses
+    lines = [f"{test} seed {seed}: {result['status']}" + (f" ({result['reason']})" if result.get("reason") else "")]
+    lines += [f"  {k} = {fmt(v, units.get(k, '1'), True)}" for k, v in (result.get("responses") or {}).items()]
+    _say(result, "\n".join(lines + [f"wrote {out / 'result.json'}"]))
     if result["status"] != "done":
         sys.exit(1)
 
@@ -472,8 +509,7 @@ def _n(count: int, word: str) -> str:
 
 @main.command()
 @click.argument("folder", type=click.Path(file_okay=False))
-@_JSON
-def status(folder, as_json):
+def status(folder):
     """Runs per state in a campaign's output FOLDER: finished (done, failed), running or
     interrupted, damaged; failures with reasons."""
     from .execution.store import RunStore
@@ -484,7 +520,7 @@ def status(folder, as_json):
     running = s["unfinished"] if s["driver_running"] else []
     interrupted = [] if s["driver_running"] else s["unfinished"]
     total = finished + len(s["unfinished"]) + len(s["damaged"])
-    if as_json:
+    if _as_json():
         click.echo(json.dumps({"folder": str(folder), "runs": total, "finished": finished,
                                "states": s["states"], "running": running, "interrupted": interrupted,
                                "damaged": s["damaged"], "failures": s["failures"],

@@ -9,6 +9,7 @@ ValueError naming the repeat.
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -91,7 +92,7 @@ def _judge(x: dict[str, list[float]]) -> list[str]:
         quantity = next((q for suffix, q in _INPUT_QUANTITY.items() if name.endswith(suffix)), None)
         if quantity is None:
             continue
-        option = "--" + name.replace("_", "-")
+        option = "--" + re.sub(r"_(m|s|deg)$", "", name).replace("_", "-")   # the command's option
         for i, v in enumerate(values):
             f = plausible.check(quantity, v, option)
             where = f" (repeat {i + 1})" if len(values) > 1 and len(set(values)) > 1 else ""

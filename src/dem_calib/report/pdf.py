@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import itertools
+import json
 from pathlib import Path
 
 import matplotlib
@@ -125,6 +126,18 @@ def write_report(result) -> Path:
     return path
 
 
+def input_warnings(result) -> list[str]:
+    """The campaign file's warnings, as `run` printed them: the campaign's own when it was
+    loaded from its file, else the output folder's input_warnings.json."""
+    own = list(getattr(result.campaign, "warnings", []) or [])
+    if own:
+        return own
+    try:
+        return list(json.loads((Path(result.out) / "input_warnings.json").read_text())["warnings"])
+    except (OSError, ValueError, KeyError, TypeError):
+        return []
+
+
 def _answer_page(book: Book, result) -> None:
     """Page 1: the calibrated parameters, the fixed contact values, the verification, the
     runs and the warnings, rounded by report.numbers."""
@@ -152,6 +165,11 @@ def _answer_page(book: Book, result) -> None:
         sheet.heading("Warnings")
         for w in warnings:
             sheet.para(w, bullet="-")
+    inputs = input_warnings(result)
+    if inputs:
+        sheet.heading("Input warnings (implausible, not impossible: check them)")
+        for w in inputs:
+            sheet.para(w, bullet="-", size=7.5)
     sheet.para("The material card (material.json, material.liggghts) holds these values for a production deck; "
                "calibration.json holds everything above unrounded.", size=7.5)
     sheet.close()

@@ -78,6 +78,5 @@ def all_keys() -> dict[str, dict[str, str]]:
 
 
 if __name__ == "__main__":
-    import json
     import sys
     json.dump(all_keys(), sys.stdout, indent=1, sort_keys=True)

@@ -16,6 +16,7 @@ Both readings come from every run: the sector slope (`angle_of_repose`) and atan
 
 from __future__ import annotations
 
+import re
 import sys
 import tempfile
 from pathlib import Path
@@ -33,6 +34,7 @@ from dem_calib.execution.local import LocalExecutor  # noqa: E402
 CAMPAIGN = Path(__file__).parents[1] / "campaigns" / "fang2025-film.yaml"
 POINT = {"film-film.restitution": 0.58, "film-film.rolling_friction": 0.80, "film-film.static_friction": 0.89}
 FLAKE = {"side": 0.004, "spheres_per_side": 3}
+STUDY_FILM_STEEL = "film-steel: {restitution: 0.5, static_friction: 0.45, rolling_friction: 0.40}"
 LEVERS = {   # name -> cylinder_lift settings over the campaign's
     "base": {},
     "mass x10": {"flake": FLAKE | {"thickness": 1.0e-4}},
@@ -42,15 +44,23 @@ LEVERS = {   # name -> cylinder_lift settings over the campaign's
 }
 
 
+def load(folder: Path):
+    """The film campaign with film-steel at the study's values (Section 2.4.3) instead of
+    film-steel-wall's calibration, so that the bench runs on its own."""
+    text = re.sub(r"film-steel: \{calibration: [^}]*\}", STUDY_FILM_STEEL, CAMPAIGN.read_text())
+    (folder / CAMPAIGN.name).write_text(text)
+    return load_campaign(folder / CAMPAIGN.name)
+
+
 def main(n_seeds: int = 4) -> None:
-    campaign = load_campaign(CAMPAIGN)
     launcher = Launcher()
-    specs = [build_run(campaign, "lift", POINT, seed, launcher.version, labels={"lever": lever, "seed": seed},
-                       settings_override=over)
-             for lever, over in LEVERS.items() for seed in range(n_seeds)]
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         root = Path(tmp)
+        campaign = load(root)
+        specs = [build_run(campaign, "lift", POINT, seed, launcher.version, labels={"lever": lever, "seed": seed},
+                           settings_override=over)
+                 for lever, over in LEVERS.items() for seed in range(n_seeds)]
         for spec, record in LocalExecutor(2).map(specs, root, launcher, 3600):
             responses = record.get("responses") or {}
             rows.append({"lever": spec.labels["lever"], "seed": spec.labels["seed"], "state": record["state"],

@@ -101,6 +101,20 @@ def test_flake_deck_inserts_rigid_clumps_of_the_film_mass(campaign):
     assert fill[2] - flake.bounding_radius(SHEET, 0.001) > 0 and fill[2] + 0.001 <= 0.015 + 1e-12
 
 
+def test_mass_scaled_flakes_weigh_more_and_step_longer(campaign):
+    """mass_scale k: clump mass and inertia k times the film's, timestep sqrt(k) longer; the
+    spheres (the contact surface) unchanged; unscaled flakes keep their run keys."""
+    plain = build_run(campaign, "lift", {}, 0, "test")
+    scaled = build_run(campaign, "lift", {}, 0, "test", settings_override={"flake": SHEET.model_dump() | {"mass_scale": 100}})
+    templates = [next(line for line in s.files["in.deck"].splitlines() if line.startswith("fix pts1"))
+                 for s in (plain, scaled)]
+    assert _numbers_after(templates[1], "mass", 1)[0] == pytest.approx(100 * _numbers_after(templates[0], "mass", 1)[0])
+    assert _numbers_after(templates[1], "spheres", 36) == _numbers_after(templates[0], "spheres", 36)
+    steps = [float(re.search(r"^timestep\s+(\S+)", s.files["in.deck"], re.M).group(1)) for s in (plain, scaled)]
+    assert steps[1] == pytest.approx(10 * steps[0])
+    assert "mass_scale" not in plain.settings["flake"] and scaled.settings["flake"]["mass_scale"] == 100
+
+
 def test_sphere_settings_dump_no_flake_so_run_keys_stay():
     s = cylinder_lift.Settings(template="cylinder_lift", material="soil")
     assert "flake" not in s.model_dump()

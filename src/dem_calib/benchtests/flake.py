@@ -4,14 +4,18 @@ A flake is a square `side` wide (edge to edge) of `spheres_per_side`^2 spheres o
 material's radius r on a grid in its own plane (z = 0 in the template frame, centred on the
 origin). Real film is about 10 um thick, some 100 times thinner than the spheres, so the
 clump's mass is the film's, density x side^2 x `thickness`, and its inertia that of a thin
-square plate; the spheres only give it a contact surface. Pure functions, SI units.
+square plate; the spheres only give it a contact surface. `mass_scale` makes the flakes
+that many times heavier (DEM's density scaling): the timestep grows with its square root,
+and a heap of frictional flakes feels the weight only through the overlap under load
+(bench/film_heap.py measures what it changes). A calibration with it holds for flakes of
+the same scale. Pure functions, SI units.
 """
 
 from __future__ import annotations
 
 import math
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, model_serializer
 
 from ..materials import rayleigh_time
 
@@ -22,6 +26,14 @@ class Flake(BaseModel):
     side: float = Field(default=0.004, gt=0, description="edge to edge, m")
     spheres_per_side: int = Field(default=3, ge=2, le=8)
     thickness: float = Field(default=1.0e-5, gt=0, description="of the real film, m (sets the mass)")
+    mass_scale: float = Field(default=1.0, ge=1.0, le=1.0e4, description="flake mass over the real film's")
+
+    @model_serializer(mode="wrap")
+    def _unscaled_flakes_keep_their_keys(self, handler):
+        out = handler(self)
+        if out.get("mass_scale") == 1.0:
+            out.pop("mass_scale")
+        return out
 
 
 def pitch(flake: Flake, radius_m: float) -> float:
@@ -43,8 +55,8 @@ def sphere_offsets(flake: Flake, radius_m: float) -> list[tuple[float, float, fl
 
 
 def mass(flake: Flake, density_kg_m3: float) -> float:
-    """The film's mass (kg): density x side^2 x thickness."""
-    return density_kg_m3 * flake.side ** 2 * flake.thickness
+    """The flake's mass (kg): density x side^2 x thickness x mass_scale."""
+    return density_kg_m3 * flake.side ** 2 * flake.thickness * flake.mass_scale
 
 
 def inertia_tensor(flake: Flake, density_kg_m3: float) -> tuple[float, ...]:

@@ -4,7 +4,7 @@ calibrated (e 0.58, mu_r 0.80 EDEM, mu 0.89).
 
 Levers, each at four seeds:
 - `base`: the campaign as it is, 400 flakes of 10 um film (timestep 2.3e-6 s);
-- `mass x10`, `mass x100`: the flakes' film 10 and 100 times thicker (heavier). The
+- `mass x10`, `mass x100`: the flakes 10 and 100 times heavier (`mass_scale`). The
   timestep grows with the square root of the mass. For a heap of frictional, non-cohesive
   grains the weight enters only through rho g r / G, the overlap under load, so a heavier
   film is the same lever as a softer one (G / 10 = mass x 10); what it does to the angle is
@@ -33,14 +33,14 @@ from dem_calib.execution.local import LocalExecutor  # noqa: E402
 
 CAMPAIGN = Path(__file__).parents[1] / "campaigns" / "fang2025-film.yaml"
 POINT = {"film-film.restitution": 0.58, "film-film.rolling_friction": 0.80, "film-film.static_friction": 0.89}
-FLAKE = {"side": 0.004, "spheres_per_side": 3}
+FLAKE = {"side": 0.004, "spheres_per_side": 3, "thickness": 1.0e-5}
 STUDY_FILM_STEEL = "film-steel: {restitution: 0.5, static_friction: 0.45, rolling_friction: 0.40}"
 LEVERS = {   # name -> cylinder_lift settings over the campaign's
     "base": {},
-    "mass x10": {"flake": FLAKE | {"thickness": 1.0e-4}},
-    "mass x100": {"flake": FLAKE | {"thickness": 1.0e-3}},
-    "1200, mass x100": {"flake": FLAKE | {"thickness": 1.0e-3}, "n_particles": 1200, "cylinder_radius": 0.0216},
-    "2400, mass x100": {"flake": FLAKE | {"thickness": 1.0e-3}, "n_particles": 2400, "cylinder_radius": 0.0272},
+    "mass x10": {"flake": FLAKE | {"mass_scale": 10}},
+    "mass x100": {"flake": FLAKE | {"mass_scale": 100}},
+    "1200, mass x100": {"flake": FLAKE | {"mass_scale": 100}, "n_particles": 1200, "cylinder_radius": 0.0216},
+    "2400, mass x100": {"flake": FLAKE | {"mass_scale": 100}, "n_particles": 2400, "cylinder_radius": 0.0272},
 }
 
 

@@ -43,3 +43,31 @@ def test_pareto_chart_draws_one_bar_per_factor_and_the_t_limit(tmp_path):
 def test_unknown_factor_is_refused(surface):
     with pytest.raises(ValueError, match="unknown factor"):
         surface_plots.contour_plot(surface, "A", "Z")
+
+
+def test_verification_plot_puts_each_measurement_beside_its_seeds():
+    from dem_calib.report.verification_plot import verification_plot
+    checks = [{"test": "funnel", "response": "angle_of_repose", "measured": 38.0, "measured_std": 1.0,
+               "tolerance": 1.0, "simulated": [37.5, 38.9], "simulated_mean": 38.2, "simulated_std": 1.0,
+               "met": True, "held_out": False},
+              {"test": "collision", "response": "landing_distance", "measured": 0.013, "measured_std": None,
+               "tolerance": 0.0004, "simulated": [0.0128], "simulated_mean": 0.0128, "simulated_std": None,
+               "met": True, "held_out": False}]
+    fig = verification_plot(checks, lambda t, r: {"funnel": "deg", "collision": "m"}[t])
+    assert len(fig.axes) == 2
+    first = fig.axes[0]
+    assert [line.get_ydata()[0] for line in first.lines[:3]] == [38.0, 37.0, 39.0]   # measured, tolerance
+    assert list(first.lines[3].get_ydata()) == [37.5, 38.9]                           # the seeds
+    assert first.get_ylabel() == "angle_of_repose (deg)" and "met" in first.get_title()
+    assert fig.axes[1].get_ylabel() == "landing_distance (m)"
+
+
+def test_contour_in_actual_units_with_target_and_chosen_point(surface):
+    from dem_calib.space import FactorSpace
+    space = FactorSpace(tuple(surface.names), np.array([0.2, 0.5, 0.1]), np.array([0.6, 1.0, 0.5]), {})
+    fig = surface_plots.contour_plot(surface, surface.names[0], surface.names[1], space=space,
+                                     target=float(surface.predict(np.zeros((1, 3)))[0]), chosen=np.zeros(3))
+    ax = fig.axes[0]
+    assert tuple(ax.get_xlim()) == pytest.approx((0.2, 0.6)) and tuple(ax.get_ylim()) == pytest.approx((0.5, 1.0))
+    star = ax.collections[-1].get_offsets()[0]
+    assert list(star) == pytest.approx([0.4, 0.75])             # the coded centre in actual units

@@ -13,11 +13,15 @@ from matplotlib.figure import Figure  # noqa: E402
 from dem_calib.responses.angle_of_repose import HeapAngle  # noqa: E402
 
 
-def plot_heap_profile(heap: HeapAngle, ax=None, title: str | None = None) -> Figure:
+def plot_heap_profile(heap: HeapAngle, ax=None, title: str | None = None,
+                      measured: tuple[str, float] | None = None) -> Figure:
     """Plot radius vs height above the plate (mm) per sector with its fitted line.
 
     Draws on `ax` if given (returning its figure), else on a new figure. The dashed
     verticals mark the fit range; the legend gives angle +- spread, H and R98.
+    `measured` (reading, degrees) draws the lab's angle beside the simulated heap: for
+    the height angle atan(H/R98) a cone line from the heap's toe (R98), for the slope
+    through the sectors' mean fit at the middle of the fit range.
     """
     if ax is None:
         fig, ax = plt.subplots(figsize=(6, 4))
@@ -31,6 +35,17 @@ def plot_heap_profile(heap: HeapAngle, ax=None, title: str | None = None) -> Fig
         ax.plot(r_fit, s.intercept * 1e3 + s.slope * r_fit, "-", color=color, lw=1)
     for r in r_fit:
         ax.axvline(r, color="0.6", ls="--", lw=0.8)
+    if measured is not None:
+        reading, angle = measured
+        if reading == "height_angle":
+            r0, h0 = heap.r98 * 1e3, 0.0
+        else:
+            r0 = float(np.mean(r_fit))
+            h0 = float(np.mean([s.intercept * 1e3 + s.slope * r0 for s in heap.sectors]))
+        r = np.linspace(0.0, heap.r98 * 1e3, 20)
+        h = h0 - (r - r0) * np.tan(np.radians(angle))
+        keep = h >= 0
+        ax.plot(r[keep], h[keep], "k-", lw=2.0, alpha=0.6, label=f"lab {reading}: {angle:.1f}")
     ax.set_xlabel("radius from heap axis (mm)")
     ax.set_ylabel("surface height above plate (mm)")
     ax.set_xlim(left=0)

@@ -10,12 +10,15 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
 from matplotlib.backends.backend_pdf import PdfPages  # noqa: E402
 
 from ..analysis.identification import pair_plot  # noqa: E402
 from ..benchtests import bench_test  # noqa: E402
+from ..measurements import case_label, case_of  # noqa: E402
 from .heap_plot import plot_heap_profile  # noqa: E402
 from .loop_plot import residual_plot  # noqa: E402
+from .verification_plot import verification_plot  # noqa: E402
 from .surface_plots import (contour_plot, normal_probability_plot, pareto_chart,  # noqa: E402
                             predicted_vs_actual, residuals_vs_run_order, surface_3d_plot)
 
@@ -95,6 +98,9 @@ def write_report(result) -> Path:
     with PdfPages(path) as pdf:
         book = Book(pdf, out / "figures")
         _answer_page(book, result)
+        if result.calibration.get("verification"):
+            book.save(verification_plot(result.calibration["verification"], lambda t, r: response_unit(
+                result.campaign, t, r)), "verification")
         if result.family is not None:
             cal = result.calibration
             chosen = {n: cal["parameters"][n]["value"] for n in result.family.names}
@@ -107,13 +113,20 @@ def write_report(result) -> Path:
             book.save(pareto_chart(effects, alpha=effects.attrs["alpha"]), f"pareto_{stage}")
         for stage, steps in result.ascent.items():
             _frame_page(book, f"Steepest ascent {stage}", steps.rename(columns=_short))
+        space, chosen = _chosen(result)
         for (stage, case, response), surface in result.surfaces.items():
             unit = response_unit(result.campaign, case.partition("[")[0], response)
             _anova_page(book, f"ANOVA {stage} {case}: {response}", surface, unit)
-            pairs = itertools.combinations(surface.names, 2)
+            pairs = list(itertools.combinations(surface.names, 2))
             tag = f"{stage}_{case}_{response}"
-            for kind, fig in (*((f"{plot.__name__}_{x}_{y}", plot(surface, x, y)) for x, y in pairs
-                                for plot in (contour_plot, surface_3d_plot)),
+            ours = space is not None and tuple(space.names) == tuple(surface.names)
+            label = f"{response} ({unit})" if unit not in ("1", "") else response
+            contours = ((f"contour_plot_{x}_{y}", contour_plot(
+                surface, x, y, response=label, space=space if ours else None,
+                target=_measured(result.campaign, case, response), chosen=chosen if ours else None))
+                for x, y in pairs)
+            for kind, fig in (*contours, *((f"surface_3d_plot_{x}_{y}", surface_3d_plot(surface, x, y))
+                                           for x, y in pairs),
                               ("predicted_vs_actual", predicted_vs_actual(surface, response)),
                               ("normal_probability", normal_probability_plot(surface)),
                               ("residuals_vs_run_order", residuals_vs_run_order(surface))):
@@ -124,6 +137,25 @@ def write_report(result) -> Path:
             _advice_page(book, result.advice)
         _heap_pages(book, result)
     return path
+
+
+def _chosen(result):
+    """(the design's factor space, the calibrated point in it, coded), or (None, None)."""
+    space, cal = result.space, result.calibration or {}
+    if space is None:
+        return None, None
+    params = cal.get("parameters", {})
+    coded = [params.get(n, {}).get("coded") for n in space.names]
+    if all(c is not None for c in coded):
+        return space, np.array(coded, dtype=float)
+    point = getattr(result.solution, "point", None)
+    return space, None if point is None else np.asarray(point, dtype=float)
+
+
+def _measured(c, case: str, response: str) -> float | None:
+    """The measured value of a surface's case and response, if measured."""
+    return next((m.value for m in c.measurements if case_label(case_of(m)) == case and m.response == response),
+                None)
 
 
 def input_warnings(result) -> list[str]:
@@ -451,5 +483,8 @@ def _heap_pages(book: Book, result) -> None:
             continue
         if heap is None:
             continue
-        fig = plot_heap_profile(heap, title=f"{row.stage} point {row.point} replicate {row.replicate} ({row.key})")
+        lab = next(((m.response, m.value) for m in result.campaign.measurements
+                    if m.test == row.test and m.response in ("angle_of_repose", "height_angle")), None)
+        fig = plot_heap_profile(heap, title=f"{row.stage} point {row.point} replicate {row.replicate} ({row.key})",
+                                measured=lab)
         book.save(fig, f"heap_{row.key}")

@@ -48,20 +48,38 @@ def _slice(surface, i, j, at, resolution):
 
 
 def contour_plot(surface: ResponseSurface, x: str, y: str, at=None, levels: int = 12,
-                 resolution: int = 60, response: str = "response") -> Figure:
-    """Contours of the prediction over factors x and y (others at coded ``at``, default
-    the centre), with the design runs that lie on this slice."""
+                 resolution: int = 60, response: str = "response", space=None, target: float | None = None,
+                 chosen=None) -> Figure:
+    """Contours of the prediction over factors x and y (others at coded ``at``, else at
+    ``chosen``, else the centre), with the design runs that lie on this slice. With
+    ``space`` (the design's FactorSpace) the axes are in actual units; ``target`` draws the
+    measured value's contour in bold and ``chosen`` (coded) marks the calibrated point."""
     i, j = _index(surface, x), _index(surface, y)
-    u, v, z, on = _slice(surface, i, j, at, resolution)
+    u, v, z, on = _slice(surface, i, j, chosen if at is None else at, resolution)
+
+    def actual(coded, k):
+        if space is None:
+            return np.asarray(coded, dtype=float)
+        return space.lows[k] + (np.asarray(coded, dtype=float) + 1.0) / 2.0 * (space.highs[k] - space.lows[k])
+
+    ux, vx = actual(u, i), actual(v, j)
     fig = _figure()
     ax = fig.add_subplot()
-    filled = ax.contourf(u, v, z, levels=levels, cmap="viridis")
-    ax.clabel(ax.contour(u, v, z, levels=levels, colors="k", linewidths=0.5), fontsize=7)
+    filled = ax.contourf(ux, vx, z, levels=levels, cmap="viridis")
+    ax.clabel(ax.contour(ux, vx, z, levels=levels, colors="k", linewidths=0.5), fontsize=7)
     fig.colorbar(filled, ax=ax, label=response)
+    if target is not None and z.min() <= target <= z.max():
+        ax.clabel(ax.contour(ux, vx, z, levels=[target], colors="white", linewidths=2.2), fmt="measured %.4g",
+                  fontsize=7)
     design = surface.coded.to_numpy()[on]
-    ax.scatter(design[:, i], design[:, j], c="red", edgecolors="k", zorder=3, clip_on=False,
-               label="design runs")
-    ax.set(xlabel=_label(surface, i), ylabel=_label(surface, j), xlim=(-1, 1), ylim=(-1, 1))
+    ax.scatter(actual(design[:, i], i), actual(design[:, j], j), c="red", edgecolors="k", zorder=3,
+               clip_on=False, label="design runs")
+    if chosen is not None:
+        ax.scatter([actual(chosen[i], i)], [actual(chosen[j], j)], marker="*", s=180, c="white",
+                   edgecolors="k", zorder=4, clip_on=False, label="calibrated point")
+    label = (lambda k: f"{list(surface.factors)[k]}: {surface.names[k]}") if space is not None else \
+        (lambda k: _label(surface, k))
+    ax.set(xlabel=label(i), ylabel=label(j), xlim=(ux.min(), ux.max()), ylim=(vx.min(), vx.max()))
     ax.legend(loc="upper right", fontsize=7)
     return fig
 

@@ -9,6 +9,7 @@ import pytest
 from click.testing import CliRunner
 
 from dem_calib.cli import main
+from dem_calib.benchtests import bench_test
 from dem_calib.config import load_campaign
 from dem_calib.execution.local import LocalExecutor
 from dem_calib.pipeline import run_campaign
@@ -97,8 +98,11 @@ def test_default_candidates_are_unmeasured_readings_declared_tests_and_the_libra
     text = _text(MEASURED).replace("tests:\n", "tests:\n  lift: {template: cylinder_lift, material: soil}\n")
     campaign = load_campaign(write_campaign(tmp_path, text))
     extra, cases = candidate_cases(campaign, AdviseStage(kind="advise"))
-    by_test = {case[0]: responses for case, responses in cases}
+    by_test = {case[0]: responses for case, responses in cases if not case[1]}
     assert "angle_of_repose" not in by_test["funnel"] and "height_angle" in by_test["funnel"]
+    # the measured funnel at another plate: every reading, the measured one too
+    other = [(case, responses) for case, responses in cases if case[1]]
+    assert other == [(("funnel", (("plate_radius", 0.03),)), list(bench_test("funnel").responses))]
     assert "runout" in by_test["lift"]
     assert sorted(extra) == ["advise_discharge", "advise_drum"]
     assert "mass_flow_rate" in by_test["advise_discharge"] and "dynamic_angle" in by_test["advise_drum"]

@@ -106,6 +106,9 @@ class BenchTest:
     failures: ClassVar[dict[str, str]] = {}
     #: the deck has no random insertion: seed replicates are identical runs
     deterministic: ClassVar[bool] = False
+    #: other conditions the advisor tries this test at: setting -> factors on its value
+    #: (a lab repeats a test with another tube, lift speed, drum speed or orifice)
+    advise_variants: ClassVar[dict[str, tuple[float, ...]]] = {}
 
     def __init_subclass__(cls, **kwargs):
         super().__init_subclass__(**kwargs)

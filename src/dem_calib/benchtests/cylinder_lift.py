@@ -148,6 +148,7 @@ class CylinderLift(BenchTest):
     """A column in a tube slumps into a heap as the tube is lifted."""
     name = "cylinder_lift"
     Settings = Settings
+    advise_variants = {"lift_speed": (0.2,), "cylinder_radius": (1.5,)}
     responses = {"angle_of_repose": DEG, "angle_spread": DEG, "height_angle": DEG, "heap_height": M, "r98": M,
                  "runout": ONE, "column_height": M, "particles_on_plate": COUNT, "settle_time": S}
     failures = SHORT_INSERTION | {"not_settled": "the heap still moved at max_time",

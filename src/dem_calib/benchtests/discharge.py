@@ -157,6 +157,7 @@ class Discharge(BenchTest):
     """A settled bed drains from a flat-bottomed silo through a central orifice."""
     name = "discharge"
     Settings = Settings
+    advise_variants = {"orifice_diameter": (0.75, 1.5)}
     responses = {"mass_flow_rate": KG_S, "flow_rate_spread": KG_S, "bulk_density": KG_M3,
                  "solid_fraction": ONE, "fill_density": KG_M3, "bed_height": M, "discharged_fraction": ONE,
                  "discharge_time": S}

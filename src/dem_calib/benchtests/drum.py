@@ -187,6 +187,7 @@ class Drum(BenchTest):
     """A bed rolls in a turning drum; the dynamic angle of its free surface."""
     name = "drum"
     Settings = Settings
+    advise_variants = {"rpm": (3.0,)}
     responses = {"dynamic_angle": DEG, "dynamic_angle_spread": DEG, "fill_fraction_actual": ONE,
                  "wall_speed_ratio": ONE, "frames": COUNT, "particles": COUNT}
     failures = SHORT_INSERTION | {"not_settled": "the bed still moved when the drum was to start",

@@ -49,6 +49,7 @@ class Funnel(BenchTest):
     """Grains drain from a funnel onto a plate; the heap's angle, height and reach."""
     name = "funnel"
     Settings = Settings
+    advise_variants = {"plate_radius": (1.5,)}
     responses = {"angle_of_repose": DEG, "angle_spread": DEG, "heap_height": M, "r98": M,
                  "height_angle": DEG, "particles_on_plate": COUNT, "settle_time": S}
     failures = SHORT_INSERTION | {"not_settled": "the heap still moved at max_time",

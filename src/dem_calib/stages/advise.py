@@ -2,8 +2,10 @@
 calibration leaves unidentified are pinned (`analysis.advice`).
 
 Candidate measurements (the campaign's declared tests that are not measured, the
-unmeasured readings of the measured cases, and the library's drum and discharge tests for
-the measured particle-wall pair, or the campaign's own list) are simulated at points
+unmeasured readings of the measured cases, the measured tests at the other conditions
+their bench tests propose (another tube, lift speed, drum speed, orifice), and the
+library's drum and discharge tests for the measured particle-wall pair; or the
+campaign's own list) are simulated at points
 spread along the family of the verified calibration, with a few seeds each, and ranked.
 """
 
@@ -45,6 +47,8 @@ def candidate_cases(campaign, config) -> tuple[dict, list[tuple[tuple, list[str]
     for case in dict.fromkeys(cases):
         test = campaign.tests[case[0]]
         out.append((case, [r for r in bench_test(test.template).responses if (case, r) not in measured]))
+        out += [(variant, list(bench_test(test.template).responses)) for variant in variants(test, case)
+                if variant not in cases]
     measured_tests = {c[0] for c in cases}
     for name, test in campaign.tests.items():
         if name not in measured_tests:
@@ -56,6 +60,23 @@ def candidate_cases(campaign, config) -> tuple[dict, list[tuple[tuple, list[str]
             if template not in declared:
                 out.append(((library_test(template, material, wall), ()), list(bench_test(template).responses)))
     return extra, [(case, responses) for case, responses in out if responses]
+
+
+def variants(test, case: tuple) -> list[tuple]:
+    """The measured `case` at the other conditions its bench test proposes
+    (`advise_variants`), each a valid setting of the test."""
+    out = []
+    conditions = dict(case[1])
+    for setting, factors in bench_test(test.template).advise_variants.items():
+        now = conditions.get(setting, getattr(test, setting))
+        for factor in factors:
+            changed = conditions | {setting: float(f"{now * factor:.6g}")}
+            try:
+                type(test).model_validate(test.model_dump() | changed)
+            except ValueError:                   # pydantic's ValidationError is one
+                continue
+            out.append((case[0], tuple(sorted(changed.items()))))
+    return out
 
 
 class Advise(Stage):

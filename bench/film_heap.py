@@ -80,14 +80,14 @@ def _timestep(run_dir: Path) -> float | None:
 
 def report(runs: pd.DataFrame) -> None:
     print(header(f"bench/film_heap.py: film heap levers at e 0.58, mu_r 0.80 (EDEM), mu 0.89 ({CAMPAIGN.name})"))
-    print(runs.round(3).to_string(index=False))
+    print(runs.to_string(index=False, float_format=lambda v: f"{v:.4g}"))
     done = runs[runs.state == "done"]
     table = done.groupby("lever", sort=False).agg(
         runs=("seed", "size"), timestep_s=("timestep_s", "first"), wall_s_mean=("wall_s", "mean"),
         angle_mean=("angle", "mean"), angle_sd=("angle", "std"),
         height_angle_mean=("height_angle", "mean"), height_angle_sd=("height_angle", "std"))
     print("# per lever (sd: seed-to-seed standard deviation, degrees; wall time with two runs at a time):")
-    print(table.round(3).to_string())
+    print(table.to_string(float_format=lambda v: f"{v:.3g}"))
 
 
 if __name__ == "__main__":

@@ -5,16 +5,23 @@
 # calibration does not know, soil-soil mu 0.5, mu_r 0.2 (LIGGGHTS convention), e 0.5:
 # the mean of 3 seeds for each reading, with the std of a mean of 5 lab readings.
 #
-# soil-identify.yaml with the drum's dynamic angle measured too, solved jointly. What it
-# gave here (LIGGGHTS 3.8.0, 2 cores: 26 + 6 runs, 10 minutes): both readings verified
-# (heap 22.01 +- 0.50 against 22.08, drum 37.01 +- 0.93 against 36.66); rolling friction
-# now identified, 0.16-0.33 (was 0.18-0.39), static friction still not, 0.31-0.86 (was
-# 0.31-0.89), the truth inside both. The drum reads rolling friction much as the heap
-# does (its surface: rolling friction's sum of squares 296 against static friction's 26)
-# and its Box-Behnken surface has 3 residual degrees of freedom, so the joint family
-# narrows little; the advisor predicted as much (0.58 -> 0.45 for static friction).
+# soil-identify.yaml with the advisor's lab-measurable candidates measured too: the
+# drum's dynamic angle and the poured bulk density of the discharge test's bed (truth
+# 906.3, 905.9 and 919.5 kg/m3 for seeds 0-2), solved jointly with the heap.
+# What it gave here (LIGGGHTS 3.8.0, 2 cores: 39 + 9 runs, 5 minutes with the heap's and
+# the drum's design runs reused from the two-measurement run): the 95 % intervals contain
+# the truth; rolling friction identified, 0.15-0.30 (heap alone 0.18-0.39, heap and drum
+# 0.16-0.33), static friction still not, 0.33-0.83 (0.31-0.89, 0.31-0.86), restitution
+# 0.30-0.67. Verified: heap 22.26 +- 0.84 for 22.08, drum 36.35 +- 0.79 for 36.66, bulk
+# density 919.9 +- 3.6 for 910.6 (+1.0 %, missed: the surface's 911.2 was off). The
+# heap and the drum answer to rolling friction (sums of squares 45 and 296 against 1.0
+# and 26 for static friction), the bulk density to all three (restitution 1,280, static
+# 5,100, rolling 5,170 (kg/m3)^2): with rolling friction pinned, static friction stays a
+# family with restitution. A direct restitution measurement (soil on soil) or a test in
+# which sliding dominates is what would pin it. The advisor predicted about this
+# (0.58 -> 0.41 for static friction with the bulk density).
 name: soil-identify-joint
-description: The heap and the drum the advisor named, solved jointly, break the friction family.
+description: The heap, the drum and the bulk density the advisor named, solved jointly.
 rolling_friction_convention: liggghts
 materials:
   soil: {density: 1610, poisson: 0.36, shear_modulus: 1.0e6, radius: 0.001}

@@ -1,8 +1,8 @@
 # The reference study's film-film calibration (Fang et al. 2025, Section 3.1, Table 1):
 # restitution and rolling friction of residual film against the stacking angle of a
 # cylinder lift (43 degrees, ten lab heaps), with the film as flakes: flat rigid clumps
-# (fix multisphere) of 3 x 3 spheres, 4 mm square, weighing what 10 um film of 915 kg/m3
-# weighs (0.146 mg), not what their spheres would.
+# (fix multisphere) of 3 x 3 spheres, 4 mm square, weighing 100 times what 10 um film of
+# 915 kg/m3 weighs (0.146 mg; see "The heap" below), not what their spheres would.
 #
 # Conventions: rolling friction is given in EDEM's convention, as the study reports it
 # (rolling_friction_convention: edem); dem-calib doubles particle-particle values for
@@ -15,28 +15,35 @@
 # What differs from the study, and why (measured on LIGGGHTS 3.8.0 here):
 # - A Box-Behnken design needs three factors: film-film static friction is the third.
 #   The study fixed it at 0.52 (slip angle 27.5 deg); on flakes it is the factor the heap
-#   answers to most (21.9 -> 35.6 deg for 0.1 -> 0.7), rolling friction much less
-#   (26.7 -> 31.8 deg for 0.2 -> 2.0 in LIGGGHTS' convention), so its range is widened to
-#   where LIGGGHTS flakes can reach 43 degrees.
+#   answers to most (21.9 -> 35.6 deg for 0.1 -> 0.7 on 400 flakes), rolling friction
+#   much less (26.7 -> 31.8 deg for 0.2 -> 2.0 in LIGGGHTS' convention), so its range is
+#   widened toward the steepest heaps the flakes make.
 # - The study's film model (its Figure 8b) and cylinder size are not given: the flake
-#   size, the 30 mm tube and the 0.05 m/s lift speed are choices. Set lift_speed to the
-#   lab's: slower lifts give steeper heaps (DESIGN section 6).
+#   size, the 54 mm tube and the 0.05 m/s lift speed are choices. Set lift_speed to the
+#   lab's (for these flakes 0.01 m/s gave the same slope).
 # - The measured angle is 43.0 deg (Section 3.1: "the average stacking angle from ten
 #   measurements was 43"); the same section later calls 43.7 the experiment and 43 the
 #   simulation. 43.0 is used, as for the soil, whose measured 43.6 the study later also
 #   labels the simulation.
 #
-# Cost: light flakes need a short timestep (0.3 of the Rayleigh time at the film's mass,
-# 2.3e-6 s): one lift of 400 flakes (3,600 spheres, about 1.05 s simulated) took 224-231 s
-# with both cores busy, so the 21 runs below take about 45 minutes on 2 cores (27 runs,
-# about 55 minutes, if verify's corrective step runs). The centre point gave 42.7 deg
-# (sector spread 6.6, atan(H/R98) 36.2); seed-to-seed scatter of the slope on smaller flake
-# heaps was about 3 deg: add replicates to the Box-Behnken stage if the surface is noisy.
-# Run here in full (27 runs, 51 minutes on 2 cores): the Box-Behnken put 43.0 deg at
-# e 0.58, mu_r 0.80 (EDEM), mu 0.89, but verification gave 38.2 +- 3.8 deg (n=6) and the
-# surface was not significant (model p 0.28, predicted R2 -0.77): on 400-flake heaps the
-# seed scatter outweighs the factors' effects. Add `replicates: 2` to the Box-Behnken
-# stage, more flakes, or calibrate to height_angle.
+# The heap (bench/film_heap.py, RESULTS.md): 2,400 flakes, 100 times the film's mass
+# (flake mass_scale: DEM's density scaling; the timestep 2.3e-5 s instead of 2.3e-6), in
+# a 54 mm tube (27 mm radius). Measured at the first calibration's point: the slope's seed-to-seed
+# scatter is 0.99 degrees (4.2 on 400 flakes), its mean 38.3 (38.5 unscaled on 400), 282 s
+# a run with both cores busy. The contact values calibrated here hold for flakes of this
+# size and mass scale: use the same in a production deck.
+#
+# What the flakes cannot do (measured, RESULTS.md): the slope of a heap of rigid flat
+# 3 x 3 flakes saturates near 38 degrees. Static friction 1.0 or 1.5, restitution 0.2,
+# rolling friction at Table 1's top, a five times slower lift, film-film cohesion (20,000
+# J/m3: 37-38 degrees; 60,000: the column stands) and flakes curled by 90 or 150 degrees
+# (bend_deg) all stay at 30-39 degrees. The lab's 43 degrees asks for what the flakes lack (crumpled,
+# interlocking, clinging film), so this campaign reports the target unreachable, the
+# nearest point and its intervals rather than a calibrated film-film contact; the
+# validation runs use the study's film-film values (fang2025-validation.yaml).
+# The first version of this campaign (400 flakes, 10 um film) put 43.0 degrees at e 0.58,
+# mu_r 0.80 (EDEM), mu 0.89 on a surface that was not significant (model p 0.28) and
+# verified 38.2 +- 3.8 (n = 6) there: the seed scatter had made the surface's 43.
 name: fang2025-film
 description: Film-film restitution and rolling friction by cylinder lift (film as flakes)
 rolling_friction_convention: edem
@@ -51,11 +58,11 @@ parameters:
   film-film.rolling_friction: {low: 0.4, high: 0.8}   # Table 1, EDEM convention (LIGGGHTS 0.8-1.6)
   film-film.static_friction: {low: 0.5, high: 1.0}    # widened from the measured 0.52 (see above)
 tests:
-  lift: {template: cylinder_lift, material: film, wall: steel, cylinder_radius: 0.015, n_particles: 400,
-         lift_speed: 0.05, flake: {side: 0.004, spheres_per_side: 3, thickness: 1.0e-5}}
+  lift: {template: cylinder_lift, material: film, wall: steel, cylinder_radius: 0.0272, n_particles: 2400,
+         lift_speed: 0.05, flake: {side: 0.004, spheres_per_side: 3, thickness: 1.0e-5, mass_scale: 100}}
 measurements:
   - {test: lift, response: angle_of_repose, value: 43.0, n: 10}   # Section 3.1, ten heaps
 stages:
-  - {kind: box_behnken, centre_points: 3}
-  - {kind: verify, replicates: 6, tolerance: 1.0, refine: 1}
+  - {kind: box_behnken, centre_points: 1}
+  - {kind: verify, replicates: 6, tolerance: 1.0}
 engine: {executable: liggghts, mpi_ranks: 1, timeout_s: 1800, jobs: 2}

@@ -63,13 +63,33 @@ def test_flake_weighs_the_film_and_turns_like_a_thin_plate():
     m = flake.mass(SHEET, 915.0)
     assert m == pytest.approx(915.0 * 25e-6 * 1e-5)            # 10 um film, not 2 mm spheres
     assert m < 0.02 * 9 * 915.0 * 4 / 3 * math.pi * 0.001 ** 3
-    ixx, ixy, ixz, iyy, iyz, izz = flake.inertia_tensor(SHEET, 915.0)
+    ixx, ixy, ixz, iyy, iyz, izz = flake.inertia_tensor(SHEET, 915.0, 0.001)
     assert ixx == iyy == pytest.approx(m * 0.005 ** 2 / 12) and ixy == ixz == iyz == 0.0
     assert izz == pytest.approx(ixx + iyy)                     # perpendicular axes of a lamina
     # the light clump's Rayleigh time: that of spheres of its mean density
     t = flake.flake_rayleigh_time(SHEET, 0.001, 915.0, 1.12e6, 0.21)
     solid = rayleigh_time(0.001, 915.0, 1.12e6, 0.21)
     assert t == pytest.approx(solid * math.sqrt(m / (9 * 915.0 * 4 / 3 * math.pi * 0.001 ** 3)))
+
+
+def test_bent_flake_is_a_closed_arc_centred_on_its_mass():
+    """A flake bent by 120 degrees: centres on a circular arc about the y axis with the flat
+    flake's spacing along it, the mass centre at the origin, neighbours still touching, a
+    symmetric positive inertia that turns more easily about the bend axis than flat."""
+    bent = SHEET.model_copy(update={"bend_deg": 120.0})
+    c = np.array(flake.sphere_offsets(bent, 0.001))
+    assert np.allclose(c.mean(axis=0), 0.0)
+    rows = c.reshape(3, 3, 3)[:, 0, :]                         # one sphere of each x row
+    chords = np.linalg.norm(np.diff(rows, axis=0), axis=1)
+    kappa = math.radians(120.0) / (2 * flake.pitch(SHEET, 0.001))
+    assert chords == pytest.approx(2 / kappa * math.sin(kappa * flake.pitch(SHEET, 0.001) / 2))
+    assert np.all(chords <= 2 * 0.001)
+    t = np.array(flake.inertia_tensor(bent, 915.0, 0.001))
+    tensor = np.array([[t[0], t[1], t[2]], [t[1], t[3], t[4]], [t[2], t[4], t[5]]])
+    assert np.all(np.linalg.eigvalsh(tensor) > 0)
+    assert flake.box_volume(bent, 0.001) > flake.box_volume(SHEET, 0.001)
+    assert flake.bounding_radius(bent, 0.001) < flake.bounding_radius(SHEET, 0.001)   # curled up, smaller
+    assert "bend_deg" not in SHEET.model_dump() and bent.model_dump()["bend_deg"] == 120.0
 
 
 def _numbers_after(deck, word, n):
@@ -86,7 +106,7 @@ def test_flake_deck_inserts_rigid_clumps_of_the_film_mass(campaign):
     assert np.allclose(spheres[:, :3], np.array(flake.sphere_offsets(SHEET, 0.001)))
     assert np.all(spheres[:, 3] == 0.001)
     assert _numbers_after(template, "mass", 1)[0] == pytest.approx(flake.mass(SHEET, 915.0))
-    assert _numbers_after(template, "inertia_tensor", 6) == pytest.approx(flake.inertia_tensor(SHEET, 915.0))
+    assert _numbers_after(template, "inertia_tensor", 6) == pytest.approx(flake.inertia_tensor(SHEET, 915.0, 0.001))
     assert template.rstrip().endswith("use_volume")
     # rigid bodies: fix multisphere integrates them (never nve/sphere too), settling is on their energy
     assert "fix integr all multisphere allow_group_and_set yes" in deck and "nve/sphere" not in deck

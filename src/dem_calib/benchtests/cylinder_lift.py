@@ -129,7 +129,7 @@ def particles(s: Settings, material) -> Particles:
     return Particles(dt, flakes.bounding_radius(f, r),
                      s.n_particles * flakes.box_volume(f, r) / FLAKE_PACKING_AT_INSERTION, mass, f.side,
                      {"flake": True, "flake_nspheres": f.spheres_per_side ** 2, "flake_spheres": spheres,
-                      "flake_mass": mass, "flake_inertia": list(flakes.inertia_tensor(f, material.density))})
+                      "flake_mass": mass, "flake_inertia": list(flakes.inertia_tensor(f, material.density, r))})
 
 
 def _check_slumped(atoms, s: Settings, column_height: float) -> None:

@@ -298,7 +298,7 @@ class FilmPicking(BenchTest):
             "film_x": [full_depth_x, end_x], "film_y": width / 2.0, "film_z": film_z,
             "flake_nspheres": s.flake.spheres_per_side ** 2, "flake_spheres": spheres, "film_density": film.density,
             "flake_mass": flakes.mass(s.flake, film.density),
-            "flake_inertia": list(flakes.inertia_tensor(s.flake, film.density)),
+            "flake_inertia": list(flakes.inertia_tensor(s.flake, film.density, flake_r)),
             "ke_threshold": n_soil * 0.5 * sphere_mass(r, material.density) * s.settle_speed ** 2,
             "chunk_steps": max(1, int(0.02 / dt)), "max_settle_time": s.max_settle_time,
             "min_settle_time": math.sqrt(2.0 * fill_top / G) + 0.1,

@@ -27,12 +27,15 @@ class Flake(BaseModel):
     spheres_per_side: int = Field(default=3, ge=2, le=8)
     thickness: float = Field(default=1.0e-5, gt=0, description="of the real film, m (sets the mass)")
     mass_scale: float = Field(default=1.0, ge=1.0, le=1.0e4, description="flake mass over the real film's")
+    bend_deg: float = Field(default=0.0, ge=0.0, le=180.0,
+                            description="the flake curled about one in-plane axis into an arc of this angle")
 
     @model_serializer(mode="wrap")
-    def _unscaled_flakes_keep_their_keys(self, handler):
+    def _plain_flakes_keep_their_keys(self, handler):
         out = handler(self)
-        if out.get("mass_scale") == 1.0:
-            out.pop("mass_scale")
+        for name, default in (("mass_scale", 1.0), ("bend_deg", 0.0)):
+            if out.get(name) == default:
+                out.pop(name)
         return out
 
 
@@ -48,10 +51,17 @@ def pitch(flake: Flake, radius_m: float) -> float:
 
 
 def sphere_offsets(flake: Flake, radius_m: float) -> list[tuple[float, float, float]]:
-    """Sphere centres (x, y, z) in the template frame (m), centred on the origin."""
+    """Sphere centres (x, y, z) in the template frame (m), centred on the origin (their
+    mean). A bent flake keeps the spacing along its surface: its x rows lie on a circular
+    arc of `bend_deg` about the y axis, concave toward +z."""
     p, n = pitch(flake, radius_m), flake.spheres_per_side
     grid = [(i - (n - 1) / 2.0) * p for i in range(n)]
-    return [(x, y, 0.0) for x in grid for y in grid]
+    if flake.bend_deg == 0:
+        return [(x, y, 0.0) for x in grid for y in grid]
+    curvature = math.radians(flake.bend_deg) / ((n - 1) * p)     # 1/m: the arc through the centres
+    arc = [(math.sin(x * curvature) / curvature, (1.0 - math.cos(x * curvature)) / curvature) for x in grid]
+    z_mean = sum(z for _, z in arc) / n
+    return [(x, y, z - z_mean) for x, z in arc for y in grid]
 
 
 def mass(flake: Flake, density_kg_m3: float) -> float:
@@ -59,22 +69,32 @@ def mass(flake: Flake, density_kg_m3: float) -> float:
     return density_kg_m3 * flake.side ** 2 * flake.thickness * flake.mass_scale
 
 
-def inertia_tensor(flake: Flake, density_kg_m3: float) -> tuple[float, ...]:
-    """Ixx Ixy Ixz Iyy Iyz Izz (kg m2) of a thin square plate about its centre, in the
-    template frame (the order `particletemplate/multisphere inertia_tensor` takes)."""
-    i_in_plane = mass(flake, density_kg_m3) * flake.side ** 2 / 12.0
-    return (i_in_plane, 0.0, 0.0, i_in_plane, 0.0, 2.0 * i_in_plane)
+def inertia_tensor(flake: Flake, density_kg_m3: float, radius_m: float) -> tuple[float, ...]:
+    """Ixx Ixy Ixz Iyy Iyz Izz (kg m2) about the centre of mass, in the template frame (the
+    order `particletemplate/multisphere inertia_tensor` takes): a thin square plate, or
+    for a bent flake the film's mass shared among the sphere centres."""
+    m = mass(flake, density_kg_m3)
+    if flake.bend_deg == 0:
+        i_in_plane = m * flake.side ** 2 / 12.0
+        return (i_in_plane, 0.0, 0.0, i_in_plane, 0.0, 2.0 * i_in_plane)
+    c = sphere_offsets(flake, radius_m)
+    w = m / len(c)
+    sums = lambda f: w * sum(f(x, y, z) for x, y, z in c)
+    return (sums(lambda x, y, z: y * y + z * z), -sums(lambda x, y, z: x * y), -sums(lambda x, y, z: x * z),
+            sums(lambda x, y, z: x * x + z * z), -sums(lambda x, y, z: y * z), sums(lambda x, y, z: x * x + y * y))
 
 
 def bounding_radius(flake: Flake, radius_m: float) -> float:
     """Radius of the sphere around the flake's centre that holds it (m)."""
-    half_span = (flake.spheres_per_side - 1) / 2.0 * pitch(flake, radius_m)
-    return math.hypot(half_span, half_span) + radius_m
+    return max(math.sqrt(x * x + y * y + z * z) for x, y, z in sphere_offsets(flake, radius_m)) + radius_m
 
 
 def box_volume(flake: Flake, radius_m: float) -> float:
-    """Volume a flake takes in a packing (m3): side x side x the spheres' 2 r."""
-    return flake.side ** 2 * 2.0 * radius_m
+    """Volume a flake takes in a packing (m3): its extent in x and y times its spheres'
+    2 r plus a bent flake's sag."""
+    c = sphere_offsets(flake, radius_m)
+    extent = lambda k: max(p[k] for p in c) - min(p[k] for p in c) + 2.0 * radius_m
+    return extent(0) * extent(1) * extent(2)
 
 
 def flake_rayleigh_time(flake: Flake, radius_m: float, density_kg_m3: float, shear_modulus_pa: float,
@@ -101,7 +121,7 @@ def deck_context(flake: Flake, radius_m: float, density_kg_m3: float) -> dict:
     spheres = [c for centre in sphere_offsets(flake, radius_m) for c in (*centre, radius_m)]
     return {"flake": True, "flake_nspheres": flake.spheres_per_side ** 2, "flake_spheres": spheres,
             "flake_mass": mass(flake, density_kg_m3),
-            "flake_inertia": list(inertia_tensor(flake, density_kg_m3))}
+            "flake_inertia": list(inertia_tensor(flake, density_kg_m3, radius_m))}
 
 
 def single_flake_context(flake: Flake, radius_m: float, density_kg_m3: float, centre, tilt_deg: float,

@@ -116,3 +116,15 @@ def test_unidentified_values_and_other_materials_are_warned(upstream, tmp_path):
     joined = "\n".join(c.warnings)
     assert "soil-soil.restitution from" in joined and "is not identified" in joined
     assert "material soil differs from the one" in joined and "density 1610 there, 1700 here" in joined
+
+
+def test_a_missed_check_only_measurement_is_a_warning_not_a_refusal(upstream, tmp_path):
+    """Converged means every target verified: a measurement the upstream only checked
+    (target: false) that missed is warned, since the pair's calibration still holds."""
+    cal = json.loads((upstream / "calibration.json").read_text()) | {"met": False}
+    cal["verification"].append({"test": "funnel", "response": "height_angle", "measured": 40.0, "target": False,
+                                "met": False, "simulated_mean": 37.0})
+    (tmp_path / "up").mkdir()
+    (tmp_path / "up" / "calibration.json").write_text(json.dumps(cal))
+    c = load_campaign(write_campaign(tmp_path, downstream(str(tmp_path / "up" / "calibration.json"))))
+    assert any("its check funnel height_angle (not a target) missed: 37 for 40.0" in w for w in c.warnings)

@@ -4,8 +4,9 @@ other instead of copying numbers.
 A campaign writes `interactions: {soil-steel: {calibration: ../out/soil-steel-wall/calibration.json}}`
 (the path relative to the campaign file) to hold that pair at the values another campaign
 calibrated. The pair must be calibrated there (at least one of its properties a parameter)
-and that calibration must have converged (verification met); otherwise the campaign is
-refused, naming both files. Properties the other campaign only held take its held values;
+and that calibration must have converged (every target verified, the solution reachable);
+otherwise the campaign is refused, naming both files. A measurement it only checked
+(target: false) that missed is a warning. Properties the other campaign only held take its held values;
 rolling friction is converted to this campaign's convention. The entry keeps its
 `calibration` path, so campaign.json says where the values came from.
 """
@@ -66,13 +67,18 @@ def pair_from(path: Path, pair: str, entry: dict, edem: bool, materials: Any) ->
     if there is None:
         calibrated = sorted({k.rpartition(".")[0] for k in cal["parameters"]})
         raise ValueError(f"{source} does not calibrate {pair} (it calibrates {', '.join(calibrated) or 'nothing'})")
-    if not cal.get("met"):
-        missed = [f"{c['test']} {c['response']} {c.get('simulated_mean')} for {c['measured']}"
-                  for c in cal.get("verification", []) if c.get("met") is False]
-        why = f"its verification missed: {'; '.join(missed)}" if missed else "its solution was not reachable"
+    checks = cal.get("verification", [])
+    missed = [f"{c['test']} {c['response']} {_num(c.get('simulated_mean'))} for {c['measured']}"
+              for c in checks if c.get("met") is False and c.get("target", True)]
+    if missed or not cal.get("reachable", True) or not checks:
+        why = (f"its verification missed: {'; '.join(missed)}" if missed else
+               "its solution was not reachable" if checks else "it has no verification")
         raise ValueError(f"{source} did not converge ({why}): its {pair} is not a calibration to build on")
+    notes = [f"{source}: its check {c['test']} {c['response']} (not a target) missed: "
+             f"{_num(c.get('simulated_mean'))} for {c['measured']}"
+             for c in checks if c.get("met") is False and not c.get("target", True)]
     params, held = cal["parameters"], cal.get("fixed", {}).get(there, {})
-    values, notes = {}, []
+    values = {}
     for prop in PROPERTIES:
         p = params.get(f"{there}.{prop}")
         if p is not None:
@@ -90,6 +96,10 @@ def pair_from(path: Path, pair: str, entry: dict, edem: bool, materials: Any) ->
         values[prop] = float(v)
     notes += _material_notes(file, source, (a, b), materials)
     return values, notes
+
+
+def _num(v) -> str:
+    return "none" if v is None else f"{v:.4g}"
 
 
 def _read(file: Path, campaigns: Path) -> dict:

@@ -300,7 +300,8 @@ def test_report_lists_the_input_warnings(tmp_path, monkeypatch):
     """An implausible (not impossible) value is printed by `run` and listed on page 1, also
     when the report is rebuilt from the output folder (input_warnings.json)."""
     from dem_calib.report import layout
-    campaign = load_campaign(write_campaign(tmp_path, CAMPAIGN.replace("cohesion: 50000", "cohesion: 5.0e6")))
+    text = CAMPAIGN.replace("cohesion: 50000", "cohesion: 5.0e6").split("stages:")[0] + "stages: []\n"
+    campaign = load_campaign(write_campaign(tmp_path, text))        # no runs: page 1 is what is read
     assert len(campaign.warnings) == 1 and "interactions.soil-soil.cohesion" in campaign.warnings[0]
     result = _run(campaign, tmp_path / "out", fake_liggghts_run)
     drawn = []

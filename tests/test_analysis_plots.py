@@ -71,3 +71,25 @@ def test_contour_in_actual_units_with_target_and_chosen_point(surface):
     assert tuple(ax.get_xlim()) == pytest.approx((0.2, 0.6)) and tuple(ax.get_ylim()) == pytest.approx((0.5, 1.0))
     star = ax.collections[-1].get_offsets()[0]
     assert list(star) == pytest.approx([0.4, 0.75])             # the coded centre in actual units
+
+
+def test_the_lab_angle_is_drawn_on_the_heap_where_its_reading_is_taken():
+    """Height angle: a cone from the toe (R98) at the lab's angle; slope: a line at the
+    lab's angle through the sectors' mean fit in the middle of the fit range."""
+    import math
+    from dem_calib.report.heap_plot import lab_line, plot_heap_side
+    from dem_calib.responses.angle_of_repose import heap_angle
+    from synthetic import BASE_Z, make_heap
+    x, y, z = make_heap(35.0)
+    z = z - BASE_Z                                                    # the plate at z = 0, as in the decks
+    heap = heap_angle(x, y, z, 0.001, 0.0)
+    r, h = lab_line(heap, "height_angle", 40.0)
+    assert h[-1] == pytest.approx(0.0, abs=1e-9) and r[-1] == pytest.approx(heap.r98 * 1e3)
+    assert np.polyfit(r, h, 1)[0] == pytest.approx(-math.tan(math.radians(40.0)))
+    r, h = lab_line(heap, "angle_of_repose", heap.angle_deg)          # the lab agrees with the heap
+    mid = np.mean(heap.fit_range) * 1e3
+    fitted = np.mean([s.intercept * 1e3 + s.slope * mid for s in heap.sectors])
+    assert np.interp(mid, r, h) == pytest.approx(fitted, rel=1e-6)
+    atoms = pd.DataFrame({"x": x, "y": y, "z": z, "radius": 0.001})
+    fig = plot_heap_side(heap, atoms, measured=("height_angle", 40.0))
+    assert len(fig.axes[0].lines) == 2 and fig.axes[0].get_aspect() == 1.0

@@ -16,7 +16,8 @@ from matplotlib.backends.backend_pdf import PdfPages  # noqa: E402
 from ..analysis.identification import pair_plot  # noqa: E402
 from ..benchtests import bench_test  # noqa: E402
 from ..measurements import case_label, case_of  # noqa: E402
-from .heap_plot import plot_heap_profile  # noqa: E402
+from .heap_plot import plot_heap_profile, plot_heap_side  # noqa: E402
+from ..responses.dump import read_dump  # noqa: E402
 from .loop_plot import residual_plot  # noqa: E402
 from .verification_plot import verification_plot  # noqa: E402
 from .surface_plots import (contour_plot, normal_probability_plot, pareto_chart,  # noqa: E402
@@ -485,6 +486,13 @@ def _heap_pages(book: Book, result) -> None:
             continue
         lab = next(((m.response, m.value) for m in result.campaign.measurements
                     if m.test == row.test and m.response in ("angle_of_repose", "height_angle")), None)
-        fig = plot_heap_profile(heap, title=f"{row.stage} point {row.point} replicate {row.replicate} ({row.key})",
-                                measured=lab)
+        title = f"{row.stage} point {row.point} replicate {row.replicate} ({row.key})"
+        fig, (side, profile) = plt.subplots(2, 1, figsize=(6.5, 7.5), height_ratios=[1, 1.3])
+        try:
+            plot_heap_side(heap, read_dump(Path(result.out) / "runs" / row.key / "final.dump").atoms, ax=side,
+                           title=f"settled heap, side view: {title}", measured=lab)
+        except (OSError, ValueError):
+            side.set_axis_off()
+        plot_heap_profile(heap, ax=profile, title="surface profile by sector", measured=lab)
+        fig.tight_layout()
         book.save(fig, f"heap_{row.key}")

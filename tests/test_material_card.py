@@ -77,6 +77,9 @@ def test_report_outputs_and_rounding(calibrated):
     assert (out / "parameters.csv").exists() and (out / "verification.csv").exists()
     assert fmt(42.95760971222395, "deg") == "43.0"
     assert fmt_pm(42.95760971222395, 1.5241325009195954, "deg", True) == "43.0 +- 1.5 deg"
+    # other units: the spread to two significant digits, the mean to its decimal place
+    assert fmt_pm(910.55, 7.95, "kg/m3", True) == "910.5 +- 8.0 kg/m3"
+    assert fmt_pm(0.012803, 0.000397, "m") == "0.01280 +- 0.00040"
     assert significant(0.4996) == "0.500" and significant(52345) == "52300" and fmt(None) == ""
     assert fmt(50000.0, "J/m3", True) == "50000 J/m3" and fmt_p(3e-6) == "< 0.0001" and fmt_p(0.01234) == "0.0123"
 

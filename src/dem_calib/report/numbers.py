@@ -71,13 +71,16 @@ def fmt(value, unit: str = "1", with_unit: bool = False) -> str:
 
 
 def fmt_pm(mean, spread, unit: str = "1", with_unit: bool = False) -> str:
-    """'mean +- spread' with both rounded by the unit's rule (the spread alone when the
-    mean is missing is not printed)."""
+    """'mean +- spread': angles to 0.1 degree, counts whole; otherwise the spread to two
+    significant digits and the mean to the same decimal place (910.6 +- 8.0, not 911 +-
+    8.00). The spread alone, when the mean is missing, is not printed."""
     if missing(mean):
         return ""
-    text = fmt(mean, unit)
-    if not missing(spread):
-        text += f" +- {fmt(spread, unit)}"
+    if missing(spread) or unit in ("deg", "count") or float(spread) <= 0:
+        text = fmt(mean, unit) + ("" if missing(spread) else f" +- {fmt(spread, unit)}")
+    else:
+        decimals = max(0, 1 - math.floor(math.log10(abs(float(spread)))))
+        text = f"{float(mean):.{decimals}f} +- {float(spread):.{decimals}f}"
     if with_unit and unit not in ("1", "count", ""):
         text += " deg" if unit == "deg" else f" {unit}"
     return text

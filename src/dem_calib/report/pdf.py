@@ -487,7 +487,7 @@ def _heap_pages(book: Book, result) -> None:
         lab = next(((m.response, m.value) for m in result.campaign.measurements
                     if m.test == row.test and m.response in ("angle_of_repose", "height_angle")), None)
         title = f"{row.stage} point {row.point} replicate {row.replicate} ({row.key})"
-        fig, (side, profile) = plt.subplots(2, 1, figsize=(6.5, 7.5), height_ratios=[1, 1.3])
+        fig, (side, profile) = plt.subplots(2, 1, figsize=(6.5, 6.5), height_ratios=[0.7, 1.3])
         try:
             plot_heap_side(heap, read_dump(Path(result.out) / "runs" / row.key / "final.dump").atoms, ax=side,
                            title=f"settled heap, side view: {title}", measured=lab)

@@ -14,8 +14,9 @@
 # the discharge's bulk density and the lift's column height first (span 5-6 times their
 # seed noise along the family) and says that none of them pins a parameter at these
 # conditions: the drum's dynamic angle moves 4.7 times its noise and would narrow static
-# friction only from 0.58 to 0.45. campaigns/soil-identify-joint.yaml measures the drum
-# too: see there.
+# friction only from 0.58 to 0.45. (The advisor now also tries the lift at a fifth of the
+# speed and in a 1.5x tube; those candidates were not run here.)
+# campaigns/soil-identify-joint.yaml measures the drum and the bulk density too: see there.
 name: soil-identify
 description: One heap leaves a friction family; the advisor names the measurement that breaks it.
 rolling_friction_convention: liggghts

@@ -45,7 +45,7 @@
 # mu_r 0.80 (EDEM), mu 0.89 on a surface that was not significant (model p 0.28) and
 # verified 38.2 +- 3.8 (n = 6) there: the seed scatter had made the surface's 43.
 name: fang2025-film
-description: Film-film restitution and rolling friction by cylinder lift (film as flakes)
+description: "Film-film restitution, rolling and static friction by cylinder lift, the film as 2,400 rigid flat flakes (mass x100). Their heap slope saturates near 38 deg whatever their friction, cohesion, curl or the lift speed (bench/film_heap.py, bench/RESULTS.md): the lab's 43 deg is out of their reach, so this reports the nearest point and its intervals, not a film-film contact to use."
 rolling_friction_convention: edem
 materials:
   film: {density: 915, poisson: 0.21, shear_modulus: 1.12e6, radius: 0.0007}   # Section 2.3; radius: the flakes' spheres

@@ -1,4 +1,4 @@
-"""Film flakes in the wall tests on the real binary (about 25 s):
+"""Film flakes in the wall tests on the real binary (about 35 s):
 one flat rigid clump (fix multisphere) of 3 x 3 spheres, 4 mm square, 10 um film.
 
 - incline_slip: the flake lies flat on the tilting plate and slides at tan(angle) = the
@@ -69,3 +69,15 @@ def test_a_flake_rebounds_once_and_its_restitution_rises_with_the_decks(tmp_path
     assert high["landing_distance"] > half["landing_distance"] + 0.05, (half, high)
     # a rigid flat body: the contact lasts tens of microseconds, the rebound slows down-slope
     assert high["contact_time"] < 1e-4 and 0.0 < high["tangential_ratio"] < 1.0, high
+
+
+def test_a_mass_scaled_flake_slips_at_the_same_angle(tmp_path):
+    """Coulomb friction does not depend on the weight: a flake 100 times heavier (its
+    timestep 10 times longer) slips at the same tangent as the real film's."""
+    campaign = load_campaign(write_campaign(tmp_path, FLAKES))
+    plain = {"side": 0.004, "spheres_per_side": 3, "thickness": 1.0e-5}
+    points = {"film": ("slip", {"film-steel.static_friction": 0.40}, {"flake": plain}),
+              "x100": ("slip", {"film-steel.static_friction": 0.40}, {"flake": plain | {"mass_scale": 100}})}
+    res = {name: r for name, (r, _) in run_points(campaign, None, points, tmp_path).items()}
+    assert res["x100"]["static_friction"] == pytest.approx(0.40, abs=0.015), res
+    assert res["x100"]["slip_angle"] == pytest.approx(res["film"]["slip_angle"], abs=0.5), res

@@ -40,7 +40,9 @@ def load_with_stand_ins(path: Path):
         for pair, ref in refs.items():
             file = copy / ref
             file.parent.mkdir(parents=True, exist_ok=True)
-            cal = json.loads(file.read_text()) if file.exists() else {"campaign": "stand-in", "met": True, "parameters": {}}
+            cal = json.loads(file.read_text()) if file.exists() else {
+                "campaign": "stand-in", "met": True, "reachable": True, "parameters": {},
+                "verification": [{"test": "stand-in", "response": "-", "measured": 0.0, "met": True, "target": True}]}
             cal["parameters"] |= {f"{pair}.{p}": {"value": v} for p, v in STAND_IN.items()}
             file.write_text(json.dumps(cal))
         return load_campaign(copy / path.name)

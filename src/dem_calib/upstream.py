@@ -19,9 +19,9 @@ from pathlib import Path
 from typing import Any
 
 from .materials import liggghts_to_edem_rolling
+from .schema import PROPERTIES
 from .source import CampaignError, field_error
 
-PROPERTIES = ("restitution", "static_friction", "rolling_friction", "cohesion")
 #: stands in for a pair whose calibration cannot be taken, so the rest of the file is checked
 STAND_IN = {"restitution": 0.5, "static_friction": 0.5, "rolling_friction": 0.1}
 

@@ -104,9 +104,14 @@ def test_default_candidates_are_unmeasured_readings_declared_tests_and_the_libra
     other = [(case, responses) for case, responses in cases if case[1]]
     assert other == [(("funnel", (("plate_radius", 0.03),)), list(bench_test("funnel").responses))]
     assert "runout" in by_test["lift"]
-    assert sorted(extra) == ["advise_discharge", "advise_drum"]
+    assert sorted(extra) == ["advise_collision_soil_soil", "advise_discharge", "advise_drum",
+                             "advise_incline_slip_soil_soil"]
     assert "mass_flow_rate" in by_test["advise_discharge"] and "dynamic_angle" in by_test["advise_drum"]
     assert extra["advise_drum"].material == "soil" and extra["advise_drum"].wall == "steel"
+    # soil-soil is calibrated: the slip and the drop on a plate of soil read it directly
+    slip = extra["advise_incline_slip_soil_soil"]
+    assert (slip.material, slip.wall) == ("soil", "soil") and "static_friction" in by_test["advise_incline_slip_soil_soil"]
+    assert "restitution" in by_test["advise_collision_soil_soil"]
 
 
 def test_a_saved_campaign_comes_back_in_its_own_order(tmp_path):

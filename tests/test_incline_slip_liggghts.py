@@ -37,3 +37,36 @@ def test_tangent_of_slip_angle_is_the_wall_friction(slips, mu):
 def test_free_spheres_roll_off_at_the_rolling_friction(slips):
     # the reason the sample is locked: loose spheres go at tan(angle) ~ mu_r = 0.2, not 0.5
     assert slips["free"]["static_friction"] == pytest.approx(0.2, rel=0.1), slips["free"]
+
+
+def test_on_a_plate_of_its_own_grains_the_slip_reads_the_particle_particle_friction(tmp_path):
+    """The advisor's slip and drop on the material itself (wall: soil): the plate takes the
+    soil-soil contact, so the raft slips at the particle-particle friction and a drop
+    rebounds with the particle-particle restitution, whatever the soil-steel values."""
+    from campaign_text import write_campaign
+    from dem_calib.config import load_campaign
+    from real_runs import run_points as run
+    text = """\
+name: on-itself
+materials:
+  soil: {density: 1610, poisson: 0.36, shear_modulus: 1.0e6, radius: 0.001}
+  steel: {density: 7850, poisson: 0.30, shear_modulus: 7.9e10}
+interactions:
+  soil-steel: {restitution: 0.9, static_friction: 0.2, rolling_friction: 0.1}
+  soil-soil: {restitution: 0.5, static_friction: 0.5, rolling_friction: 0.2}
+parameters:
+  soil-soil.static_friction: {low: 0.3, high: 0.9}
+tests:
+  slip: {template: incline_slip, material: soil, wall: soil}
+  drop: {template: collision, material: soil, wall: soil}
+measurements:
+  - {test: slip, response: slip_angle, value: 26.0}
+stages: []
+"""
+    campaign = load_campaign(write_campaign(tmp_path, text))
+    got = run(campaign, None, {"slip 0.35": ("slip", {"soil-soil.static_friction": 0.35}),
+                               "slip 0.7": ("slip", {"soil-soil.static_friction": 0.7}),
+                               "drop 0.4": ("drop", {"soil-soil.restitution": 0.4})}, tmp_path)
+    assert got["slip 0.35"][0]["static_friction"] == pytest.approx(0.35, rel=0.03), got
+    assert got["slip 0.7"][0]["static_friction"] == pytest.approx(0.7, rel=0.03), got
+    assert got["drop 0.4"][0]["restitution"] == pytest.approx(0.4, abs=0.02), got

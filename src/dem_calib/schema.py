@@ -146,11 +146,13 @@ class LoopStage(StageConfig):
 
 class Candidate(Strict):
     """A measurement the advisor may propose: a bench test of the campaign (or of the
-    library, by template name, for the campaign's particle and wall materials), one of its
+    library, by template name, for the campaign's particle material on its wall, or on
+    `wall`: the particle material itself for a plate of its own grains), one of its
     responses (default every one), and conditions that set its settings."""
     test: str
     response: str | None = None
     conditions: dict[str, float | int | str] = Field(default_factory=dict)
+    wall: str | None = Field(default=None, description="a library test's wall material")
 
 
 class AdviseStage(StageConfig):

@@ -3,9 +3,10 @@ calibration leaves unidentified are pinned (`analysis.advice`).
 
 Candidate measurements (the campaign's declared tests that are not measured, the
 unmeasured readings of the measured cases, the measured tests at the other conditions
-their bench tests propose (another tube, lift speed, drum speed, orifice), and the
-library's drum and discharge tests for the measured particle-wall pair; or the
-campaign's own list) are simulated at points
+their bench tests propose (another tube, lift speed, drum speed, orifice), the library's
+drum and discharge tests for the measured particle-wall pair, and its slip and drop
+tests on a plate of the particle material itself when its particle-particle contact is
+calibrated; or the campaign's own list) are simulated at points
 spread along the family of the verified calibration, with a few seeds each, and ranked.
 """
 
@@ -23,6 +24,9 @@ from .base import AdviceResult, CampaignResult, Stage
 ADVISE_SEED_BASE = 500_000
 #: library tests proposed for a measured sphere material, when the campaign declares none
 LIBRARY = ("drum", "discharge")
+#: wall tests proposed on a plate of the material itself (its grains glued to the plate, a
+#: bed of it): they read its particle-particle friction and restitution directly
+ON_ITSELF = ("incline_slip", "collision")
 
 
 def candidate_cases(campaign, config) -> tuple[dict, list[tuple[tuple, list[str]]]]:
@@ -33,14 +37,15 @@ def candidate_cases(campaign, config) -> tuple[dict, list[tuple[tuple, list[str]
     extra, out = {}, []
 
     def library_test(template, material, wall):
-        name = f"advise_{template}" if len(pairs) == 1 else f"advise_{template}_{material}_{wall}"
+        name = f"advise_{template}" if [(material, wall)] == pairs else f"advise_{template}_{material}_{wall}"
         if name not in campaign.tests:
             extra[name] = bench_test(template).Settings(template=template, material=material, wall=wall)
         return name
 
     if config.candidates is not None:
         for cand in config.candidates:
-            name = cand.test if cand.test in campaign.tests else library_test(cand.test, *pairs[0])
+            name = cand.test if cand.test in campaign.tests else \
+                library_test(cand.test, pairs[0][0], cand.wall or pairs[0][1])
             responses = [cand.response] if cand.response else list(bench_test((campaign.tests | extra)[name].template).responses)
             out.append(((name, tuple(sorted(cand.conditions.items()))), responses))
         return extra, out
@@ -59,6 +64,11 @@ def candidate_cases(campaign, config) -> tuple[dict, list[tuple[tuple, list[str]
         for template in LIBRARY:
             if template not in declared:
                 out.append(((library_test(template, material, wall), ()), list(bench_test(template).responses)))
+    calibrated = {key.rpartition(".")[0] for key in campaign.parameters}
+    for material in sorted({m for m, _ in pairs}) if spheres else []:
+        if f"{material}-{material}" in calibrated:
+            for template in ON_ITSELF:
+                out.append(((library_test(template, material, material), ()), list(bench_test(template).responses)))
     return extra, [(case, responses) for case, responses in out if responses]
 
 

@@ -215,7 +215,8 @@ def test_cli_prints_the_table_and_writes_numbers_trajectory_and_figure(tmp_path,
     assert (tmp_path / "trajectories.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
-def test_cli_down_cut_and_the_depth_check_sets_the_exit_status():
+def test_cli_down_cut_and_the_depth_check_sets_the_exit_status(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)                           # the default --out is ./out/kinematics
     ok = _run(*STUDY, "--penetration", "0.16")
     assert ok.exit_code == 0 and "ok" in ok.output
     fails = _run(*STUDY, "--rotation", "down-cut", "--penetration", "0.2")

@@ -41,6 +41,15 @@
 # interlocking, clinging film), so this campaign reports the target unreachable, the
 # nearest point and its intervals rather than a calibrated film-film contact; the
 # validation runs use the study's film-film values (fang2025-validation.yaml).
+# What it gave here (LIGGGHTS 3.8.0, 2 cores: 13 + 6 runs, 44 minutes, film-steel from
+# out/film-steel-wall): the surface spans 34.7-39.4 degrees over the box, so 43.0 is not
+# reachable; rolling friction is the one factor it answers to (+2.4 degrees over Table 1's
+# 0.4-0.8, p 0.03; static friction p 0.26, restitution p 0.87; the quadratic model p 0.26
+# on 3 residual df). Verified at the best reachable point, the box's corner (e 0.6, mu_r
+# 0.8 EDEM, mu 1.0): 36.8 +- 0.96 degrees (n = 6, seeds 35.3-38.1) against 43.0, under the
+# surface's 39.4. The heap is quiet (seed sd 0.96, the issue's 1-degree aim); the model
+# is what misses. 95 % intervals: rolling friction 0.76-0.80 (pinned at its bound by the
+# unreachable target), restitution and static friction unidentified.
 # The first version of this campaign (400 flakes, 10 um film) put 43.0 degrees at e 0.58,
 # mu_r 0.80 (EDEM), mu 0.89 on a surface that was not significant (model p 0.28) and
 # verified 38.2 +- 3.8 (n = 6) there: the seed scatter had made the surface's 43.

@@ -182,8 +182,10 @@ replication:
     study: 0.4
     source: {kind: parameter, output: fang2025-film, name: film-film.restitution}
     note: >-
-      Section 3.1 gives restitution 0.4 and rolling friction 0.57; the Conclusions give them
-      the other way round ("rolling friction coefficient and collision recovery coefficient
+      dem-calib's value is NOT a calibration: its rigid flat flakes cannot reach the lab's
+      43-degree heap (fang2025-film.yaml, bench/RESULTS.md), and this is the best reachable
+      point, the corner of the box, verified at 36.8 degrees. Section 3.1 gives restitution
+      0.4 and rolling friction 0.57; the Conclusions give them the other way round ("rolling friction coefficient and collision recovery coefficient
       were calibrated at 0.4 and 0.57, respectively"). dem-calib's film is flat rigid flakes
       of 3 x 3 spheres in a 30 mm tube; the study's film model (its Figure 8b) and cylinder
       size are not given.
@@ -192,7 +194,8 @@ replication:
     study: 0.57
     source: {kind: parameter, output: fang2025-film, name: film-film.rolling_friction}
     note: >-
-      Both in EDEM's convention; LIGGGHTS runs twice the value (dem_calib_liggghts). For
+      Not a calibration (see film-film restitution): the best reachable point. Both in
+      EDEM's convention; LIGGGHTS runs twice the value (dem_calib_liggghts). For
       flakes the factor two is only the sphere-level reading: EDEM's lever arm for a clump
       is the distance to its centre of mass, LIGGGHTS' the spheres' R*.
   - quantity: film-film static friction
@@ -200,7 +203,8 @@ replication:
     study: 0.52
     source: {kind: parameter, output: fang2025-film, name: film-film.static_friction}
     note: >-
-      The study measures it by slip (tan 27.5 deg = 0.52) and holds it. dem-calib's
+      Not a calibration (see film-film restitution): the best reachable point, the top of
+      the widened range. The study measures it by slip (tan 27.5 deg = 0.52) and holds it. dem-calib's
       Box-Behnken needs a third factor, and a flake heap answers to this one most, so it is
       calibrated over a widened range.
   - quantity: film angle, measured (cylinder lift)
@@ -227,9 +231,9 @@ replication:
     study: 43.0
     source: {kind: verification, output: fang2025-film, test: lift, response: angle_of_repose}
     note: >-
-      One EDEM heap against the mean of dem-calib's verification seeds on LIGGGHTS flakes;
-      heaps of a few hundred flakes scatter by several degrees from seed to seed, so
-      dem-calib's mean carries that spread (see its source).
+      One EDEM heap against the mean of dem-calib's six verification seeds on 2,400
+      LIGGGHTS flakes (seed sd about 1 degree). The flakes' heap saturates near 38
+      degrees: this is the best reachable point, not a match (fang2025-film.yaml).
   - quantity: film angle error, simulation vs experiment
     section: "3.1"
     unit: "%"

@@ -7,16 +7,17 @@
 # 22.08 deg; the drum's dynamic angle 36.66 +- 0.67 deg and the discharge's 0.02371 +-
 # 0.00071 kg/s at the same truth, for the advisor's candidates).
 #
-# What it gave here (LIGGGHTS 3.8.0, 1 core: 13 + 3 + 18 runs, 12 minutes): the heap is
-# reached (verified 22.70 +- 1.58 against 22.08), and the family leaves every parameter
-# unidentified: restitution 0.31-0.69, static friction 0.31-0.89, rolling friction
-# 0.18-0.39 (95 %; the truth inside each). The advisor ranks the drum's fill fraction,
-# the discharge's bulk density and the lift's column height first (span 5-6 times their
-# seed noise along the family) and says that none of them pins a parameter at these
-# conditions: the drum's dynamic angle moves 4.7 times its noise and would narrow static
-# friction only from 0.58 to 0.45. (The advisor now also tries the lift at a fifth of the
-# speed and in a 1.5x tube; those candidates were not run here.)
-# campaigns/soil-identify-joint.yaml measures the drum and the bulk density too: see there.
+# What it gave here (LIGGGHTS 3.8.0: 13 + 3 runs and the advisor's 42, about 15 minutes
+# on 2 cores): the heap is reached (verified 22.70 +- 1.58 against 22.08), and the family
+# leaves every parameter unidentified: restitution 0.31-0.69, static friction 0.31-0.89,
+# rolling friction 0.18-0.39 (95 %; the truth inside each). The advisor (49 readings)
+# ranks first the slip of a soil raft on a plate of soil grains (its static_friction and
+# slip_angle move 93 and 78 times their seed noise along the family; measured, static
+# friction would narrow from 0.57 to 0.11), then the drop on the same plate; the lift at
+# other conditions, the drum and the discharge move 4-6 times their noise and pin nothing
+# (the drum's dynamic angle would narrow static friction only to 0.45).
+# campaigns/soil-identify-slip.yaml measures the slip: static friction 0.491-0.509.
+# campaigns/soil-identify-joint.yaml measures the drum and the bulk density instead.
 name: soil-identify
 description: One heap leaves a friction family; the advisor names the measurement that breaks it.
 rolling_friction_convention: liggghts

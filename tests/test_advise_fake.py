@@ -124,3 +124,16 @@ def test_a_saved_campaign_comes_back_in_its_own_order(tmp_path):
     back = _finished_campaign(str(tmp_path), "advise")
     assert list(back.parameters) == list(campaign.parameters) and back.tests == campaign.tests
     assert [s.kind for s in back.stages] == [*(s.kind for s in campaign.stages), "advise"]
+
+
+def test_the_report_shows_verified_heaps_not_the_advisors_library_runs():
+    """An advise stage after verify adds runs of library tests the campaign does not declare
+    (advise_drum, ...): the heap pages take the verification's runs, of declared tests."""
+    import pandas as pd
+    from dem_calib.report.pdf import heap_runs
+    runs = pd.DataFrame({"stage": ["1-box_behnken", "2-verify", "2-verify", "3-advise", "3-advise"],
+                         "test": ["funnel", "funnel", "funnel", "advise_drum", "funnel"],
+                         "status": ["done", "done", "failed", "done", "done"], "key": list("abcde")})
+    assert list(heap_runs(runs, {"funnel": None}).key) == ["b"]
+    no_verify = runs[runs.stage != "2-verify"]
+    assert list(heap_runs(no_verify, {"funnel": None}).key) == ["a"]

@@ -453,30 +453,39 @@ def _loop_pages(book: Book, loop: dict) -> None:
 def _advice_page(book: Book, advice: dict) -> None:
     """What to measure next, and for the leading candidates their span along the family
     and the 95 % interval widths they would leave (now -> after)."""
-    import textwrap
     cands = advice["candidates"]
     names = list(cands[0]["width_before"]) if cands else []
-    lines = textwrap.wrap(advice["advice"], 95) + [
-        "", "unidentified now: " + (", ".join(advice["unidentified"]) or "none"), "",
-        "z_span: the reading's span along the family over its seed std; widths: 95 % interval now -> if measured", "",
-        f"{'':4s}{'reading':36s}{'z_span':>7s}" + "".join(f"{_short(n).split(' ')[-1]:>16s}" for n in names)]
-    for c in cands[:40]:
-        where = "[" + ",".join(f"{k}={v}" for k, v in c["conditions"].items()) + "]" if c["conditions"] else ""
-        widths = "".join(f"{c['width_before'][n]:.3g} -> {c['width_after'][n]:.3g}".rjust(16) for n in names)
-        lines.append(f"{c['rank']:3d} {(c['test'] + where + '.' + c['response'])[:35]:36s}{c['z_span']:7.1f}{widths}")
+    sheet = Sheet(book, "What to measure next", "advice")
+    sheet.para(advice["advice"])
+    sheet.para("Unidentified now: " + (", ".join(advice["unidentified"]) or "none") + ".")
+    sheet.para("z_span: the reading's span along the family over its seed standard deviation; widths: the "
+               "95 % interval now -> if the lab measured the reading.", size=7.5)
+    header = ["", "test", "conditions", "reading", "z_span"] + [f"{_short(n).split(' ')[-1]} width" for n in names]
+    rows = [[str(c["rank"]), c["test"].removeprefix("advise_"),
+             ", ".join(f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}" for k, v in c["conditions"].items()),
+             c["response"], f"{c['z_span']:.1f}"]
+            + [f"{c['width_before'][n]:.3g} -> {c['width_after'][n]:.3g}" for n in names] for c in cands[:40]]
+    sheet.table(header, rows, [0.04, 0.17, 0.19, 0.16, 0.06] + [0.12] * len(names), size=7,
+                align=["right", "left", "left", "left", "right"] + ["right"] * len(names))
     if len(cands) > 40:
-        lines.append(f"    ... {len(cands) - 40} more in advise.json")
-    _lines_page(book, "What to measure next", lines)
+        sheet.para(f"... {len(cands) - 40} more in advise.json", size=7.5)
+    sheet.close()
+
+
+def heap_runs(runs, tests, n: int = 4):
+    """The finished runs whose heaps the report shows: the first `n` of the verification
+    stage, else of the first stage; only the campaign's own `tests` (not the advisor's
+    library tests, which a later stage adds)."""
+    if not len(runs):
+        return runs
+    done = runs[(runs.status == "done") & runs.test.isin(list(tests))]
+    verified = done[done.stage.astype(str).str.endswith("-verify")]
+    return (verified if len(verified) else done[done.stage == done.stage.iloc[0]] if len(done) else done).head(n)
 
 
 def _heap_pages(book: Book, result) -> None:
     """Heap profiles of the verification runs (or the first design runs)."""
-    runs = result.runs
-    if not len(runs):
-        return
-    done = runs[runs.status == "done"]
-    pick = done[done.stage == done.stage.iloc[-1]].head(4) if len(done) else done
-    for row in pick.itertuples():
+    for row in heap_runs(result.runs, result.campaign.tests).itertuples():
         settings = result.campaign.tests[row.test]
         try:
             heap = bench_test(settings.template).heap(Path(result.out) / "runs" / row.key, settings)

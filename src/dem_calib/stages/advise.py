@@ -127,17 +127,20 @@ class Advise(Stage):
                   "candidates": [a.to_dict() | {"rank": i + 1,
                                                 "template": extended.tests[a.test].template}
                                  for i, a in enumerate(ranked)],
-                  "advice": sentence(ranked, before.calibration.get("unidentified", []))}
+                  "advice": sentence(ranked, before.calibration.get("unidentified", []),
+                                     {n: f"the {t.template} test of {t.material} on {t.wall}" for n, t in extra.items()})}
         runner.progress.log(f"{self.name}: {advice['advice']}")
         return AdviceResult(self.name, runs, before.space_now, advice)
 
 
-def sentence(ranked: list, unidentified: list[str]) -> str:
-    """What to measure next, in a sentence."""
+def sentence(ranked: list, unidentified: list[str], library: dict[str, str] | None = None) -> str:
+    """What to measure next, in a sentence; `library` names the tests the advisor added."""
     if not ranked:
         return "no candidate measurement could be simulated"
     best = ranked[0]
-    what = f"{best.test}.{best.response}" + (f" at {best.conditions}" if best.conditions else "")
+    test = (library or {}).get(best.test)
+    what = (f"{best.response} in {test}" if test else f"{best.test}.{best.response}") + \
+        (f" at {best.conditions}" if best.conditions else "")
     narrowed = ", ".join(f"{n} from {best.width_before[n]:.3g} to {best.width_after[n]:.3g}" for n in best.pins)
     if not best.pins:
         return (f"no candidate pins {', '.join(unidentified) or 'a parameter'}: the best, {what}, moves "

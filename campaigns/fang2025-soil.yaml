@@ -62,6 +62,14 @@
 #   38,115 J/m3, restitution 0.5 (the study: 0.52, 0.74, 0.22, no cohesion).
 # - Verified with 6 fresh seeds: 43.63 +- 1.01 deg against 43.6 (no corrective step);
 #   the slope reading at that point, 42.96 +- 1.32.
+# Run again on 2026-12-15 with soil-steel taken from soil-steel-wall's calibration.json
+# (unrounded, e 0.3844, mu 0.4943, mu_r 0.1729): mu 0.875, mu_r 0.523 (EDEM), 37,300 J/m3,
+# verified 43.5 +- 0.8 deg (n = 6). The family (95 %): mu 0.68-1.06, mu_r 0.41-0.65,
+# cohesion 27,400-49,400 J/m3, none identified. `dem-calib advise out/fang2025-soil` (36
+# runs): no candidate pins them; the slip on the soil's own grains does not slide (its
+# cohesion holds the raft at 80 degrees), the drop on them moves 23 times its seed noise
+# along the family but off the family's thickness. A reading of the cohesion itself (a
+# shear or tensile test of the moist soil) is what this family needs.
 name: fang2025-soil
 description: Soil-soil contact by screening, steepest ascent and Box-Behnken on the funnel heap
 rolling_friction_convention: edem

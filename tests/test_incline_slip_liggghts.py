@@ -46,24 +46,8 @@ def test_on_a_plate_of_its_own_grains_the_slip_reads_the_particle_particle_frict
     from campaign_text import write_campaign
     from dem_calib.config import load_campaign
     from real_runs import run_points as run
-    text = """\
-name: on-itself
-materials:
-  soil: {density: 1610, poisson: 0.36, shear_modulus: 1.0e6, radius: 0.001}
-  steel: {density: 7850, poisson: 0.30, shear_modulus: 7.9e10}
-interactions:
-  soil-steel: {restitution: 0.9, static_friction: 0.2, rolling_friction: 0.1}
-  soil-soil: {restitution: 0.5, static_friction: 0.5, rolling_friction: 0.2}
-parameters:
-  soil-soil.static_friction: {low: 0.3, high: 0.9}
-tests:
-  slip: {template: incline_slip, material: soil, wall: soil}
-  drop: {template: collision, material: soil, wall: soil}
-measurements:
-  - {test: slip, response: slip_angle, value: 26.0}
-stages: []
-"""
-    campaign = load_campaign(write_campaign(tmp_path, text))
+    from test_identify_liggghts import ON_ITS_OWN_GRAINS
+    campaign = load_campaign(write_campaign(tmp_path, ON_ITS_OWN_GRAINS))
     got = run(campaign, None, {"slip 0.35": ("slip", {"soil-soil.static_friction": 0.35}),
                                "slip 0.7": ("slip", {"soil-soil.static_friction": 0.7}),
                                "drop 0.4": ("drop", {"soil-soil.restitution": 0.4})}, tmp_path)

@@ -137,3 +137,18 @@ def test_the_report_shows_verified_heaps_not_the_advisors_library_runs():
     assert list(heap_runs(runs, {"funnel": None}).key) == ["b"]
     no_verify = runs[runs.stage != "2-verify"]
     assert list(heap_runs(no_verify, {"funnel": None}).key) == ["a"]
+
+
+@pytest.mark.parametrize("candidate,message", [
+    ("{test: drum, wall: sand}", "stages.2: candidates: 0: wall 'sand' is not a declared material (soil, steel)"),
+    ("{test: drumm}", "stages.2: candidates: 0: test 'drumm' is neither a test of the campaign"),
+    ("{test: funnel, response: angle}", "stages.2: candidates: 0: response 'angle' of 'funnel' must be one of"),
+])
+def test_a_mistyped_candidate_is_refused_before_any_run(tmp_path, candidate, message):
+    text = _text(MEASURED).replace("{kind: verify, replicates: 2, tolerance: 1.0}\n",
+                                   "{kind: verify, replicates: 2, tolerance: 1.0}\n"
+                                   f"  - {{kind: advise, candidates: [{candidate}]}}\n")
+    result = CliRunner().invoke(main, ["validate", str(write_campaign(tmp_path, text))])
+    assert result.exit_code == 2 and message in result.output and "Traceback" not in result.output, result.output
+    line = next(i for i, t in enumerate(text.splitlines(), 1) if "kind: advise" in t)
+    assert f"campaign.yaml:{line}:" in result.output, result.output

@@ -246,6 +246,7 @@ class Campaign(Strict):
             for role, m in BENCH_TESTS[test.template].roles(test).items():
                 if m not in self.materials:
                     problems.append(f"tests: {name}: {role} {m!r} is not a declared material")
+        problems += self._candidates_known()
         seen_cases: dict = {}
         for i, m in enumerate(self.measurements):
             if m.test not in self.tests:
@@ -281,6 +282,25 @@ class Campaign(Strict):
         if problems:
             raise ValueError(PROBLEMS_SEP.join(problems))
         return self
+
+    def _candidates_known(self) -> list[str]:
+        """An advise stage's candidates name a declared test or a library template, one of
+        its responses, and a declared wall material."""
+        out = []
+        for i, stage in enumerate(self.stages):
+            for j, c in enumerate(getattr(stage, "candidates", None) or []):
+                if not isinstance(c, Candidate):
+                    continue                     # the loop's effect names
+                template = self.tests[c.test].template if c.test in self.tests else c.test
+                where = f"stages: {i}: candidates: {j}:"
+                if template not in BENCH_TESTS:
+                    out.append(f"{where} test {c.test!r} is neither a test of the campaign "
+                               f"({', '.join(sorted(self.tests))}) nor a bench test ({', '.join(sorted(BENCH_TESTS))})")
+                elif c.response is not None and c.response not in responses_of(template):
+                    out.append(f"{where} response {c.response!r} of {c.test!r} must be one of {responses_of(template)}")
+                if c.wall is not None and c.wall not in self.materials:
+                    out.append(f"{where} wall {c.wall!r} is not a declared material ({', '.join(sorted(self.materials))})")
+        return out
 
     def _parameters_seen(self) -> list[str]:
         """Every calibrated parameter is felt by at least one measured test's deck."""

@@ -18,6 +18,9 @@ from .space import FactorSpace
 
 #: a retry of a failed run moves its seed index by this much
 RETRY_SEED_STRIDE = 1_000_000
+#: each `engine.seed_set` moves every seed index by this much (a prime: no stage's
+#: indices, spaced in thousands, meet another seed set's)
+SEED_SET_STRIDE = 7_919
 
 
 @dataclass(frozen=True)
@@ -86,7 +89,8 @@ class Runner:
         for i in which:
             job = jobs[i]
             test, conditions = job.case
-            spec = build_run(self.campaign, test, job.values, job.seed_index + RETRY_SEED_STRIDE * attempt,
+            index = job.seed_index + RETRY_SEED_STRIDE * attempt + SEED_SET_STRIDE * self.campaign.engine.seed_set
+            spec = build_run(self.campaign, test, job.values, index,
                              self.version, labels={"stage": job.row["stage"]},
                              settings_override=dict(conditions) | job.settings or None)
             specs.setdefault(spec.key, spec)

@@ -17,7 +17,9 @@ from .source import Strict
 
 PROPERTIES = ("restitution", "static_friction", "rolling_friction", "cohesion")
 #: stage kinds that solve for, or step toward, the calibration targets
-NEEDS_TARGETS = ("plackett_burman", "steepest_ascent", "box_behnken", "verify")
+NEEDS_TARGETS = ("plackett_burman", "steepest_ascent", "box_behnken", "sequential", "verify")
+#: stage kinds whose surrogates give the point a verify stage simulates
+DESIGNS = ("box_behnken", "sequential")
 #: joins the model-level problems of one validation (config splits them again)
 PROBLEMS_SEP = "\n"
 
@@ -106,6 +108,35 @@ class BoxBehnkenStage(StageConfig):
         return active
 
 
+class SequentialStage(StageConfig):
+    """Sequential design on Gaussian-process surrogates that carry the seed noise: a small
+    Latin hypercube (after every matching finished run already in the output folder's
+    store), then batches of `jobs` runs each placed where the surrogates are most unsure
+    of the measurements' joint solution; the point most likely to verify is replicated
+    once the surrogates, not the noise, stop limiting it. Stops when that point is
+    verified and the parameter intervals no longer shrink, or at `budget` runs."""
+    kind: Literal["sequential"]
+    initial: int | None = Field(default=None, ge=2, description="Latin-hypercube runs to start from "
+                                "(default 2 per active factor, fewer when the store already has runs)")
+    budget: int = Field(default=30, ge=2, description="most runs the stage makes, replicates included")
+    replicates: int = Field(default=3, ge=1, description="runs at the chosen point that verify it")
+    tolerance: float | None = Field(default=None, gt=0, description="accepted |error| in the response's "
+                                    "units; the measurement's std if larger")
+    tolerance_percent: float | None = Field(default=None, gt=0, le=100,
+                                            description="accepted |error| in percent of the measured value")
+    confidence: float = Field(default=0.8, gt=0, lt=1, description="verification probability at which "
+                              "the chosen point is replicated rather than the surrogates improved")
+    shrink: float = Field(default=0.1, gt=0, lt=1, description="the intervals still shrink while a width "
+                          "falls by more than this fraction from one batch to the next")
+    warm_start: bool = Field(default=True, description="start from matching finished runs in the store")
+    seed: int = Field(default=0, ge=0, description="seed of the Latin hypercube and the candidate points")
+
+    def check(self, earlier, n_parameters, active):
+        if self.initial is not None and self.initial > self.budget:
+            raise ValueError(f"initial ({self.initial}) is more than the budget ({self.budget})")
+        return active
+
+
 class VerifyStage(StageConfig):
     kind: Literal["verify"]
     replicates: int = Field(default=3, ge=1)
@@ -120,8 +151,8 @@ class VerifyStage(StageConfig):
                                     "verification misses the measurement")
 
     def check(self, earlier, n_parameters, active):
-        if not any(s.kind == "box_behnken" for s in earlier):
-            raise ValueError("needs a box_behnken stage before it (its surface gives the point)")
+        if not any(s.kind in DESIGNS for s in earlier):
+            raise ValueError(f"needs a {' or '.join(DESIGNS)} stage before it (its surrogate gives the point)")
         return active
 
 
@@ -172,8 +203,8 @@ class AdviseStage(StageConfig):
         return active
 
 
-Stage = Annotated[Union[PlackettBurmanStage, SteepestAscentStage, BoxBehnkenStage, VerifyStage, LoopStage,
-                        AdviseStage],
+Stage = Annotated[Union[PlackettBurmanStage, SteepestAscentStage, BoxBehnkenStage, SequentialStage,
+                        VerifyStage, LoopStage, AdviseStage],
                   Field(discriminator="kind")]
 
 
@@ -182,6 +213,8 @@ class Engine(Strict):
     mpi_ranks: int = Field(default=1, ge=1)
     timeout_s: float = Field(default=3600, gt=0)
     jobs: int = Field(default=2, ge=1)
+    seed_set: int = Field(default=0, ge=0, le=10, description="another set of insertion seeds for every run "
+                          "(the same campaign repeated with other seeds; 0: the default set)")
     retries: int = Field(default=1, ge=0, le=5,
                          description="runs again with a new seed after a failure that a seed can cause")
     retry_on: list[str] = Field(default=["lost_particles", "crash", "not_settled", "funnel_jammed", "short_insertion"],

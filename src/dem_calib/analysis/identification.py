@@ -148,7 +148,8 @@ def family(surfaces: dict[str, ResponseSurface], measurements: dict[str, tuple],
            max_steps: int = 10000, seed: int = 0) -> Family:
     """Sample the parameters consistent with every measurement on the surrogate.
 
-    ``surfaces``: {label: ResponseSurface} fitted in coded units over the factors
+    ``surfaces``: {label: ResponseSurface, or a surrogate with
+    ``mean_and_latent_variance`` such as a Gaussian process} fitted in coded units over the factors
     ``names`` (any column order); ``measurements``: {label: (value, std) or (value, std, n)}
     in the response's units, ``std`` the standard error of the mean (or the std of n
     repeats when n is given; None for none); only measured labels are used. ``lows``,
@@ -188,6 +189,11 @@ def family(surfaces: dict[str, ResponseSurface], measurements: dict[str, tuple],
         value, std, n = _unpack(measurements[label])
         se = measurement_se(measurements[label])
         perm = [names.index(f) for f in s.names]
+        used[label] = {"value": float(value), "std": std, "n": n, "standard_error": se}
+        if not isinstance(s, ResponseSurface):        # a surrogate with its own variance (a GP)
+            extra = se ** 2 + (0.0 if replicates is None else seed_std.get(label, s.std_dev) ** 2 / replicates)
+            terms.append((perm, s, None, None, float(value), extra))
+            continue
         cov = np.asarray(s.ols.cov_params(), dtype=float)
         if s.ols.df_resid <= 0 or not np.all(np.isfinite(cov)):
             if se == 0:
@@ -201,7 +207,6 @@ def family(surfaces: dict[str, ResponseSurface], measurements: dict[str, tuple],
             sigma = seed_std.get(label, s.std_dev)
             extra += sigma ** 2 / replicates
         terms.append((perm, s.terms, s.params, cov, float(value), extra))
-        used[label] = {"value": float(value), "std": std, "n": n, "standard_error": se}
 
     def log_prob(x):
         x = np.atleast_2d(x)
@@ -211,10 +216,14 @@ def family(surfaces: dict[str, ResponseSurface], measurements: dict[str, tuple],
             return out
         xi, total = x[inside], 0.0
         for perm, t, params, cov, value, extra in terms:
-            exog = _exog(xi[:, perm], t)
-            var = extra + np.sum((exog @ cov) * exog, axis=1)
+            if params is None:
+                mean, var = t.mean_and_latent_variance(xi[:, perm])
+                var = extra + var
+            else:
+                exog = _exog(xi[:, perm], t)
+                mean, var = exog @ params, extra + np.sum((exog @ cov) * exog, axis=1)
             var = np.maximum(var, 1e-300)
-            total = total - 0.5 * ((exog @ params - value) ** 2 / var + np.log(2 * np.pi * var))
+            total = total - 0.5 * ((mean - value) ** 2 / var + np.log(2 * np.pi * var))
         out[inside] = total
         return out
 
@@ -253,7 +262,7 @@ def family(surfaces: dict[str, ResponseSurface], measurements: dict[str, tuple],
         "autocorr_time": dict(zip(names, map(float, tau))),
         "autocorr_reliable": _long_enough(sampler.iteration - burn, tau),
         "no_prediction_variance": no_variance,  # saturated fits: measurement error only
-        "noise": "measurement standard error^2 + surrogate prediction variance x'Cov x"
+        "noise": "measurement standard error^2 + surrogate prediction variance (x'Cov x, or a GP's)"
                  + ("" if replicates is None else f" + seed variance / {replicates}"),
     }
     return Family(

@@ -19,6 +19,7 @@ from ..measurements import case_label, case_of  # noqa: E402
 from .heap_plot import plot_heap_profile, plot_heap_side  # noqa: E402
 from ..responses.dump import read_dump  # noqa: E402
 from .loop_plot import residual_plot  # noqa: E402
+from .sequence_plot import sequence_plot  # noqa: E402
 from .verification_plot import verification_plot  # noqa: E402
 from .surface_plots import (contour_plot, normal_probability_plot, pareto_chart,  # noqa: E402
                             predicted_vs_actual, residuals_vs_run_order, surface_3d_plot)
@@ -115,9 +116,12 @@ def write_report(result) -> Path:
         for stage, steps in result.ascent.items():
             _frame_page(book, f"Steepest ascent {stage}", steps.rename(columns=_short))
         space, chosen = _chosen(result)
+        _sequence_pages(book, result)
         for (stage, case, response), surface in result.surfaces.items():
             unit = response_unit(result.campaign, case.partition("[")[0], response)
-            _anova_page(book, f"ANOVA {stage} {case}: {response}", surface, unit)
+            polynomial = hasattr(surface, "anova")        # else a Gaussian process: no ANOVA, no residual plots
+            if polynomial:
+                _anova_page(book, f"ANOVA {stage} {case}: {response}", surface, unit)
             pairs = list(itertools.combinations(surface.names, 2))
             tag = f"{stage}_{case}_{response}"
             ours = space is not None and tuple(space.names) == tuple(surface.names)
@@ -126,11 +130,11 @@ def write_report(result) -> Path:
                 surface, x, y, response=label, space=space if ours else None,
                 target=_measured(result.campaign, case, response), chosen=chosen if ours else None))
                 for x, y in pairs)
+            checks = (("predicted_vs_actual", lambda: predicted_vs_actual(surface, response)),
+                      ("normal_probability", lambda: normal_probability_plot(surface)),
+                      ("residuals_vs_run_order", lambda: residuals_vs_run_order(surface))) if polynomial else ()
             for kind, fig in (*contours, *((f"surface_3d_plot_{x}_{y}", surface_3d_plot(surface, x, y))
-                                           for x, y in pairs),
-                              ("predicted_vs_actual", predicted_vs_actual(surface, response)),
-                              ("normal_probability", normal_probability_plot(surface)),
-                              ("residuals_vs_run_order", residuals_vs_run_order(surface))):
+                                           for x, y in pairs), *((k, f()) for k, f in checks)):
                 book.save(fig, f"{tag}_{kind}")
         if result.loop:
             _loop_pages(book, result.loop)
@@ -357,6 +361,36 @@ def _runs_table(book: Book, result) -> None:
             ["left", "right"]
     sheet.table(header, rows, widths, size=6.5, align=align)
     sheet.close()
+
+
+def _sequence_pages(book: Book, result) -> None:
+    """Per sequential stage: its batches (what ran, why, what the surrogates said at the
+    point most likely to verify, the 95 % intervals) and the figure of the run sequence."""
+    from ..measurements import calibration_targets
+    from ..stages.common import target_label, target_tolerance
+    campaign = result.campaign
+    for stage, history in result.sequences.items():
+        config = next(s for i, s in enumerate(campaign.stages) if f"{i + 1}-{s.kind}" == stage)
+        targets = [(target_label(m), f"resp_{m.response}", m.value, target_tolerance(m, config))
+                   for m in calibration_targets(campaign)]
+        space = next(r.space for r in result.stages if r.name == stage)
+        sheet = Sheet(book, f"Sequential design {stage}: the run sequence", f"sequence_{stage}")
+        for _, h in history.iterrows():
+            sheet.para(f"batch {h['batch']}: {h['action']}, {h['runs']} runs so far: {h['why']}", size=7.5,
+                       bullet="-")
+            said = ", ".join(f"{label.rpartition('.')[2]} {fmt_pm(h[f'{label}.mean'], h[f'{label}.sd'])}"
+                             for label, *_ in targets if f"{label}.mean" in h and not missing(h[f"{label}.mean"]))
+            if said:
+                sheet.para(f"then at the candidate: {said} (surrogate sd), probability to verify "
+                           f"{h['p_verify']:.2f}{', verified' if h['verified'] else ''}; 95 %: " + "; ".join(
+                               f"{_short(n)} {fmt_interval((h[n + '.low'], h[n + '.high']))}" for n in space.names),
+                           size=7, indent=0.03)
+            if isinstance(h.get("stop"), str):
+                sheet.para(f"stopped: {h['stop']}", size=7.5, indent=0.03)
+        sheet.close()
+        runs = result.runs[result.runs.stage.str.split(" retry").str[0] == stage]
+        book.save(sequence_plot(history, runs, targets, list(space.names), space.lows, space.highs),
+                  f"sequence_{stage}")
 
 
 def _frame_page(book: Book, title: str, frame) -> None:

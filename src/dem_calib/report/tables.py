@@ -14,7 +14,8 @@ from .material import card_liggghts, material_card
 
 def write_tables(result) -> list[Path]:
     """runs.csv, screening_<stage>.csv (effects), ascent_<stage>.csv (path),
-    anova_<stage>_<response>.csv, family.csv (samples of the parameter sets consistent with
+    anova_<stage>_<response>.csv (surrogate_<stage>_<response>.json and sequence_<stage>.csv
+    for a sequential stage), family.csv (samples of the parameter sets consistent with
     the measurements), calibration.json, loop.json, advise.json, the material card
     (material.json, material.liggghts) and page 1's tables (parameters.csv,
     verification.csv) into the output folder."""
@@ -27,9 +28,15 @@ def write_tables(result) -> list[Path]:
             table.to_csv(written[-1], index=False)
     for (stage, case, response), surface in result.surfaces.items():
         slug = "" if "[" not in case else re.sub(r"[^A-Za-z0-9.=_-]+", "_", case).strip("_") + "_"
-        path = out / f"anova_{stage}_{slug}{response}.csv"
-        surface.anova.to_csv(path, index=False)
-        written.append(path)
+        if hasattr(surface, "anova"):
+            written.append(out / f"anova_{stage}_{slug}{response}.csv")
+            surface.anova.to_csv(written[-1], index=False)
+        else:                                   # a Gaussian process: its kernel and noise
+            written.append(out / f"surrogate_{stage}_{slug}{response}.json")
+            write_json(written[-1], surface.to_dict())
+    for stage, history in result.sequences.items():
+        written.append(out / f"sequence_{stage}.csv")
+        history.to_csv(written[-1], index=False)
     if result.family is not None:
         written.append(out / "family.csv")
         result.family.samples.to_csv(written[-1], index=False)

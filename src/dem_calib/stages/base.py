@@ -121,6 +121,11 @@ class CampaignResult:
         return {r.name: r.path for r in self._of(AscentResult) if r.path is not None}
 
     @property
+    def sequences(self) -> dict:
+        """{stage name: its batches} of the sequential stages (`history` of each)."""
+        return {r.name: r.history for r in self.stages if getattr(r, "history", None) is not None}
+
+    @property
     def calibration(self) -> dict:
         done = self._of(VerifyResult)
         return done[-1].calibration if done else {}

@@ -1,0 +1,318 @@
+"""Sequential design: each batch of runs placed where it teaches most about the joint
+solution of the measurements, on Gaussian-process surrogates that carry the seed noise
+(`analysis.sequential` has the maths).
+
+The stage starts from every matching finished run already in the store (warm start: the
+same test, settings, pair values and held parameters, whatever campaign or stage ran
+it; the keys taken are recorded in `<stage>_warm_start.json` so a resumed stage starts
+from the same runs) and a small Latin hypercube. Then, batch by batch:
+
+1. fit one surrogate per measurement to every run so far;
+2. the point most likely to verify (mean of `replicates` new runs within tolerance of
+   every measurement) is the candidate solution; once that probability reaches
+   `confidence`, the surrogates no longer limit it and the noise does: it is replicated
+   with verification seeds (a `verify` stage after this one finds those runs done);
+3. otherwise the batch goes where the plausibility-weighted surrogate variance is
+   largest (runs where the family is and the surrogates are unsure);
+4. stop when the candidate is verified and the 95 % intervals stopped shrinking, or at
+   the budget.
+
+Every decision depends only on finished runs and fixed seeds, so a killed stage resumes
+by replaying them from the store and proposes the same next points.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+
+from ..analysis import sequential as seq
+from ..analysis.gaussian_process import fit_gaussian_process
+from ..analysis.identification import measurement_se
+from ..build import build_run
+from ..doe.latin_hypercube import latin_hypercube
+from ..execution.store import RunStore, read_json, write_json
+from ..materials import prime_seed
+from ..measurements import calibration_targets, case_label, case_of, measurement_cases
+from .base import CampaignResult, DesignResult, Stage
+from .common import solve, target_label, target_scale, target_tolerance
+from .verify import VERIFY_SEED_BASE
+
+#: seed indices of the stage's exploring runs
+SEQUENTIAL_SEED_BASE = 60_000
+#: fewest finished runs of a measurement to fit its surrogate
+MIN_RUNS = 3
+
+
+@dataclass(frozen=True)
+class SequentialResult(DesignResult):
+    history: pd.DataFrame | None = None    # one row per batch: what was run and why
+    warm_start: int = 0                    # finished runs taken from the store
+
+
+class Sequential(Stage):
+    kind = "sequential"
+
+    def initial_design(self, space, warm_points: int = 0) -> np.ndarray:
+        k = len(space.names)
+        n = self.config.initial if self.config.initial is not None else max(2 * k - warm_points, 2)
+        return latin_hypercube(k, n, self.config.seed)
+
+    def preview(self, space):
+        coded = self.initial_design(space)
+        return coded, (f"sequential: a {len(coded)}-point Latin hypercube, then batches placed by "
+                       f"Gaussian-process surrogates, at most {self.config.budget} runs")
+
+    def run(self, runner, before: CampaignResult) -> SequentialResult:
+        return _Sequence(self, runner, before.space_now).run()
+
+
+class _Sequence:
+    """The state of one sequential stage while it runs."""
+
+    def __init__(self, stage: Sequential, runner, space):
+        self.stage, self.cfg, self.runner, self.space = stage, stage.config, runner, space
+        self.name, self.campaign, self.progress = stage.name, runner.campaign, runner.progress
+        self.targets = calibration_targets(self.campaign)
+        self.labels = [target_label(m) for m in self.targets]
+        self.measured = {target_label(m): (m.value, measurement_se((m.value, m.std, m.n))) for m in self.targets}
+        self.tolerance = {target_label(m): target_tolerance(m, self.cfg) for m in self.targets}
+        self.scale = {target_label(m): target_scale(m) for m in self.targets}
+        self.cases = measurement_cases(self.targets)
+        self.batch = max(1, self.campaign.engine.jobs // len(self.cases))
+        self.cols = [f"{n}_coded" for n in space.names]
+        self.frames, self.history, self.proposed = [], [], 0
+
+    # -- runs ---------------------------------------------------------------------------
+    def _run(self, coded: np.ndarray, seeds: list[int], points: list[int], replicates: list[int]):
+        table = pd.DataFrame(coded, columns=self.cols).assign(point=points, replicate=replicates)
+        self.frames.append(self.runner.run(self.name, table, seeds, self.space))
+
+    def explore(self, coded: np.ndarray):
+        n = len(coded)
+        ids = list(range(self.proposed, self.proposed + n))
+        self._run(coded, [SEQUENTIAL_SEED_BASE + i for i in ids], ids, [0] * n)
+        self.proposed += n
+
+    @property
+    def runs(self) -> pd.DataFrame:
+        return pd.concat(self.frames, ignore_index=True) if self.frames else pd.DataFrame()
+
+    def used(self) -> int:
+        runs = self.runs
+        return int(runs["key"].nunique()) if len(runs) else 0
+
+    # -- surrogates ---------------------------------------------------------------------
+    def data(self) -> pd.DataFrame:
+        frames = [f for f in (self.warm, self.runs) if len(f)]
+        runs = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
+        return runs[runs.status == "done"] if len(runs) else runs
+
+    def surrogates(self, data: pd.DataFrame) -> dict:
+        out = {}
+        for m, label in zip(self.targets, self.labels):
+            col = f"resp_{m.response}"
+            rows = data[(data.case == case_label(case_of(m)))] if len(data) else data
+            rows = rows[rows[col].notna()] if col in rows else rows.iloc[0:0]
+            if len(rows) >= MIN_RUNS:
+                out[label] = fit_gaussian_process(rows[self.cols].to_numpy(), rows[col].to_numpy(),
+                                                  self.space.names, seed=self.cfg.seed)
+        return out
+
+    def at(self, coded) -> tuple[int, dict]:
+        """Runs of this stage at a coded point: (count, mean per measurement)."""
+        runs = self.runs
+        if not len(runs):
+            return 0, {}
+        here = runs[np.all(np.isclose(runs[self.cols].to_numpy(), coded, atol=1e-9), axis=1)
+                    & (runs.status == "done")]
+        means, counts = {}, []
+        for m, label in zip(self.targets, self.labels):
+            vals = here[here.case == case_label(case_of(m))].get(f"resp_{m.response}", pd.Series(dtype=float)).dropna()
+            counts.append(len(vals))
+            if len(vals):
+                means[label] = float(vals.mean())
+        return min(counts), means
+
+    def verified(self, coded) -> bool:
+        n, means = self.at(coded)
+        return n >= self.cfg.replicates and len(means) == len(self.labels) and all(
+            abs(means[label] - self.measured[label][0]) <= self.tolerance[label] for label in self.labels)
+
+    # -- the sequence -------------------------------------------------------------------
+    def run(self) -> SequentialResult:
+        self.warm = warm_runs(self.runner, self.space, self.name, self.cases) if self.cfg.warm_start else pd.DataFrame()
+        if len(self.warm):
+            self.progress.log(f"{self.name}: starting from {len(self.warm)} finished runs in the store")
+        warm_points = len(self.warm.drop_duplicates(self.cols)) if len(self.warm) else 0
+        self.explore(self.stage.initial_design(self.space, warm_points))
+        self.record("start", "Latin hypercube" + (f" after {len(self.warm)} runs from the store" if len(self.warm) else ""))
+        k = len(self.space.names)
+        cand = seq.candidates(k, self.cfg.seed)
+        chosen, abandoned, widths, stop = None, [], None, None
+        while stop is None:
+            data = self.data()
+            surrogates = self.surrogates(data)
+            if len(surrogates) < len(self.labels):
+                stop = "too few finished runs to fit a surrogate of every measurement"
+                break
+            w = seq.weights(seq.log_plausibility(surrogates, self.measured, cand))
+            lo, hi = seq.intervals(cand, w, self.space.lows, self.space.highs)
+            points = np.unique(np.vstack([cand, data[self.cols].to_numpy()]), axis=0)
+            if chosen is not None:
+                n, _ = self.at(chosen)
+                p_now = self._p(surrogates, chosen)
+                if (n >= self.cfg.replicates and not self.verified(chosen)) or (n and p_now < self.cfg.confidence / 2):
+                    abandoned.append(chosen)
+                    chosen = None
+            if chosen is None:
+                p = self._p(surrogates, points)
+                for bad in abandoned:
+                    p[np.all(np.isclose(points, bad, atol=1e-9), axis=1)] = -1.0
+                chosen = points[int(np.argmax(p))]
+            p_chosen = self._p(surrogates, chosen)
+            n, means = self.at(chosen)
+            new_widths = hi - lo
+            shrinking = widths is None or bool(np.any(new_widths < (1 - self.cfg.shrink) * widths))
+            widths = new_widths
+            self.history[-1] |= self._state(surrogates, chosen, p_chosen, lo, hi)
+            if self.verified(chosen) and not shrinking:
+                stop = "verified, and the intervals stopped shrinking"
+            elif self.used() + len(self.cases) > self.cfg.budget:
+                stop = f"the budget of {self.cfg.budget} runs"
+            elif not self.verified(chosen) and (p_chosen >= self.cfg.confidence or n):
+                r = min(self.batch, self.cfg.replicates - n)
+                self._run(np.repeat(chosen[None, :], r, axis=0), [VERIFY_SEED_BASE + n + i for i in range(r)],
+                          [self._point_id(chosen)] * r, list(range(n, n + r)))
+                self.record("replicate", f"verification runs {n + 1}-{n + r} at the point most likely to "
+                            f"verify (probability {p_chosen:.2f}): the seed noise, not the surrogate, limits it")
+            else:
+                batch = seq.propose(surrogates, self.scale, cand, w, self.batch)
+                self.explore(cand[[i for i, _ in batch]])
+                self.record("explore", ("intervals still shrinking" if self.verified(chosen) else
+                                        f"verification probability {p_chosen:.2f} < {self.cfg.confidence}")
+                            + ": where the family is and the surrogates are unsure")
+        self.progress.log(f"{self.name}: stopped after {self.used()} runs: {stop}")
+        self.history[-1]["stop"] = stop
+        return self.result(surrogates if len(surrogates) == len(self.labels) else {}, chosen)
+
+    def _p(self, surrogates, coded) -> np.ndarray | float:
+        x = np.atleast_2d(coded)
+        p = seq.verification_probability(surrogates, self.tolerance, self.measured, x, self.cfg.replicates)
+        return p if np.ndim(coded) == 2 else float(p[0])
+
+    def _point_id(self, coded) -> int:
+        runs = self.runs
+        same = runs[np.all(np.isclose(runs[self.cols].to_numpy(), coded, atol=1e-9), axis=1)]
+        if len(same):
+            return int(same.point.iloc[0])
+        self.proposed += 1
+        return self.proposed - 1
+
+    def record(self, action: str, why: str):
+        self.history.append({"batch": len(self.history), "action": action, "why": why, "runs": self.used()})
+
+    def _state(self, surrogates, chosen, p, lo, hi) -> dict:
+        """What the surrogates said after a batch: the candidate point, its probability to
+        verify, the mean and sd of every measurement there, the 95 % intervals."""
+        out = {"p_verify": p, "verified": self.verified(chosen)}
+        out |= {f"{n}_coded": float(c) for n, c in zip(self.space.names, chosen)}
+        for label, s in surrogates.items():
+            mean, var = s.mean_and_latent_variance(chosen[None, :])
+            out |= {f"{label}.mean": float(mean[0]), f"{label}.sd": float(np.sqrt(var[0])),
+                    f"{label}.noise_sd": s.noise_std}
+        out |= {f"{n}.low": float(a) for n, a in zip(self.space.names, lo)}
+        out |= {f"{n}.high": float(b) for n, b in zip(self.space.names, hi)}
+        return out
+
+    def result(self, surrogates: dict, chosen) -> SequentialResult:
+        surfaces = {(self.name, case_label(case_of(m)), m.response): surrogates[label]
+                    for m, label in zip(self.targets, self.labels) if label in surrogates}
+        solution = solve(surfaces, self.campaign, self.name, self.space, _Quiet()) if surfaces else None
+        if solution is not None and chosen is not None:
+            solution = at_point(solution, surfaces, chosen, self.scale)
+            self.progress.log(f"{self.name}: chosen point (the most likely to verify) " + ", ".join(
+                f"{n}={v:.4g}" for n, v in zip(self.space.names, self.space.actual(chosen))))
+        return SequentialResult(self.name, self.runs, self.space, surfaces, solution,
+                                history=pd.DataFrame(self.history), warm_start=len(self.warm))
+
+
+class _Quiet:
+    """A progress that keeps the solver's messages about its own point to itself."""
+    def log(self, message: str):
+        pass
+
+
+RULE = ("The point most likely to verify: the largest probability, on the Gaussian-process "
+        "surrogates, that the mean of the verification runs lies within tolerance of every measurement.")
+
+
+def at_point(solution, surfaces: dict, coded, scales: dict):
+    """The solver's solution (its solution set and reachability) with the point the
+    sequence chose, and the predictions there; `scales` by target label."""
+    coded = np.asarray(coded, dtype=float)
+    if hasattr(solution, "targets"):          # several measurements, in the solver's order
+        by_label = dict(zip(solution.targets, surfaces.values()))
+        predicted = {r: float(s.predict(coded)[0]) for r, s in by_label.items()}
+        intervals = {r: tuple(float(b[0]) for b in s.prediction_interval(coded)) for r, s in by_label.items()}
+        z = {r: (predicted[r] - t) / scales[r] for r, t in solution.targets.items()}
+        return dataclasses.replace(solution, point=coded, predicted=predicted, intervals=intervals,
+                                   standardized_errors=z, objective=float(sum(v ** 2 for v in z.values())),
+                                   rule="most_probable", rule_description=RULE)
+    s = next(iter(surfaces.values()))
+    lo, hi = s.prediction_interval(coded)
+    return dataclasses.replace(solution, point=coded, predicted=float(s.predict(coded)[0]),
+                               interval=(float(lo[0]), float(hi[0])), gradient=s.gradient(coded),
+                               rule="most_probable", rule_description=RULE)
+
+
+def warm_runs(runner, space, name: str, cases) -> pd.DataFrame:
+    """Finished runs in the store that this stage could have made itself: a spec whose
+    deck, rebuilt from its parameter values and seed for one of `cases`, has the same key
+    (so the test, settings, materials, fixed pairs and held parameters all match) and
+    whose active values lie inside the box. Taken once, at the stage's first start; the
+    keys are kept in `<name>_warm_start.json` (with the campaign's name) for a resume."""
+    path = runner.out / f"{name}_warm_start.json"
+    kept = read_json(path)
+    if kept and kept.get("campaign") != runner.campaign.name:    # another campaign's start
+        kept = None
+    store = RunStore(runner.out)
+    keys = kept["keys"] if kept else None
+    rows = []
+    for spec in store.specs() if keys is None else filter(None, (read_json(store.path(k) / "spec.json") for k in keys)):
+        row = _warm_row(runner, space, spec, cases, store)
+        if row is not None:
+            rows.append(row)
+    if kept is None:
+        write_json(path, {"campaign": runner.campaign.name, "keys": [r["key"] for r in rows]})
+    return pd.DataFrame(rows)
+
+
+def _warm_row(runner, space, spec: dict, cases, store) -> dict | None:
+    values = (spec.get("labels") or {}).get("values") or {}
+    if set(values) != set(space.names) | set(space.fixed) or any(
+            not np.isclose(values[n], v, rtol=1e-9) for n, v in space.fixed.items()):
+        return None
+    coded = [(values[n] - (lo + hi) / 2) / ((hi - lo) / 2) for n, lo, hi in zip(space.names, space.lows, space.highs)]
+    if any(abs(c) > 1 + 1e-9 for c in coded):
+        return None
+    index = (int(spec["seed"]) - 10_007) // 900
+    if prime_seed(3 * index) != spec["seed"]:
+        return None
+    record = store.record(spec["key"])
+    if record is None or record.get("state") != "done":
+        return None
+    for test, conditions in cases:
+        if spec["test"] != test:
+            continue
+        rebuilt = build_run(runner.campaign, test, values, index, runner.version,
+                            settings_override=dict(conditions) or None)
+        if rebuilt.key == spec["key"]:
+            return ({"stage": f"{spec.get('labels', {}).get('stage')} (store)", "test": test,
+                     "case": case_label((test, conditions)), "status": "done", "key": spec["key"],
+                     "reused": True} | {f"{n}_coded": c for n, c in zip(space.names, coded)}
+                    | {f"resp_{k}": v for k, v in record["responses"].items()})
+    return None

@@ -19,7 +19,9 @@ More targets: `--target TEST:RESPONSE:MEASURED:SIGMA`, repeated. Each parameter 
 every test of the targets once (seed index `--seed-base` + a running counter, folder
 DIR/runs/NNNN). The measured values are GrainLearning's observations; their standard
 deviations weigh them (`inv_obs_weight`) and set the default `sigma_tol`: the IBF stops once
-its annealed likelihood is no wider than the measurements' uncertainty.
+its annealed likelihood is no wider than the measurements' uncertainty. The filter's settings
+are those of GrainLearning's DEM tutorials: effective sample size target 0.3, new parameter
+sets drawn from a Bayesian Gaussian mixture of at most 2 full-covariance components.
 
 A failed run (non-zero exit, no JSON, or no finite reading) is counted and its parameter set
 gets a stand-in reading so far off that its likelihood, hence its posterior weight, is zero:
@@ -55,7 +57,8 @@ FAR = 1.0e9
 
 @dataclass(frozen=True)
 class Target:
-    """A measured response of a bench test: value and standard deviation (SI units)."""
+    """A measured response of a bench test: value and standard deviation, in the units dem-calib
+    reports the response in."""
     test: str
     response: str
     measured: float
@@ -96,12 +99,13 @@ def check_target(t: Target) -> Target:
 
 
 def parse_args(argv=None) -> argparse.Namespace:
+    """The command line, checked; the --test/--response/--measured/--sigma group becomes a target."""
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--campaign", required=True, help="campaign YAML passed to dem-calib simulate")
     p.add_argument("--dem-calib", default="dem-calib", help="the dem-calib executable (product's venv)")
     p.add_argument("--dry-simulator", metavar="CMD", default=None,
                    help="command replacing 'DEM_CALIB simulate', taking the same arguments (tests)")
-    p.add_argument("--test", help="bench test of the one target given by --test/--response/--measured/--sigma")
+    p.add_argument("--test", help="bench test of a target given by --test/--response/--measured/--sigma")
     p.add_argument("--response")
     p.add_argument("--measured", type=float)
     p.add_argument("--sigma", type=float, help="standard deviation of the measured value")
@@ -111,11 +115,11 @@ def parse_args(argv=None) -> argparse.Namespace:
                    metavar="NAME:LOW:HIGH", help="parameter and its range (repeatable)")
     p.add_argument("--samples-per-iteration", type=int, required=True)
     p.add_argument("--max-iterations", type=int, default=10)
-    p.add_argument("--ess-target", type=float, default=0.3, help="GrainLearning's target effective sample size")
+    p.add_argument("--ess-target", type=float, default=0.3, help="target effective sample size (fraction)")
     p.add_argument("--sigma-tol", type=float, default=None,
                    help="stop when the normalized sigma falls below this (default: the measurements' "
                         "geometric mean of (sigma/measured)^2)")
-    p.add_argument("--components", type=int, default=1, help="Gaussian mixture components (max)")
+    p.add_argument("--components", type=int, default=2, help="Gaussian mixture components (max)")
     p.add_argument("--seed-base", type=int, default=0, help="seed index of the first run")
     p.add_argument("--jobs", type=int, default=1, help="runs at once")
     p.add_argument("--out", required=True, help="folder for runs/, runs.csv and summary.json")
@@ -134,6 +138,8 @@ def parse_args(argv=None) -> argparse.Namespace:
         p.error("a target (test, response) is given twice")
     if len({name for name, _, _ in args.param}) < len(args.param):
         p.error("a --param is given twice")
+    if any(Path(args.out, "runs").glob("*")):
+        p.error(f"{args.out}/runs holds earlier runs (dem-calib would reuse them); give a fresh --out")
     if args.samples_per_iteration < 2 or args.max_iterations < 1 or args.jobs < 1:
         p.error("--samples-per-iteration >= 2, --max-iterations >= 1 and --jobs >= 1")
     return args
@@ -151,7 +157,7 @@ def run_simulate(command: list[str], campaign: str, test: str, values: dict, see
     except OSError as exc:
         return None, f"cannot start {argv[0]}: {exc}"
     try:
-        result = json.loads(proc.stdout[proc.stdout.index("{"):])
+        result, _ = json.JSONDecoder().raw_decode(proc.stdout[proc.stdout.index("{"):])
     except ValueError:                       # no JSON: bad input (exit 2) or a crash
         lines = (proc.stderr or proc.stdout).strip().splitlines()
         return None, f"exit {proc.returncode}: " + (lines[-1] if lines else "no output")
@@ -242,6 +248,26 @@ def write_runs(path: Path, rows: list[dict], names: list[str], targets: list[Tar
         writer.writerows(rows)
 
 
+def calibrate(calib: BayesianCalibration, max_iterations: int):
+    """BayesianCalibration.run(), keeping the last evaluated parameter sets and their posterior
+    weights -> (converged, error or None, (param_data, weights) or None, iterations)."""
+    converged, error, last, iterations = False, None, None, 0
+    try:
+        with contextlib.redirect_stdout(sys.stderr):         # GrainLearning prints progress
+            for _ in range(max_iterations):
+                converged = calib.run_one_iteration()
+                last, iterations = (calib.system.param_data.copy(), calib.inference.posterior), iterations + 1
+                if converged:
+                    break
+    except Exception as exc:     # every run of an iteration failed, or GrainLearning's resampling did
+        error = f"{type(exc).__name__}: {exc}"
+        print(f"calibration stopped: {error}", file=sys.stderr)
+        post = calib.inference.posterior
+        if calib.system.sim_data is not None and post is not None and (last is None or post is not last[1]):
+            last, iterations = (calib.system.param_data.copy(), post), iterations + 1   # inference done
+    return converged, error, last, iterations
+
+
 def main(argv=None) -> int:
     args = parse_args(argv)
     start = time.monotonic()
@@ -269,29 +295,19 @@ def main(argv=None) -> int:
         },
         "inference": {
             "Bayes_filter": {"ess_target": args.ess_target},
-            "sampling": {"max_num_components": args.components, "random_state": args.seed_base % 2**32},
+            "sampling": {"max_num_components": args.components, "covariance_type": "full", "n_init": 1,
+                         "random_state": args.seed_base % 2**32},     # as GrainLearning's DEM tutorials
         },
         "save_fig": -1,
     })
 
-    # BayesianCalibration.run(), keeping the state of the last finished iteration
-    converged, error, last = False, None, None
-    try:
-        with contextlib.redirect_stdout(sys.stderr):         # GrainLearning prints progress
-            for _ in range(args.max_iterations):
-                converged = calib.run_one_iteration()
-                last = (calib.system.param_data.copy(), calib.inference.posterior.copy())
-                if converged:
-                    break
-    except Exception as exc:                                 # e.g. every run of an iteration failed
-        error = f"{type(exc).__name__}: {exc}"
-        print(f"calibration stopped: {error}", file=sys.stderr)
+    converged, error, last, iterations = calibrate(calib, args.max_iterations)
 
     summary = {"method": "grainlearning", "runs": len(simulations.rows),
                "failed": sum(r["status"] != "done" for r in simulations.rows),
-               "iterations": len(calib.inference.sigma_list), "converged": converged,
+               "iterations": iterations, "converged": converged,
                "best": None, "mean": None, "intervals": None,
-               "sigma": float(calib.system.sigma_max) if last else None, "sigma_tol": sigma_tol}
+               "sigma": float(np.ravel(calib.system.sigma_max)[0]) if last else None, "sigma_tol": sigma_tol}
     if last:
         params, weights = last
         summary["best"] = dict(zip(names, map(float, params[np.argmax(weights)])))   # most probable

@@ -312,7 +312,9 @@ def _runs_summary(sheet: Sheet, runs, failed: int) -> None:
         sheet.para("No runs.")
         return
     per_stage = ", ".join(f"{n} {stage}" for stage, n in runs.stage.value_counts(sort=False).items())
-    text = f"{len(runs)} LIGGGHTS runs ({per_stage}); {len(runs) - failed} used, {failed} failed."
+    unique = runs.key.nunique() if "key" in runs else len(runs)
+    shared = f"; {len(runs) - unique} of them counted by two stages (one run, reused)" if unique < len(runs) else ""
+    text = f"{unique} LIGGGHTS runs ({per_stage}{shared}); {len(runs) - failed} used, {failed} failed."
     retried = runs[runs.retried_after.notna()] if "retried_after" in runs else runs.iloc[0:0]
     if len(retried):
         text += (f" Run again with a new seed after a failure: {len(retried)} ("

@@ -123,12 +123,13 @@ class _Sequence:
         return out
 
     def at(self, coded) -> tuple[int, dict]:
-        """Runs of this stage at a coded point: (count, mean per measurement)."""
+        """The verification runs of this stage at a coded point (replicate >= 1, the seeds
+        a verify stage uses): (count, mean per measurement)."""
         runs = self.runs
         if not len(runs):
             return 0, {}
         here = runs[np.all(np.isclose(runs[self.cols].to_numpy(), coded, atol=1e-9), axis=1)
-                    & (runs.status == "done")]
+                    & (runs.status == "done") & (runs.replicate >= 1)]
         means, counts = {}, []
         for m, label in zip(self.targets, self.labels):
             vals = here[here.case == case_label(case_of(m))].get(f"resp_{m.response}", pd.Series(dtype=float)).dropna()
@@ -186,7 +187,7 @@ class _Sequence:
             elif not self.verified(chosen) and (p_chosen >= self.cfg.confidence or n):
                 r = min(self.batch, self.cfg.replicates - n)
                 self._run(np.repeat(chosen[None, :], r, axis=0), [VERIFY_SEED_BASE + n + i for i in range(r)],
-                          [self._point_id(chosen)] * r, list(range(n, n + r)))
+                          [self._point_id(chosen)] * r, list(range(n + 1, n + r + 1)))
                 self.record("replicate", f"verification runs {n + 1}-{n + r} at the point most likely to "
                             f"verify (probability {p_chosen:.2f}): the seed noise, not the surrogate, limits it")
             else:

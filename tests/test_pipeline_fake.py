@@ -254,6 +254,28 @@ def test_loop_recalibrates_with_the_missing_cohesion(tmp_path):
     assert again == []                                                        # every run reused
 
 
+def test_loop_recalibrates_on_gaussian_processes_from_a_latin_hypercube(tmp_path):
+    """The same hidden cohesion, recalibrated on the sequential stage's surrogates: a
+    6-point Latin hypercube in the extended space instead of the 13-point Box-Behnken."""
+    truth_cohesion = 40_000
+    angles = {n: fake_angle(0.75, 0.5) + fake_cohesion_deg(truth_cohesion, n) for n in (1500, 1000)}
+    text = CAMPAIGN.replace("cohesion: 50000", "cohesion: 0").replace(
+        "  - {test: funnel, response: angle_of_repose, value: 38.0, std: 1.0, n: 20}\n",
+        f"  - {{test: funnel, response: angle_of_repose, value: {angles[1500]:.4f}, std: 1.0, n: 20}}\n"
+        f"  - {{test: funnel, response: angle_of_repose, value: {angles[1000]:.4f}, std: 1.0, n: 20, "
+        "n_particles: 1000}\n").replace(
+        "{kind: verify, replicates: 2, tolerance: 1.0}", "{kind: verify, replicates: 2, tolerance: 1.0}\n"
+        "  - {kind: loop, replicates: 6, candidates: [cohesion], recalibration: gaussian_process}")
+    result = _run(load_campaign(write_campaign(tmp_path, text)), tmp_path / "out",
+                  functools.partial(fake_liggghts_run, cohesive=True))
+    loop = result.loop
+    assert loop["chosen"] == "cohesion" and loop["recalibration"]["design_points"] == 6
+    assert all(s["noise_std"] is not None for s in loop["recalibration"]["surfaces"].values())
+    assert loop["parameters_after"]["soil-soil.cohesion"] == pytest.approx(truth_cohesion, rel=0.15)
+    assert loop["misfit_after"]["p"] > 0.05
+    write_report(result)
+
+
 def test_calibration_reports_the_family_and_its_intervals(tmp_path):
     """One heap angle for three parameters: the fake's angle is 20 + 15 mu + 12 mu_r, so the
     family is the plane of that angle and restitution is free. Every parameter gets a 95 %

@@ -165,6 +165,10 @@ class LoopStage(StageConfig):
     candidates: list[str] | None = Field(default=None, description="effect names; default every one that applies")
     steps: int = Field(default=4, ge=1, le=8, description="checks of the recalibration: its solution, then "
                                                          "Gauss-Newton corrective steps while the misfit is significant")
+    recalibration: Literal["box_behnken", "gaussian_process"] = Field(
+        default="box_behnken", description="the recalibration's design and surrogates: a Box-Behnken (a central "
+        "composite for 2 factors) with quadratic surfaces, or a Latin hypercube of 2 points per factor with the "
+        "sequential stage's Gaussian processes; every earlier run inside the space is reused either way")
 
     def check(self, earlier, n_parameters, active):
         if not any(s.kind == "verify" for s in earlier):

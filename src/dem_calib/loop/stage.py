@@ -6,7 +6,8 @@
    every candidate effect (same seeds as step 1), and score each candidate by the misfit a
    bounded Gauss-Newton step explains with the declared parameters free to move too.
 4. Add the winner and recalibrate with its parameter among the factors: a quadratic design
-   in the extended space, surfaces fitted to it and to every earlier run that lies in that
+   in the extended space (or a Latin hypercube, `recalibration: gaussian_process`),
+   surfaces (or Gaussian processes) fitted to it and to every earlier run that lies in that
    space, all measurements solved jointly; check by simulation with fresh seeds (with
    corrective Gauss-Newton steps while the misfit stays significant), and report the error
    before and after, on the calibration and the held-out measurements.
@@ -19,11 +20,13 @@ import pandas as pd
 
 from scipy.optimize import lsq_linear
 
+from ..analysis.gaussian_process import fit_gaussian_process
 from ..analysis.response_surface import fit_response_surface
 from ..analysis.target import solve_targets
 from ..doe.box_behnken import box_behnken
 from ..doe.central_composite import central_composite
 from ..doe.coding import to_coded
+from ..doe.latin_hypercube import latin_hypercube
 from ..measurements import calibration_targets, case_label, case_of, measurement_cases
 from ..runner import Job
 from ..space import FactorSpace
@@ -50,10 +53,13 @@ MIN_EFFECT_Z = 2.0
 MIN_EFFECT_OF_SIGMA = 0.1
 
 
-def extended_design(k: int) -> np.ndarray:
-    """Coded quadratic design for k factors: Box-Behnken with one centre point (k >= 3),
-    the face-centred central composite (k = 2), three levels (k = 1). One centre point is
-    enough: earlier runs near the calibrated point add replicates."""
+def extended_design(k: int, recalibration: str = "box_behnken") -> np.ndarray:
+    """Coded design for k factors: for quadratic surfaces Box-Behnken with one centre point
+    (k >= 3), the face-centred central composite (k = 2), three levels (k = 1); one centre
+    point is enough, earlier runs near the calibrated point add replicates. For Gaussian
+    processes a Latin hypercube of 2 k points."""
+    if recalibration == "gaussian_process":
+        return latin_hypercube(k, 2 * k)
     if k >= 3:
         return box_behnken(k, 1)
     return central_composite(2, 1) if k == 2 else np.array([[-1.0], [0.0], [1.0]])
@@ -222,7 +228,8 @@ class Loop:
         coded = pd.DataFrame(to_coded(pool[names].to_numpy(float), space.lows, space.highs), columns=names,
                              index=pool.index)
         inside = (coded.abs() <= 1 + 1e-6).all(axis=1)
-        need = (len(names) + 1) * (len(names) + 2) // 2 + 2
+        gp = self.stage.recalibration == "gaussian_process"
+        need = len(names) + 2 if gp else (len(names) + 1) * (len(names) + 2) // 2 + 2
         surfaces = {}
         for i, m in enumerate(self.measurements):
             col = f"resp_{m.response}"
@@ -231,7 +238,8 @@ class Loop:
             at = inside & (pool.case == case_label(case_of(m))) & pool[col].notna()
             y = pool.loc[at, col].to_numpy()
             if len(y) >= need and np.ptp(y) > 0:     # a reading no factor moves has no surface
-                surfaces[i] = fit_response_surface(coded[at], y, "quadratic", names)
+                surfaces[i] = (fit_gaussian_process(coded[at].to_numpy(), y, names) if gp
+                               else fit_response_surface(coded[at], y, "quadratic", names))
         return surfaces
 
     def recalibrate(self, cand, moving: list[str], sigma0: np.ndarray, before) -> dict:
@@ -255,7 +263,7 @@ class Loop:
         x = np.zeros(0)
         if names:
             fit_cases = measurement_cases([m for m in self.measurements if not m.held_out])
-            design = extended_design(len(names))
+            design = extended_design(len(names), self.stage.recalibration)
             jobs = []
             for i, c in enumerate(design):
                 values = self.theta | dict(zip(names, space.actual(c)))
@@ -265,7 +273,9 @@ class Loop:
             self.frames.append(self.runner.run_jobs(self.name, jobs))
             surfaces = self.fit_surfaces(cand, space)
             out |= {"design_points": len(design), "intervals": self.intervals(surfaces, space),
-                    "surfaces": {self._label(i): {"runs": len(s.y), "r2": s.r2, "pred_r2": s.pred_r2}
+                    "surfaces": {self._label(i): {"runs": len(s.y), "r2": getattr(s, "r2", None),
+                                                  "pred_r2": getattr(s, "pred_r2", None),
+                                                  "noise_std": getattr(s, "noise_std", None)}
                                  for i, s in surfaces.items()}}
             if surfaces:
                 sol = solve_targets({self._label(i): s for i, s in surfaces.items()},

@@ -470,7 +470,9 @@ def _loop_pages(book: Book, loop: dict) -> None:
         lines += ["", f"recalibrated with {loop['chosen']} among the factors: "
                   + ", ".join(f"{n} {lo:g}..{hi:g}" for n, (lo, hi) in recal["factors"].items())
                   + f"; {recal.get('design_points', 0)} design points"]
-        lines += [f"  surface {k}: {v['runs']} runs, R2 {v['r2']:.3f}" for k, v in recal.get("surfaces", {}).items()]
+        lines += [f"  surface {k}: {v['runs']} runs, " + (f"R2 {v['r2']:.3f}" if v.get("r2") is not None else
+                                                       f"Gaussian process, noise sd {v['noise_std']:.3g}")
+              for k, v in recal.get("surfaces", {}).items()]
         lines += [f"  check {h['step']}: chi2 = {h['misfit']['statistic']:.2f} on {h['misfit']['df']} df, "
                   f"p = {h['misfit']['p']:.3g}" for h in loop["steps"]]
     lines += ["", "parameters before -> after:"]

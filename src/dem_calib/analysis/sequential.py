@@ -11,7 +11,8 @@ the same runs always give the same proposals.
 * intervals: 95 % intervals per factor of the candidates weighted by plausibility (a
   cheap stand-in for the family, good enough to see whether it still shrinks).
 * verification probability: the chance that the mean of r new runs at x lies within the
-  tolerance of every measurement (surrogate variance plus seed noise / r).
+  tolerance of every measurement (surrogate variance plus seed noise / r); at most
+  `noise_limit`, its value where the surrogates have no doubt.
 * proposals: a batch chosen one point at a time, each the run that most reduces the
   surrogates' variance integrated over the candidates weighted by plausibility (summed
   over measurements in units of their scales: the uncertainty of the joint solution);
@@ -77,6 +78,13 @@ def verification_probability(surrogates: dict, tolerances: dict, measured: dict,
         sd = np.sqrt(var + s.noise_std ** 2 / replicates)
         p *= stats.norm.cdf((value + tol - mean) / sd) - stats.norm.cdf((value - tol - mean) / sd)
     return p
+
+
+def noise_limit(surrogates: dict, tolerances: dict, replicates: int) -> float:
+    """The verification probability at a point the surrogates knew exactly to hit every
+    measurement: what the seed noise alone allows `replicates` runs."""
+    return float(np.prod([2 * stats.norm.cdf(tolerances[label] * np.sqrt(replicates) / s.noise_std) - 1
+                          for label, s in surrogates.items()]))
 
 
 def propose(surrogates: dict, scales: dict, x: np.ndarray, w: np.ndarray, n: int,

@@ -10,8 +10,10 @@ from the same runs) and a small Latin hypercube. Then, batch by batch:
 1. fit one surrogate per measurement to every run so far;
 2. the point most likely to verify (mean of `replicates` new runs within tolerance of
    every measurement) is the candidate solution; once that probability reaches
-   `confidence`, the surrogates no longer limit it and the noise does: it is replicated
-   with verification seeds (a `verify` stage after this one finds those runs done);
+   `confidence` times the most the seed noise allows (the probability at a point the
+   surrogates knew exactly), the surrogates no longer limit it and the noise does: it is
+   replicated with verification seeds (a `verify` stage after this one finds those runs
+   done); a candidate whose verification runs miss is dropped for the next best;
 3. otherwise the batch goes where the plausibility-weighted surrogate variance is
    largest (runs where the family is and the surrogates are unsure);
 4. stop when the candidate is verified and the 95 % intervals stopped shrinking, or at
@@ -163,11 +165,15 @@ class _Sequence:
             w = seq.weights(seq.log_plausibility(surrogates, self.measured, cand))
             lo, hi = seq.intervals(cand, w, self.space.lows, self.space.highs)
             points = np.unique(np.vstack([cand, data[self.cols].to_numpy()]), axis=0)
-            if chosen is not None:
+            # what the noise alone allows: the probability that r runs at the right point verify
+            limit = seq.noise_limit(surrogates, self.tolerance, self.cfg.replicates)
+            if chosen is not None:            # kept while its verification runs go on and look good
                 n, _ = self.at(chosen)
-                p_now = self._p(surrogates, chosen)
-                if (n >= self.cfg.replicates and not self.verified(chosen)) or (n and p_now < self.cfg.confidence / 2):
+                failed = n > 0 and ((n >= self.cfg.replicates and not self.verified(chosen))
+                                    or self._p(surrogates, chosen) < self.cfg.confidence * limit / 2)
+                if failed:
                     abandoned.append(chosen)
+                if failed or n == 0:
                     chosen = None
             if chosen is None:
                 p = self._p(surrogates, points)
@@ -184,7 +190,7 @@ class _Sequence:
                 stop = "verified, and the intervals stopped shrinking"
             elif self.used() + len(self.cases) > self.cfg.budget:
                 stop = f"the budget of {self.cfg.budget} runs"
-            elif not self.verified(chosen) and (p_chosen >= self.cfg.confidence or n):
+            elif not self.verified(chosen) and (p_chosen >= self.cfg.confidence * limit or n):
                 r = min(self.batch, self.cfg.replicates - n)
                 self._run(np.repeat(chosen[None, :], r, axis=0), [VERIFY_SEED_BASE + n + i for i in range(r)],
                           [self._point_id(chosen)] * r, list(range(n + 1, n + r + 1)))
@@ -194,8 +200,13 @@ class _Sequence:
                 batch = seq.propose(surrogates, self.scale, cand, w, self.batch)
                 self.explore(cand[[i for i, _ in batch]])
                 self.record("explore", ("intervals still shrinking" if self.verified(chosen) else
-                                        f"verification probability {p_chosen:.2f} < {self.cfg.confidence}")
+                                        f"verification probability {p_chosen:.2f} < {self.cfg.confidence} x "
+                                        f"{limit:.2f} (the most the noise allows)")
                             + ": where the family is and the surrogates are unsure")
+        if stop != "too few finished runs to fit a surrogate of every measurement" and limit < 0.9:
+            self.progress.log(f"{self.name}: with this seed noise {self.cfg.replicates} verification runs at the "
+                              f"right point meet every tolerance only {100 * limit:.0f} % of the time; more "
+                              "replicates would make the verification surer")
         self.progress.log(f"{self.name}: stopped after {self.used()} runs: {stop}")
         self.history[-1]["stop"] = stop
         return self.result(surrogates if len(surrogates) == len(self.labels) else {}, chosen)

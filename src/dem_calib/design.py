@@ -36,7 +36,7 @@ def stage_designs(campaign) -> list[StageDesign]:
         preview = stage.preview(space) if first is None else None
         if preview is not None:
             coded, what = preview
-            replicates = stage.config.replicates
+            replicates = stage.design_replicates
             table = design_runs(coded, space, replicates)
             first = stage.name
             out.append(StageDesign(stage.name, table, f"{what} x {replicates} seed replicates = {len(table)} "

@@ -287,7 +287,8 @@ def _solution_sentences(sheet: Sheet, c, cal: dict) -> None:
     unit = response_unit(c, first["test"], first["response"]) if first else "1"
     lines = []
     if cal.get("predicted") is not None:
-        lines.append(f"The response surface predicts {fmt(cal['predicted'], unit, True)} at the calibrated values "
+        model = "Gaussian-process surrogate" if cal.get("rule") == "most_probable" else "response surface"
+        lines.append(f"The {model} predicts {fmt(cal['predicted'], unit, True)} at the calibrated values "
                      f"(95 % prediction interval {fmt_interval(cal.get('prediction_interval'), unit)}); the target is "
                      + ("reachable" if cal.get("reachable") else "NOT reachable") + " within the ranges searched.")
     lines.append(f"How the point was chosen: {cal['rule_description']}")

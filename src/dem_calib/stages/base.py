@@ -161,6 +161,11 @@ class Stage:
         self.config, self.index = config, index
         self.name = f"{index + 1}-{config.kind}"
 
+    @property
+    def design_replicates(self) -> int:
+        """Seed replicates of every point of the previewed design."""
+        return getattr(self.config, "replicates", 1)
+
     def not_ready(self, before: CampaignResult) -> str | None:
         """Why this stage cannot run on what the stages before it produced, or None."""
         return None

@@ -63,10 +63,12 @@ class Sequential(Stage):
         n = self.config.initial if self.config.initial is not None else max(2 * k - warm_points, 2)
         return latin_hypercube(k, n, self.config.seed)
 
+    design_replicates = 1      # its `replicates` are the chosen point's verification runs
+
     def preview(self, space):
         coded = self.initial_design(space)
-        return coded, (f"sequential: a {len(coded)}-point Latin hypercube, then batches placed by "
-                       f"Gaussian-process surrogates, at most {self.config.budget} runs")
+        return coded, (f"sequential (then batches placed by Gaussian-process surrogates, at most "
+                       f"{self.config.budget} runs in all): its start, a {len(coded)}-point Latin hypercube")
 
     def run(self, runner, before: CampaignResult) -> SequentialResult:
         return _Sequence(self, runner, before.space_now).run()

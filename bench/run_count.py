@@ -71,7 +71,8 @@ def campaign_route(folder: Path, source: Path, seed_set: int) -> dict:
     (folder / "run.log").write_text(done.stderr)
     runs = pd.read_csv(folder / "out" / "runs.csv")
     cal = json.loads((folder / "out" / "calibration.json").read_text())
-    return {"runs": int(runs.key.nunique()), "failed": int((runs.drop_duplicates("key").status != "done").sum()),
+    made = [d for d in (folder / "out" / "runs").iterdir() if not d.name.startswith(".")]   # retries included
+    return {"runs": len(made), "failed": int((runs.drop_duplicates("key").status != "done").sum()),
             "wall_s": wall, "verified": bool(cal["met"]),
             "parameters": {n: p["value"] for n, p in cal["parameters"].items()},
             "width_fraction": {n: p.get("width_fraction") for n, p in cal["parameters"].items()},

@@ -6,6 +6,7 @@ its decisions and proposes the same points."""
 
 import functools
 import shutil
+import types
 
 import numpy as np
 import pandas as pd
@@ -17,11 +18,14 @@ from dem_calib.analysis import sequential as seq
 from dem_calib.analysis.gaussian_process import fit_gaussian_process
 from dem_calib.analysis.identification import family
 from dem_calib.config import load_campaign
+from dem_calib.measurements import calibration_targets, measurement_cases
 from dem_calib.execution.local import LocalExecutor
 from dem_calib.pipeline import run_campaign
 from dem_calib.progress import Progress
 from dem_calib.report.pdf import write_report
 from dem_calib.report.tables import write_tables
+from dem_calib.space import FactorSpace
+from dem_calib.stages.sequential import warm_runs
 from fake_liggghts import FakeLauncher, fake_angle, fake_liggghts_run
 
 NAMES = ["a", "b"]
@@ -138,10 +142,16 @@ def _run(campaign, out, calls):
                         launcher=FakeLauncher(functools.partial(fake_liggghts_run, calls=calls)))
 
 
-def test_sequential_stage_verifies_in_fewer_runs_and_verify_reuses_its_replicates(tmp_path):
-    campaign = _campaign(tmp_path)
-    calls = []
-    result = _run(campaign, tmp_path / "out", calls)
+@pytest.fixture(scope="module")
+def whole(tmp_path_factory):
+    """The sequential campaign run once on the fake: (campaign, folder, result, runs made)."""
+    folder = tmp_path_factory.mktemp("whole")
+    campaign, calls = _campaign(folder), []
+    return campaign, folder, _run(campaign, folder / "out", calls), calls
+
+
+def test_sequential_stage_verifies_in_fewer_runs_and_verify_reuses_its_replicates(whole):
+    campaign, folder, result, calls = whole
     cal = result.calibration
     mu = cal["parameters"]["soil-soil.static_friction"]["value"]
     mur = cal["parameters"]["soil-soil.rolling_friction"]["value"]
@@ -158,16 +168,15 @@ def test_sequential_stage_verifies_in_fewer_runs_and_verify_reuses_its_replicate
     paths = write_tables(result) + [write_report(result)]
     names = {p.name for p in paths}
     assert {"sequence_1-sequential.csv", "surrogate_1-sequential_angle_of_repose.json"} <= names
-    assert pd.read_csv(tmp_path / "out" / "sequence_1-sequential.csv")["runs"].is_monotonic_increasing
+    assert pd.read_csv(folder / "out" / "sequence_1-sequential.csv")["runs"].is_monotonic_increasing
 
 
-def test_a_resumed_sequence_proposes_the_same_points_and_reruns_nothing_finished(tmp_path):
-    campaign = _campaign(tmp_path)
-    whole = _run(campaign, tmp_path / "whole", [])
-    runs = whole.runs[whole.runs.stage == "1-sequential"]
+def test_a_resumed_sequence_proposes_the_same_points_and_reruns_nothing_finished(whole, tmp_path):
+    campaign, folder, result, _ = whole
+    runs = result.runs[result.runs.stage == "1-sequential"]
     assert runs.point.nunique() > 6                      # it went past the Latin hypercube
     # as if killed after the first 8 runs: the later run folders never finished
-    shutil.copytree(tmp_path / "whole", tmp_path / "killed")
+    shutil.copytree(folder / "out", tmp_path / "killed")
     later = runs.key.drop_duplicates().iloc[8:]
     for key in later:
         (tmp_path / "killed" / "runs" / key / "status.json").unlink()
@@ -179,19 +188,20 @@ def test_a_resumed_sequence_proposes_the_same_points_and_reruns_nothing_finished
     assert np.array_equal(again[cols].to_numpy(), runs[cols].to_numpy())
 
 
-def test_a_sequence_starts_from_matching_runs_already_in_the_store(tmp_path):
-    box = _campaign(tmp_path, "  - {kind: box_behnken, centre_points: 1}\n")
-    _run(box, tmp_path / "out", [])
+def test_a_sequence_starts_from_matching_runs_already_in_the_store(whole, tmp_path):
+    _, folder, result, made = whole
+    shutil.copytree(folder / "out", tmp_path / "out")
     calls = []
-    result = _run(_campaign(tmp_path), tmp_path / "out", calls)
-    sequence = result.stages[0]
-    assert sequence.warm_start == 13                    # the Box-Behnken's runs
+    again = _run(_campaign(tmp_path, base=CAMPAIGN.replace("name: tiny", "name: again")), tmp_path / "out", calls)
+    assert again.stages[0].warm_start == len(made)          # every run of the earlier campaign
     assert (tmp_path / "out" / "1-sequential_warm_start.json").exists()
-    # with 13 runs known it starts with the 2-run minimum, then replicates: far fewer new runs
-    assert len(calls) <= 2 + 3 + 2 and result.calibration["verification"][0]["met"]
-    # another campaign whose soil-steel friction differs renders other decks: none taken
-    other = CAMPAIGN.replace("soil-steel: {restitution: 0.43, static_friction: 0.50",
-                             "soil-steel: {restitution: 0.43, static_friction: 0.60").replace("name: tiny", "name: other")
+    # with those known it starts with the 2-run minimum and finds its verification done
+    assert len(calls) <= 2 + 3 and again.calibration["verification"][0]["met"]
+    # a campaign whose soil-steel friction differs renders other decks: none is taken
     (tmp_path / "other").mkdir()
-    result = _run(_campaign(tmp_path / "other", base=other), tmp_path / "out", [])
-    assert result.stages[0].warm_start == 0
+    other = _campaign(tmp_path / "other", base=CAMPAIGN.replace(
+        "soil-steel: {restitution: 0.43, static_friction: 0.50", "soil-steel: {restitution: 0.43, static_friction: 0.60"
+    ).replace("name: tiny", "name: other"))
+    runner = types.SimpleNamespace(out=tmp_path / "out", campaign=other, version="fake")
+    space = FactorSpace.of(other)
+    assert len(warm_runs(runner, space, "1-sequential", measurement_cases(calibration_targets(other)))) == 0

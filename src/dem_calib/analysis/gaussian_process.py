@@ -16,6 +16,7 @@ same points).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 import pandas as pd
@@ -67,10 +68,19 @@ class GaussianProcessSurface:
 
     def mean_and_latent_variance(self, coded) -> tuple[np.ndarray, np.ndarray]:
         """(mean, variance of the expected response) at coded points: the surrogate's own
-        uncertainty, without the seed noise of a new run."""
-        mean, std = self.gp.predict(self._points(coded), return_std=True)
-        var = (self.y_scale * std) ** 2 - self.noise_std ** 2
+        uncertainty, without the seed noise of a new run. The GP's own formulas with its
+        inverse kernel matrix kept (an MCMC calls this some 10,000 times)."""
+        x = self._points(coded)
+        k_star = self.gp.kernel_(x, self.gp.X_train_)           # the white noise does not cross points
+        mean = k_star @ self.gp.alpha_.ravel()
+        var = self.gp.kernel_.diag(x) - np.einsum("ij,jk,ik->i", k_star, self._k_inv, k_star)
+        var = self.y_scale ** 2 * var - self.noise_std ** 2
         return self.y_mean + self.y_scale * mean, np.maximum(var, 0.0)
+
+    @cached_property
+    def _k_inv(self) -> np.ndarray:
+        from scipy.linalg import cho_solve
+        return cho_solve((self.gp.L_, True), np.eye(len(self.gp.L_)))
 
     def latent_covariance(self, coded) -> np.ndarray:
         """Covariance of the expected response between coded points (n x n)."""

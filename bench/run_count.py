@@ -50,6 +50,7 @@ GL_SEED_BASE = 700_000
 DEM_CALIB = Path(sys.executable).parent / "dem-calib"
 #: GrainLearning's ensemble: 3 parameter sets per parameter (+1) an iteration, at most 8
 GL_SAMPLES_PER_PARAMETER, GL_MAX_ITERATIONS = 3, 8
+SYMBOLS = {"restitution": "e", "static_friction": "mu", "rolling_friction": "mu_r", "cohesion": "cohesion"}
 
 
 def with_seed_set(text: str, seed_set: int) -> str:
@@ -72,12 +73,24 @@ def campaign_route(folder: Path, source: Path, seed_set: int) -> dict:
     runs = pd.read_csv(folder / "out" / "runs.csv")
     cal = json.loads((folder / "out" / "calibration.json").read_text())
     made = [d for d in (folder / "out" / "runs").iterdir() if not d.name.startswith(".")]   # retries included
-    return {"runs": len(made), "failed": int((runs.drop_duplicates("key").status != "done").sum()),
+    return {"runs": len(made), "runs_to_verified": runs_to_verified(folder / "out", len(made)),
+            "failed": int((runs.drop_duplicates("key").status != "done").sum()),
             "wall_s": wall, "verified": bool(cal["met"]),
             "parameters": {n: p["value"] for n, p in cal["parameters"].items()},
             "width_fraction": {n: p.get("width_fraction") for n, p in cal["parameters"].items()},
             "checks": [{"response": c["response"], "simulated": c["simulated_mean"], "measured": c["measured"],
                         "met": c["met"]} for c in cal["verification"]]}
+
+
+def runs_to_verified(out: Path, runs: int) -> int:
+    """Runs made when a sequential stage first had its point verified (it may go on while
+    the intervals shrink); a fixed design's are all its runs."""
+    for path in out.glob("sequence_*.csv"):
+        history = pd.read_csv(path)
+        done = history[history.verified.astype(bool)]
+        if len(done):
+            return int(done.runs.iloc[0])
+    return runs
 
 
 def grainlearning_venv(out: Path) -> Path:
@@ -133,39 +146,57 @@ def grainlearning_route(folder: Path, source: Path, seed_set: int, out: Path) ->
         checks.append({"response": m.response, "simulated": mean, "measured": m.value,
                        "met": mean is not None and abs(mean - m.value) <= target_tolerance(m, verify)})
     ranges = {n: r.high - r.low for n, r in campaign.parameters.items()}
-    return {"runs": runs, "failed": failed, "wall_s": time.monotonic() - start,
+    return {"runs": runs, "runs_to_verified": runs, "failed": failed, "wall_s": time.monotonic() - start,
             "verified": all(c["met"] for c in checks), "parameters": summary["best"],
             "width_fraction": {n: (hi - lo) / ranges[n] for n, (lo, hi) in summary["intervals"].items()},
             "checks": checks, "iterations": summary.get("iterations")}
 
 
+def kept(folder: Path) -> dict | None:
+    """A route's result measured earlier, or None."""
+    if not (folder / "bench.json").exists():
+        return None
+    result = json.loads((folder / "bench.json").read_text())
+    if "runs_to_verified" not in result:                   # kept by an earlier version of this script
+        result["runs_to_verified"] = runs_to_verified(folder / "out", result["runs"])
+    return result
+
+
 def measure(name: str, route: str, seed_set: int, out: Path) -> dict:
     folder = out / f"{name}-{route}-s{seed_set}"
-    kept = folder / "bench.json"
-    if kept.exists():
-        return json.loads(kept.read_text())
+    if (result := kept(folder)) is not None:
+        return result
+    kept_path = folder / "bench.json"
     bb, seq = (ROOT / "campaigns" / f for f in CAMPAIGNS[name])
     result = (grainlearning_route(folder, bb, seed_set, out) if route == "grainlearning"
               else campaign_route(folder, seq if route == "sequential" else bb, seed_set))
     result |= {"campaign": name, "route": route, "seed_set": seed_set}
-    kept.write_text(json.dumps(result, indent=2))
+    kept_path.write_text(json.dumps(result, indent=2))
     return result
 
 
 def table(results: list[dict]) -> pd.DataFrame:
-    """Median and range over seed sets of runs and wall time, how many verified, and the
-    median 95 % interval width (fraction of the range) per parameter."""
+    """Median and range over seed sets of runs (and of the runs made when first verified)
+    and wall time, how many verified, and the median 95 % interval width (fraction of the
+    range) per parameter."""
     rows = []
     frame = pd.DataFrame(results)
     for (name, route), group in frame.groupby(["campaign", "route"], sort=False):
         widths = pd.DataFrame(list(group.width_fraction))
         rows.append({"campaign": name, "route": route, "seed sets": len(group),
                      "runs median": int(group.runs.median()), "runs range": f"{group.runs.min()}-{group.runs.max()}",
+                     "to verified median": int(group.runs_to_verified.median()),
                      "wall min median": round(group.wall_s.median() / 60, 1),
                      "verified": f"{int(group.verified.sum())}/{len(group)}"}
-                    | {f"width {n.replace('soil-', '').replace('.', ' ')}": round(float(widths[n].median()), 2)
+                    | {f"width {_short(n)}": round(float(widths[n].median()), 2)
                        for n in widths.columns if widths[n].notna().any()})
     return pd.DataFrame(rows)
+
+
+def _short(name: str) -> str:
+    """'soil-soil.rolling_friction' -> 'soil-soil mu_r'."""
+    pair, _, prop = name.rpartition(".")
+    return f"{pair} {SYMBOLS.get(prop, prop)}"
 
 
 def main() -> None:
@@ -181,10 +212,8 @@ def main() -> None:
     for name in a.campaigns:
         for route in a.routes:
             for s in a.seed_sets:
-                folder = a.out / f"{name}-{route}-s{s}" / "bench.json"
                 if a.table_only:
-                    if folder.exists():
-                        results.append(json.loads(folder.read_text()))
+                    results += [r for r in [kept(a.out / f"{name}-{route}-s{s}")] if r is not None]
                     continue
                 r = measure(name, route, s, a.out)
                 print(f"{name} {route} seed set {s}: {r['runs']} runs, {r['wall_s'] / 60:.1f} min, "

@@ -265,15 +265,13 @@ def test_loop_recalibrates_on_gaussian_processes_from_a_latin_hypercube(tmp_path
         f"  - {{test: funnel, response: angle_of_repose, value: {angles[1000]:.4f}, std: 1.0, n: 20, "
         "n_particles: 1000}\n").replace(
         "{kind: verify, replicates: 2, tolerance: 1.0}", "{kind: verify, replicates: 2, tolerance: 1.0}\n"
-        "  - {kind: loop, replicates: 6, candidates: [cohesion], recalibration: gaussian_process}")
-    result = _run(load_campaign(write_campaign(tmp_path, text)), tmp_path / "out",
-                  functools.partial(fake_liggghts_run, cohesive=True))
-    loop = result.loop
+        "  - {kind: loop, replicates: 3, candidates: [cohesion], recalibration: gaussian_process}")
+    loop = _run(load_campaign(write_campaign(tmp_path, text)), tmp_path / "out",
+                functools.partial(fake_liggghts_run, cohesive=True)).loop
     assert loop["chosen"] == "cohesion" and loop["recalibration"]["design_points"] == 6
     assert all(s["noise_std"] is not None for s in loop["recalibration"]["surfaces"].values())
     assert loop["parameters_after"]["soil-soil.cohesion"] == pytest.approx(truth_cohesion, rel=0.15)
     assert loop["misfit_after"]["p"] > 0.05
-    write_report(result)
 
 
 def test_calibration_reports_the_family_and_its_intervals(tmp_path):

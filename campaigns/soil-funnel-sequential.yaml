@@ -1,6 +1,8 @@
-# Demo: the reference study's soil-soil calibration (Fang et al. 2025, Section 3.2) on a
-# small funnel heap, sized to finish in about 7 minutes on 2 cores (21 LIGGGHTS runs; 379 s measured
-# from a clean clone, set-up included).
+# The demo (soil-funnel-demo.yaml) by a sequential design instead of its Box-Behnken: a
+# 6-run Latin hypercube, then batches placed on Gaussian-process surrogates, the point
+# most likely to verify replicated 4 times (the verify stage reuses those runs).
+# Measured here (bench/run_count.py, three seed sets): verified within 1 degree in 10, 14
+# and 10 LIGGGHTS runs, 3-5 minutes on 2 cores (the Box-Behnken route: 21 runs, 7 minutes).
 # Same factors as the study's Box-Behnken (restitution, static and rolling friction).
 #
 # What differs from the study, and why (all measured on LIGGGHTS 3.8.0 here):

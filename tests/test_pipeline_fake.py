@@ -218,20 +218,29 @@ def test_diagnose_refuses_a_damaged_campaign_json(tmp_path):
     assert result.exit_code == 2 and "campaign.json" in result.output and "Traceback" not in result.output
 
 
+#: the cohesion the fake's heaps carry in the loop tests (J/m3), with mu 0.75 and mu_r 0.5
+HIDDEN_COHESION = 40_000
+
+
+def _hidden_cohesion(loop: str) -> str:
+    """The campaign without cohesion, measured on two heap sizes whose fake angles carry
+    HIDDEN_COHESION, with the `loop` stage entry after its verification."""
+    angles = {n: fake_angle(0.75, 0.5) + fake_cohesion_deg(HIDDEN_COHESION, n) for n in (1500, 1000)}
+    return CAMPAIGN.replace("cohesion: 50000", "cohesion: 0").replace(
+        "  - {test: funnel, response: angle_of_repose, value: 38.0, std: 1.0, n: 20}\n",
+        f"  - {{test: funnel, response: angle_of_repose, value: {angles[1500]:.4f}, std: 1.0, n: 20}}\n"
+        f"  - {{test: funnel, response: angle_of_repose, value: {angles[1000]:.4f}, std: 1.0, n: 20, "
+        "n_particles: 1000}\n").replace(
+        "{kind: verify, replicates: 2, tolerance: 1.0}", "{kind: verify, replicates: 2, tolerance: 1.0}\n  - " + loop)
+
+
 def test_loop_recalibrates_with_the_missing_cohesion(tmp_path):
     """The fake's heaps carry a cohesion the campaign does not declare, larger on the
     smaller heap: friction alone cannot fit both heap sizes. The loop must choose
     cohesion, recalibrate with it among the factors (a design in the extended space, the
     earlier runs reused) and recover the hidden value, the misfit then within the noise."""
-    truth_mu, truth_mur, truth_cohesion = 0.75, 0.5, 40_000
-    angles = {n: fake_angle(truth_mu, truth_mur) + fake_cohesion_deg(truth_cohesion, n) for n in (1500, 1000)}
-    text = CAMPAIGN.replace("cohesion: 50000", "cohesion: 0").replace(
-        "  - {test: funnel, response: angle_of_repose, value: 38.0, std: 1.0, n: 20}\n",
-        f"  - {{test: funnel, response: angle_of_repose, value: {angles[1500]:.4f}, std: 1.0, n: 20}}\n"
-        f"  - {{test: funnel, response: angle_of_repose, value: {angles[1000]:.4f}, std: 1.0, n: 20, "
-        "n_particles: 1000}\n").replace(
-        "{kind: verify, replicates: 2, tolerance: 1.0}", "{kind: verify, replicates: 2, tolerance: 1.0}\n"
-        "  - {kind: loop, replicates: 6, candidates: [cohesion, wall_friction]}")
+    truth_cohesion = HIDDEN_COHESION
+    text = _hidden_cohesion("{kind: loop, replicates: 6, candidates: [cohesion, wall_friction]}")
     campaign = load_campaign(write_campaign(tmp_path, text))
     calls = []
     result = _run(campaign, tmp_path / "out", functools.partial(fake_liggghts_run, calls=calls, cohesive=True))
@@ -257,15 +266,8 @@ def test_loop_recalibrates_with_the_missing_cohesion(tmp_path):
 def test_loop_recalibrates_on_gaussian_processes_from_a_latin_hypercube(tmp_path):
     """The same hidden cohesion, recalibrated on the sequential stage's surrogates: a
     6-point Latin hypercube in the extended space instead of the 13-point Box-Behnken."""
-    truth_cohesion = 40_000
-    angles = {n: fake_angle(0.75, 0.5) + fake_cohesion_deg(truth_cohesion, n) for n in (1500, 1000)}
-    text = CAMPAIGN.replace("cohesion: 50000", "cohesion: 0").replace(
-        "  - {test: funnel, response: angle_of_repose, value: 38.0, std: 1.0, n: 20}\n",
-        f"  - {{test: funnel, response: angle_of_repose, value: {angles[1500]:.4f}, std: 1.0, n: 20}}\n"
-        f"  - {{test: funnel, response: angle_of_repose, value: {angles[1000]:.4f}, std: 1.0, n: 20, "
-        "n_particles: 1000}\n").replace(
-        "{kind: verify, replicates: 2, tolerance: 1.0}", "{kind: verify, replicates: 2, tolerance: 1.0}\n"
-        "  - {kind: loop, replicates: 3, candidates: [cohesion], recalibration: gaussian_process}")
+    truth_cohesion = HIDDEN_COHESION
+    text = _hidden_cohesion("{kind: loop, replicates: 3, candidates: [cohesion], recalibration: gaussian_process}")
     loop = _run(load_campaign(write_campaign(tmp_path, text)), tmp_path / "out",
                 functools.partial(fake_liggghts_run, cohesive=True)).loop
     assert loop["chosen"] == "cohesion" and loop["recalibration"]["design_points"] == 6

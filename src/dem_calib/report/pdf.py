@@ -374,8 +374,8 @@ def _sequence_pages(book: Book, result) -> None:
     campaign = result.campaign
     for stage, history in result.sequences.items():
         config = next(s for i, s in enumerate(campaign.stages) if f"{i + 1}-{s.kind}" == stage)
-        targets = [(target_label(m), f"resp_{m.response}", m.value, target_tolerance(m, config))
-                   for m in calibration_targets(campaign)]
+        targets = [(target_label(m), f"resp_{m.response}", m.value, target_tolerance(m, config),
+                    response_unit(campaign, m.test, m.response)) for m in calibration_targets(campaign)]
         space = next(r.space for r in result.stages if r.name == stage)
         sheet = Sheet(book, f"Sequential design {stage}: the run sequence", f"sequence_{stage}")
         for _, h in history.iterrows():

@@ -8,16 +8,16 @@ import pandas as pd
 from matplotlib.figure import Figure
 
 
-def sequence_plot(history: pd.DataFrame, runs: pd.DataFrame, targets: list[tuple[str, str, float, float]],
+def sequence_plot(history: pd.DataFrame, runs: pd.DataFrame, targets: list[tuple[str, str, float, float, str]],
                   names: list[str], lows, highs) -> Figure:
-    """`targets`: (label, response column, measured value, tolerance) per measurement.
+    """`targets`: (label, response column, measured value, tolerance, unit) per measurement.
     One panel per measurement (the runs' readings in run order, the surrogate's mean +- 2 sd
     at the candidate after each batch, the measured value and its tolerance), and one of
     the 95 % interval widths as a fraction of each parameter's range."""
     fig = Figure(figsize=(8.27, 2.6 * (len(targets) + 1)))
     done = runs[runs.status == "done"].drop_duplicates("key").reset_index(drop=True)
     x_batch = history["runs"].to_numpy()
-    for k, (label, col, value, tol) in enumerate(targets):
+    for k, (label, col, value, tol, unit) in enumerate(targets):
         ax = fig.add_subplot(len(targets) + 1, 1, k + 1)
         readings = done[col] if col in done else pd.Series(dtype=float)
         ax.plot(np.arange(1, len(done) + 1), readings, "o", color="C0", ms=4, label="run's reading")
@@ -28,7 +28,8 @@ def sequence_plot(history: pd.DataFrame, runs: pd.DataFrame, targets: list[tuple
         ax.axhline(value, color="C3", lw=1.2, label="measured")
         if tol:
             ax.axhspan(value - tol, value + tol, color="C3", alpha=0.12, label="tolerance")
-        ax.set(ylabel=label.rpartition(".")[2], xlim=(0.5, max(len(done), 1) + 0.5))
+        response = label.rpartition(".")[2]
+        ax.set(ylabel=response if unit in ("1", "") else f"{response} ({unit})", xlim=(0.5, max(len(done), 1) + 0.5))
         ax.set_title(label, fontsize=9)
         ax.legend(fontsize=6, loc="best")
         ax.tick_params(labelsize=7)

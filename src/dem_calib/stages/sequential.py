@@ -196,7 +196,8 @@ class _Sequence:
                 r = min(self.batch, self.cfg.replicates - n)
                 self._run(np.repeat(chosen[None, :], r, axis=0), [VERIFY_SEED_BASE + n + i for i in range(r)],
                           [self._point_id(chosen)] * r, list(range(n + 1, n + r + 1)))
-                self.record("replicate", f"verification runs {n + 1}-{n + r} at the point most likely to "
+                which = f"run {n + 1}" if r == 1 else f"runs {n + 1}-{n + r}"
+                self.record("replicate", f"verification {which} at the point most likely to "
                             f"verify (probability {p_chosen:.2f}): the seed noise, not the surrogate, limits it")
             else:
                 batch = seq.propose(surrogates, self.scale, cand, w, self.batch)

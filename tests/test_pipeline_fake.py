@@ -265,15 +265,20 @@ def test_loop_recalibrates_with_the_missing_cohesion(tmp_path):
 
 def test_loop_recalibrates_on_gaussian_processes_from_a_latin_hypercube(tmp_path):
     """The same hidden cohesion, recalibrated on the sequential stage's surrogates: a
-    6-point Latin hypercube in the extended space instead of the 13-point Box-Behnken."""
+    6-point Latin hypercube in the extended space, then points placed one batch at a time
+    (at most 4 per factor, 12, against the Box-Behnken's 13); a rerun places the same
+    points, so it reruns nothing."""
     truth_cohesion = HIDDEN_COHESION
     text = _hidden_cohesion("{kind: loop, replicates: 3, candidates: [cohesion], recalibration: gaussian_process}")
-    loop = _run(load_campaign(write_campaign(tmp_path, text)), tmp_path / "out",
-                functools.partial(fake_liggghts_run, cohesive=True)).loop
-    assert loop["chosen"] == "cohesion" and loop["recalibration"]["design_points"] == 6
+    campaign = load_campaign(write_campaign(tmp_path, text))
+    loop = _run(campaign, tmp_path / "out", functools.partial(fake_liggghts_run, cohesive=True)).loop
+    assert loop["chosen"] == "cohesion" and 6 < loop["recalibration"]["design_points"] <= 12
     assert all(s["noise_std"] is not None for s in loop["recalibration"]["surfaces"].values())
     assert loop["parameters_after"]["soil-soil.cohesion"] == pytest.approx(truth_cohesion, rel=0.15)
     assert loop["misfit_after"]["p"] > 0.05
+    again = []
+    _run(campaign, tmp_path / "out", functools.partial(fake_liggghts_run, calls=again, cohesive=True))
+    assert again == []
 
 
 def test_calibration_reports_the_family_and_its_intervals(tmp_path):

@@ -168,11 +168,18 @@ class LoopStage(StageConfig):
     recalibration: Literal["box_behnken", "gaussian_process"] = Field(
         default="box_behnken", description="the recalibration's design and surrogates: a Box-Behnken (a central "
         "composite for 2 factors) with quadratic surfaces, or a Latin hypercube of 2 points per factor with the "
-        "sequential stage's Gaussian processes; every earlier run inside the space is reused either way")
+        "sequential stage's Gaussian processes, then batches placed where they most narrow the joint solution; "
+        "every earlier run inside the space is reused either way")
+    design_points: int | None = Field(default=None, ge=2, le=200, description="most design points of a "
+                                      "gaussian_process recalibration (default 4 per factor)")
+    shrink: float = Field(default=0.1, gt=0, lt=1, description="a gaussian_process recalibration places batches "
+                          "while some 95 % interval narrows by more than this fraction a batch")
 
     def check(self, earlier, n_parameters, active):
         if not any(s.kind == "verify" for s in earlier):
             raise ValueError("needs a verify stage before it (the loop starts from the verified calibration)")
+        if self.design_points is not None and self.recalibration != "gaussian_process":
+            raise ValueError("design_points needs recalibration: gaussian_process (a Box-Behnken's are fixed)")
         for name in self.candidates or []:
             if name not in EFFECTS:
                 raise ValueError(f"candidate {name!r} must be one of {sorted(EFFECTS)}")

@@ -6,7 +6,8 @@
    every candidate effect (same seeds as step 1), and score each candidate by the misfit a
    bounded Gauss-Newton step explains with the declared parameters free to move too.
 4. Add the winner and recalibrate with its parameter among the factors: a quadratic design
-   in the extended space (or a Latin hypercube, `recalibration: gaussian_process`),
+   in the extended space (or, `recalibration: gaussian_process`, a Latin hypercube and
+   then batches placed as the sequential stage places them),
    surfaces (or Gaussian processes) fitted to it and to every earlier run that lies in that
    space, all measurements solved jointly; check by simulation with fresh seeds (with
    corrective Gauss-Newton steps while the misfit stays significant), and report the error
@@ -31,7 +32,8 @@ from ..measurements import calibration_targets, case_label, case_of, measurement
 from ..runner import Job
 from ..space import FactorSpace
 from .attribution import combined_sigma, misfit, score, stats_within
-from ..analysis.identification import family
+from ..analysis import sequential as seq
+from ..analysis.identification import family, measurement_se
 from ..effects import Candidate
 from ..effects import candidates as effect_candidates
 
@@ -105,6 +107,7 @@ class Loop:
         self.runner, self.campaign, self.name, self.stage, self.progress = runner, campaign, name, stage, progress
         self.measurements = list(campaign.measurements)
         self.cases = measurement_cases(self.measurements)
+        self.fit_cases = measurement_cases([m for m in self.measurements if not m.held_out])
         self.theta = {k: p["value"] for k, p in result.calibration["parameters"].items()}
         self.declared = list(result.space.names)
         self.bounds = {n: (min(campaign.parameters[n].low, lo), max(campaign.parameters[n].high, hi))
@@ -262,16 +265,12 @@ class Loop:
         out = {"factors": {n: list(map(float, r)) for n, r in zip(names, ranges)}, "settings": cand.settings}
         x = np.zeros(0)
         if names:
-            fit_cases = measurement_cases([m for m in self.measurements if not m.held_out])
             design = extended_design(len(names), self.stage.recalibration)
-            jobs = []
-            for i, c in enumerate(design):
-                values = self.theta | dict(zip(names, space.actual(c)))
-                row = {"stage": self.name, "point": DESIGN_POINT_BASE + i, "replicate": 0,
-                       "effect": f"design with {cand.label}"} | values
-                jobs += [Job(row, values, case, DESIGN_SEED_BASE + i, cand.settings) for case in fit_cases]
-            self.frames.append(self.runner.run_jobs(self.name, jobs))
+            self.run_design(design, 0, cand, space)
             surfaces = self.fit_surfaces(cand, space)
+            if self.stage.recalibration == "gaussian_process":
+                surfaces, placed = self.place(surfaces, cand, space, sigma0, len(design))
+                design = np.vstack([design, placed])
             out |= {"design_points": len(design), "intervals": self.intervals(surfaces, space),
                     "surfaces": {self._label(i): {"runs": len(s.y), "r2": getattr(s, "r2", None),
                                                   "pred_r2": getattr(s, "pred_r2", None),
@@ -313,6 +312,44 @@ class Loop:
                 "conclusion": (f"{cand.effect} added ({cand.description})" if cand is not DECLARED_ONLY
                                else cand.description) + f"; RMS error {before['rms_percent']:.2f}% -> "
                               f"{chosen['error']['rms_percent']:.2f}% on the calibration measurements"}
+
+    def run_design(self, coded: np.ndarray, first: int, cand, space: FactorSpace):
+        """Run coded points of the extended space (point ids and seeds from `first` on) for
+        every calibration measurement's case."""
+        jobs = []
+        for i, c in enumerate(coded, start=first):
+            values = self.theta | dict(zip(space.names, space.actual(c)))
+            row = {"stage": self.name, "point": DESIGN_POINT_BASE + i, "replicate": 0,
+                   "effect": f"design with {cand.label}"} | values
+            jobs += [Job(row, values, case, DESIGN_SEED_BASE + i, cand.settings) for case in self.fit_cases]
+        self.frames.append(self.runner.run_jobs(self.name, jobs))
+
+    def place(self, surfaces: dict, cand, space: FactorSpace, sigma0: np.ndarray, first: int):
+        """After the Latin hypercube, batches placed as the sequential stage places them
+        (where one run most narrows the joint solution of every measurement) until the 95 %
+        intervals shrink by less than `shrink` in a batch or the design has `design_points`
+        points -> (surfaces, the placed coded points)."""
+        k = len(space.names)
+        budget = self.stage.design_points or 4 * k
+        batch = max(1, self.campaign.engine.jobs // len(self.fit_cases))
+        x = seq.candidates(k)
+        placed, widths = np.zeros((0, k)), None
+        while surfaces and first + len(placed) + batch <= budget:
+            by_label = {self._label(i): s for i, s in surfaces.items()}
+            measured = {self._label(i): (self.measurements[i].value, measurement_se(
+                (self.measurements[i].value, self.measurements[i].std, self.measurements[i].n))) for i in surfaces}
+            w = seq.weights(seq.log_plausibility(by_label, measured, x))
+            lo, hi = seq.intervals(x, w, space.lows, space.highs)
+            if widths is not None and not np.any(hi - lo < (1 - self.stage.shrink) * widths):
+                break
+            widths = hi - lo
+            picks = x[[i for i, _ in seq.propose(by_label, {self._label(i): float(sigma0[i]) for i in surfaces},
+                                                  x, w, batch)]]
+            self.run_design(picks, first + len(placed), cand, space)
+            placed = np.vstack([placed, picks])
+            surfaces = self.fit_surfaces(cand, space)
+        self.progress.log(f"{self.name}: {len(placed)} design points placed after the Latin hypercube's {first}")
+        return surfaces, placed
 
     def intervals(self, surfaces: dict, space: FactorSpace) -> dict | None:
         """95 % intervals of the recalibrated parameters (the family of the extended

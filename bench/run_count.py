@@ -29,6 +29,7 @@ import json
 import subprocess
 import sys
 import time
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -129,19 +130,21 @@ def grainlearning_route(folder: Path, source: Path, seed_set: int, out: Path) ->
         raise RuntimeError(f"GrainLearning driver failed: {done.stderr[-2000:]}")
     summary = json.loads(done.stdout)
     checks, runs, failed = [], summary["runs"], summary.get("failed", 0)
-    for m in targets:
-        readings = []
-        for r in range(verify.replicates):
-            seed = GL_SEED_BASE + 10_000 * seed_set + 9_000 + 100 * targets.index(m) + r
-            cmd = [str(DEM_CALIB), "simulate", str(path), "--test", m.test, "--seed", str(seed), "--json",
-                   "--out", str(folder / f"verify-{m.test}-{r}")]
-            cmd += [a for n, v in summary["best"].items() for a in ("--set", f"{n}={v:.6g}")]
-            got = subprocess.run(cmd, capture_output=True, text=True)
-            runs += 1
-            value = json.loads(got.stdout).get("responses", {}).get(m.response) if got.returncode == 0 else None
-            failed += value is None
-            if value is not None:
-                readings.append(value)
+
+    def reading(m, r: int):
+        seed = GL_SEED_BASE + 10_000 * seed_set + 9_000 + 100 * targets.index(m) + r
+        cmd = [str(DEM_CALIB), "simulate", str(path), "--test", m.test, "--seed", str(seed), "--json",
+               "--out", str(folder / f"verify-{m.test}-{r}")]
+        cmd += [a for n, v in summary["best"].items() for a in ("--set", f"{n}={v:.6g}")]
+        got = subprocess.run(cmd, capture_output=True, text=True)
+        return json.loads(got.stdout).get("responses", {}).get(m.response) if got.returncode == 0 else None
+
+    for m in targets:                       # the verification runs, engine.jobs at a time as the campaigns run them
+        with ThreadPoolExecutor(campaign.engine.jobs) as pool:
+            values = list(pool.map(lambda r: reading(m, r), range(verify.replicates)))
+        runs += len(values)
+        failed += sum(v is None for v in values)
+        readings = [v for v in values if v is not None]
         mean = float(np.mean(readings)) if readings else None
         checks.append({"response": m.response, "simulated": mean, "measured": m.value,
                        "met": mean is not None and abs(mean - m.value) <= target_tolerance(m, verify)})

@@ -205,3 +205,12 @@ def test_a_sequence_starts_from_matching_runs_already_in_the_store(whole, tmp_pa
     runner = types.SimpleNamespace(out=tmp_path / "out", campaign=other, version="fake")
     space = FactorSpace.of(other)
     assert len(warm_runs(runner, space, "1-sequential", measurement_cases(calibration_targets(other)))) == 0
+
+
+def test_seed_index_inverts_prime_seed():
+    """Warm start finds a stored run's seed index from its seed: the inverse must be exact
+    for every index and refuse a seed no index gives."""
+    from dem_calib.materials import prime_seed, seed_index
+    for i in [0, 1, 2, 299, 60_000 * 3, 700_013 * 3 + 2, 2_000_000]:
+        assert seed_index(prime_seed(i)) == i
+    assert seed_index(prime_seed(5) + 2) is None and seed_index(10_006) is None

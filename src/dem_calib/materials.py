@@ -51,6 +51,12 @@ def prime_seed(index: int) -> int:
     return next_prime(10_006 + 300 * index)
 
 
+def seed_index(seed: int) -> int | None:
+    """The index whose `prime_seed` is `seed`, or None (the inverse of `prime_seed`)."""
+    index = (seed - 10_007) // 300
+    return index if index >= 0 and prime_seed(index) == seed else None
+
+
 def next_prime(n: int) -> int:
     """The first prime above n."""
     candidate = n + 1

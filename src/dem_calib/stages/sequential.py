@@ -37,7 +37,7 @@ from ..analysis.identification import measurement_se
 from ..build import build_run
 from ..doe.latin_hypercube import latin_hypercube
 from ..execution.store import RunStore, read_json, write_json
-from ..materials import prime_seed
+from ..materials import seed_index
 from ..measurements import calibration_targets, case_label, case_of, measurement_cases
 from .base import CampaignResult, DesignResult, Stage
 from .common import solve, target_label, target_scale, target_tolerance
@@ -57,13 +57,12 @@ class SequentialResult(DesignResult):
 
 class Sequential(Stage):
     kind = "sequential"
+    design_replicates = 1      # its `replicates` are the chosen point's verification runs
 
     def initial_design(self, space, warm_points: int = 0) -> np.ndarray:
         k = len(space.names)
         n = self.config.initial if self.config.initial is not None else max(2 * k - warm_points, 2)
         return latin_hypercube(k, n, self.config.seed)
-
-    design_replicates = 1      # its `replicates` are the chosen point's verification runs
 
     def preview(self, space):
         coded = self.initial_design(space)
@@ -314,9 +313,10 @@ def _warm_row(runner, space, spec: dict, cases, store) -> dict | None:
     coded = [(values[n] - (lo + hi) / 2) / ((hi - lo) / 2) for n, lo, hi in zip(space.names, space.lows, space.highs)]
     if any(abs(c) > 1 + 1e-9 for c in coded):
         return None
-    index = (int(spec["seed"]) - 10_007) // 900
-    if prime_seed(3 * index) != spec["seed"]:
+    first = seed_index(int(spec["seed"]))      # a run's seed is the first of its index's three
+    if first is None or first % 3:
         return None
+    index = first // 3
     record = store.record(spec["key"])
     if record is None or record.get("state") != "done":
         return None

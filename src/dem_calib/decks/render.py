@@ -53,9 +53,10 @@ def _environment() -> jinja2.Environment:
 
 
 def template_names() -> list[str]:
-    """Bench-test templates shipped with the package (without the .j2 suffix)."""
+    """Bench-test templates shipped with the package (without the .j2 suffix); a name
+    starting with '_' is a part the templates include, not a bench test."""
     folder = resources.files("dem_calib").joinpath("templates")
-    return sorted(p.name[:-3] for p in folder.iterdir() if p.name.endswith(".j2"))
+    return sorted(p.name[:-3] for p in folder.iterdir() if p.name.endswith(".j2") and not p.name.startswith("_"))
 
 
 def render(template: str, context: dict) -> str:

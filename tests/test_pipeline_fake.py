@@ -56,6 +56,24 @@ def test_calibration_hits_target_and_resume_reruns_nothing(tmp_path):
     assert result2.calibration["parameters"] == cal["parameters"]
 
 
+def test_verification_simulates_a_checked_measurement_no_target_shares(tmp_path):
+    """A `target: false` measurement on another plate is only checked: the design never
+    runs its case, the verification runs it once, at the chosen point, with its seeds,
+    and calibration.json compares it with the measurement (the fake's angle does not
+    depend on the plate: it reads the target's 38 degrees)."""
+    text = CAMPAIGN.replace(
+        "  - {test: funnel, response: angle_of_repose, value: 38.0, std: 1.0, n: 20}\n",
+        "  - {test: funnel, response: angle_of_repose, value: 38.0, std: 1.0, n: 20}\n"
+        "  - {test: funnel, response: angle_of_repose, value: 40.0, std: 1.0, n: 5, plate_radius: 0.025, target: false}\n")
+    result = _run(load_campaign(write_campaign(tmp_path, text)), tmp_path / "out", fake_liggghts_run)
+    runs = result.runs.drop_duplicates("key")
+    checked = runs[runs.case == "funnel[plate_radius=0.025]"]
+    assert set(checked.stage) == {"2-verify"} and len(checked) == 2 and checked.seed.nunique() == 2
+    check = next(c for c in result.calibration["verification"] if c["conditions"])
+    assert check["n"] == 2 and not check["target"] and check["simulated_mean"] == pytest.approx(38.0, abs=1.0)
+    assert check["met"] is False              # 40 measured: the calibration misses the check
+
+
 def test_unfinished_run_directory_is_run_again(tmp_path):
     campaign = load_campaign(write_campaign(tmp_path))
     calls = []

@@ -43,11 +43,11 @@ class Runner:
         self.version = launcher.version
 
     def run(self, stage: str, points: pd.DataFrame, seed_indices: list[int],
-            space: FactorSpace) -> pd.DataFrame:
-        """Run every measurement case of the calibration targets at every
+            space: FactorSpace, cases: list | None = None) -> pd.DataFrame:
+        """Run every measurement case of the calibration targets (or `cases`) at every
         row of `points` (`<name>_coded` columns of the active factors of `space`), with the
         given seed index per row; one row per run, with every calibrated parameter's value."""
-        cases = measurement_cases(calibration_targets(self.campaign))
+        cases = measurement_cases(calibration_targets(self.campaign)) if cases is None else cases
         jobs = []
         for (i, point), seed_index in zip(points.iterrows(), seed_indices):
             coded = [float(point[f"{n}_coded"]) for n in space.names]

@@ -21,18 +21,25 @@ prints the ball's state to `trajectory.txt`. Responses:
 
 The floor is `floor_length` long (default: twice the ideal Eq. 12 distance for the deck's
 rolling friction, 0.1-3 m); a ball that reaches its end fails the run (`ran_off`).
+
+A film piece (`flake`, `benchtests.flake`): one flat rigid clump lying on the slope, its
+centre of mass `slope_length` up from the foot. It slides (static friction below
+tan theta), so `roll_distance` is where its centre of mass stops and Eq. 12 applied to it
+is the friction of a lossless slide, S = L (sin theta / mu - cos theta); `rolled` is 0 and
+there is no `rolling_friction` to read. The floor's default is twice that slide.
 """
 
 from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Literal
+from typing import ClassVar, Literal
 
 import numpy as np
 from pydantic import Field
 
 from ..decks import meshes
+from . import flake as flakes
 from ..materials import rayleigh_time
 from ..responses import lab
 from .base import M, ONE, S, BenchTest, DeckInputs, TestSettings
@@ -53,12 +60,15 @@ class Settings(TestSettings):
     timestep_fraction: float = Field(default=0.2, gt=0, le=0.45, description="of the Rayleigh time")
     stop_speed: float = Field(default=0.002, gt=0, description="ball speed counted as stopped, m/s")
     max_time: float = Field(default=8.0, gt=0)
+    flake: flakes.Flake | None = Field(default=None, description="a film flake instead of the ball")
+    KEYLESS_DEFAULTS: ClassVar[dict] = {"flake": None}
 
 
-def _floor_length(s: Settings, mu_r: float) -> float:
+def _floor_length(s: Settings, mu: float) -> float:
+    """`mu`: the rolling friction of a ball, the static friction of a sliding flake."""
     if s.floor_length is not None:
         return s.floor_length
-    ideal = lab.roll_distance(mu_r, s.slope_length, s.slope_angle_deg)
+    ideal = lab.roll_distance(mu, s.slope_length, s.slope_angle_deg)
     return float(min(3.0, max(0.1, 2.0 * ideal + 0.05)))
 
 
@@ -87,7 +97,7 @@ class InclineRoll(BenchTest):
     deterministic = True
     responses = {"roll_distance": M, "rolling_friction": ONE, "rolling_friction_eq12": ONE, "rolled": ONE,
                  "slope_slip": ONE, "stop_time": S}
-    failures = {"not_stopped": "the ball still moved at the end", "ran_off": "the ball ran off the floor"}
+    failures = {"not_stopped": "the ball or flake still moved at the end", "ran_off": "the ball or flake ran off the floor"}
 
     def contact_roles(self, s):
         """One sample against the wall: only the particle-wall contact is measured."""
@@ -100,16 +110,29 @@ class InclineRoll(BenchTest):
         th = math.radians(s.slope_angle_deg)
         c, sn = math.cos(th), math.sin(th)
         dt = s.timestep_fraction * rayleigh_time(r, material.density, material.shear_modulus, material.poisson)
-        floor = _floor_length(s, contact.rolling[1])
+        floor = _floor_length(s, contact.rolling[1] if s.flake is None else contact.friction[1])
         up = s.slope_length + 4.0 * r                         # slope mesh length along the slope
         # (0, 1, 0) x (-cos, 0, sin) = (sin, 0, cos): the outward normal
         slope = meshes.parallelogram((0.0, -4.0 * r, 0.0), (0.0, 8.0 * r, 0.0), (-up * c, 0.0, up * sn))
         contact_point = np.array([-s.slope_length * c, s.slope_length * sn])
         start = contact_point + r * np.array([sn, c])
+        shape, y_half = {"flake": False}, 5.0 * r
+        if s.flake is not None:
+            dt = s.timestep_fraction * flakes.flake_rayleigh_time(s.flake, r, material.density,
+                                                                  material.shear_modulus, material.poisson)
+            # flat on the slope: the placement cube's reach along the normal (sin + cos) / 2 above touching
+            lift = r + 0.5 * flakes.PLACEMENT_CUBE * (sn + c) + 5e-5
+            start = contact_point + lift * np.array([sn, c])
+            shape = flakes.single_flake_context(s.flake, r, material.density, (start[0], 0.0, start[1]),
+                                                s.slope_angle_deg)
+            up = max(up, s.slope_length + s.flake.side)
+            slope = meshes.parallelogram((0.0, -s.flake.side, 0.0), (0.0, 2.0 * s.flake.side, 0.0),
+                                         (-up * c, 0.0, up * sn))
+            y_half = s.flake.side + 2.0 * r
         chunk_time = 0.02
-        ctx = contact.context() | {
+        ctx = contact.context() | shape | {
             "rolling_model": s.rolling_model,
-            "box_x": [-up * c - 2.0 * r, floor + 0.05 + 2.0 * r], "box_y": [-5.0 * r, 5.0 * r],
+            "box_x": [-up * c - 2.0 * r, floor + 0.05 + 2.0 * r], "box_y": [-y_half, y_half],
             "box_z": [-2.0 * r, up * sn + 3.0 * r],
             "skin": r, "timestep": dt, "radius": r, "density": material.density,
             "start": [float(start[0]), float(start[1])],
@@ -126,9 +149,9 @@ class InclineRoll(BenchTest):
             raise RunFailed("missing_output", "the deck did not reach its final print")
         final, r = mark_values(m["final"]), mark_values(m["ball"])["radius"]
         if final["state"] == 2:
-            raise RunFailed("ran_off", f"the ball reached the end of the floor at {final['time']:.2f} s")
+            raise RunFailed("ran_off", f"the sample reached the end of the floor at {final['time']:.2f} s")
         if final["state"] != 1:
-            raise RunFailed("not_stopped", f"the ball still moved at {final['speed']:.3g} m/s at {final['time']:.2f} s")
+            raise RunFailed("not_stopped", f"the sample still moved at {final['speed']:.3g} m/s at {final['time']:.2f} s")
         traj = read_trajectory(run_dir, 6)
         t, x, z, vx, vz, wy = traj.T
         th = math.radians(s.slope_angle_deg)

@@ -7,7 +7,7 @@ import numpy as np
 import pandas as pd
 
 from ..analysis.identification import family
-from ..measurements import calibration_targets, case_label, case_of
+from ..measurements import calibration_targets, case_label, case_of, measurement_cases
 from .base import CampaignResult, Stage, VerifyResult
 from .common import replicated, surface_of, target_label, target_runs, target_scale, target_tolerance
 
@@ -84,10 +84,15 @@ def verify(runner, result: CampaignResult, name: str, stage) -> tuple[pd.DataFra
     tolerances = np.array([target_tolerance(m, stage) for m in targets])
     coded = np.asarray(result.solution.point, dtype=float)
     frames, history = [], []
-    for attempt in range(stage.refine + 1):
+
+    def run_at(coded, attempt: int, cases=None) -> pd.DataFrame:
+        """The attempt's seed replicates at a coded point (its number is the point id)."""
         seeds = [VERIFY_SEED_BASE + 1000 * attempt + r for r in range(stage.replicates)]
         point = pd.DataFrame([{f"{n}_coded": float(c) for n, c in zip(space.names, coded)} | {"point": attempt}])
-        runs = runner.run(name, replicated(point, stage.replicates), seeds, space)
+        return runner.run(name, replicated(point, stage.replicates), seeds, space, cases=cases)
+
+    for attempt in range(stage.refine + 1):
+        runs = run_at(coded, attempt)
         frames.append(runs)
         means = np.array([target_runs(runs, name, m)[f"resp_{m.response}"].mean() for m in targets])
         errors = means - np.array([m.value for m in targets])
@@ -104,12 +109,23 @@ def verify(runner, result: CampaignResult, name: str, stage) -> tuple[pd.DataFra
         progress.log(f"{name}: " + ", ".join(f"{target_label(m)} {v:.4g} misses {m.value} by {e:+.3g}"
                                              for m, v, e in zip(targets, means, errors))
                      + f"; corrective step {attempt + 1} to coded {np.round(coded, 3).tolist()}")
-    all_runs = pd.concat(frames, ignore_index=True)
     # seed noise can make a corrective step worse: the attempt nearest the measurements wins
     best = min(history, key=lambda h: h["misfit"] if np.isfinite(h["misfit"]) else np.inf)
+    checked = checked_cases(campaign)
+    if checked:             # checked measurements of cases no target has: once, at the chosen attempt
+        frames.append(run_at(best["coded"], best["attempt"], checked))
+    all_runs = pd.concat(frames, ignore_index=True)
     chosen = calibration(campaign, result, all_runs[all_runs.point == best["attempt"]], np.asarray(best["coded"]),
                          stage) | {"refinement": history, "chosen_attempt": best["attempt"]}
     return all_runs, chosen
+
+
+def checked_cases(campaign) -> list[tuple[str, tuple]]:
+    """Cases of the checked measurements (`target: false`, not held out) that no
+    calibration target shares: the design never runs them, the verification does."""
+    targets = set(measurement_cases(calibration_targets(campaign)))
+    checked = [m for m in campaign.measurements if not m.target and not m.held_out]
+    return [c for c in measurement_cases(checked) if c not in targets]
 
 
 def calibration(campaign, result: CampaignResult, runs: pd.DataFrame, coded: np.ndarray, verify) -> dict:

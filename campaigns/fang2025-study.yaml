@@ -323,6 +323,15 @@ replication:
     study: 0.030
     source: {kind: verification, output: film-steel-wall, test: collision, response: landing_distance}
     note: The lab reading (a film piece dropped 150 mm onto the 45-degree plate), simulated with a flake.
+  - quantity: film-steel slide distance S, simulated at the calibrated point
+    section: "2.4.3"
+    unit: m
+    study: 0.150
+    source: {kind: verification, output: film-steel-wall, test: roll, response: roll_distance}
+    note: >-
+      The lab reading (released 140 mm up the 45-degree plate), simulated with a flake: it
+      slides, and a Coulomb slider with the friction of the 24-degree slip stops short of
+      150 mm, which asks a sliding friction of 0.40 or less.
 
 validation:
   - quantity: film-picking torque on the elastic teeth, simulated

@@ -12,8 +12,9 @@
 # What the readings can pin: the slip pins static friction, S1 the restitution. Rolling
 # friction is a third factor only because Box-Behnken needs three; a flake slides, it does
 # not roll, so no reading sees it (reported unidentified).
-# Not simulated: the roll/slide reading. incline_roll takes no flake yet (not built in the
-# time). A flake slides, and sliding from L = 140 mm at 45 degrees with no loss at the
+# The roll/slide reading is checked (target: false), not solved for: `roll` (incline_roll
+# with the flake) lays the flake on the slope and lets it slide; the verification runs it
+# at the calibrated point. Sliding from L = 140 mm at 45 degrees with no loss at the
 # slope's foot goes S = L (sin - mu cos) / mu = 124 mm at tan 24 = 0.45; S = 150 mm needs
 # mu = H / (L cos + S) = 0.40 (Eq. 12 is exactly this lossless slide) and any loss at the
 # foot asks less. LIGGGHTS has one friction coefficient, so the 24-degree slip and
@@ -50,10 +51,13 @@ tests:
          flake: {side: 0.004, spheres_per_side: 3, thickness: 1.0e-5}}
   collision: {template: collision, material: film, wall: steel, drop_height: 0.150, plate_length: 0.140,
               plate_angle_deg: 45, flake: {side: 0.004, spheres_per_side: 3, thickness: 1.0e-5}}
+  roll: {template: incline_roll, material: film, wall: steel, slope_length: 0.140,
+         flake: {side: 0.004, spheres_per_side: 3, thickness: 1.0e-5}}
 measurements:                # solved jointly, each weighed by 1 % of its value (no std given)
   - {test: slip, response: slip_angle, value: 24.0}
   - {test: collision, response: landing_distance, value: 0.030}
   - {test: collision, response: flight_time, value: 0.16, target: false}
+  - {test: roll, response: roll_distance, value: 0.150, target: false}   # S on the flat, checked
 stages:
   - {kind: box_behnken, centre_points: 1}
   - {kind: verify, replicates: 1, tolerance_percent: 3, refine: 2}

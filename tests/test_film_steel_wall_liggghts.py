@@ -1,6 +1,6 @@
 """campaigns/film-steel-wall.yaml on the real binary (about 85 s on one core):
 film flakes against steel calibrated jointly to the study's raw readings (Section 2.4.3:
-slip 24 degrees, collision S1 = 30 mm; t2 = 0.16 s only checked)."""
+slip 24 degrees, collision S1 = 30 mm; t2 = 0.16 s and the slide S = 150 mm only checked)."""
 
 import math
 import shutil
@@ -20,11 +20,18 @@ def calibration(tmp_path_factory):
 
 def test_the_solved_readings_are_reproduced(calibration):
     checks = {c["response"]: c for c in calibration["verification"]}
-    assert set(checks) == {"slip_angle", "landing_distance", "flight_time"}
+    assert set(checks) == {"slip_angle", "landing_distance", "flight_time", "roll_distance"}
     for name in ("slip_angle", "landing_distance"):
         assert abs(checks[name]["error_percent"]) <= 3.0, checks[name]
     # the flake flies longer than the readings say (measured +12.8 %): only checked
     assert not checks["flight_time"]["target"] and 5.0 < checks["flight_time"]["error_percent"] < 20.0
+    # with the slip's friction a Coulomb slider stops short of 150 mm: no farther than the
+    # lossless slide from 140 mm up the 45-degree slope, L (sin / mu - cos)
+    mu = calibration["parameters"]["film-steel.static_friction"]["value"]
+    lossless = 0.140 * (math.sin(math.pi / 4) / mu - math.cos(math.pi / 4))
+    slide = checks["roll_distance"]
+    assert not slide["target"] and slide["n"] == 1 and slide["simulated_mean"] <= lossless + 0.002, slide
+    assert slide["error_percent"] < -10.0, slide
 
 
 def test_the_film_steel_parameters(calibration):

@@ -36,8 +36,9 @@
 # What the flakes cannot do (measured, RESULTS.md): the slope of a heap of rigid flat
 # 3 x 3 flakes saturates near 38 degrees. Static friction 1.0 or 1.5, restitution 0.2,
 # rolling friction at Table 1's top, a five times slower lift, film-film cohesion (20,000
-# J/m3: 37-38 degrees; 60,000: the column stands) and flakes curled by 90 or 150 degrees
-# (bend_deg) all stay at 30-39 degrees. The lab's 43 degrees asks for what the flakes lack (crumpled,
+# J/m3: 37-38 degrees; 30,000-45,000: 37.6-40.8, lumps; 60,000: the column stands), a
+# plate and tube twice as rough (film-steel 0.9) and flakes curled by 90 or 150 degrees
+# (bend_deg) all stay at 30-41 degrees. The lab's 43 degrees asks for what the flakes lack (crumpled,
 # interlocking, clinging film), so this campaign reports the target unreachable, the
 # nearest point and its intervals rather than a calibrated film-film contact; the
 # validation runs use the study's film-film values (fang2025-validation.yaml).

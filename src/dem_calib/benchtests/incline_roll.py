@@ -49,6 +49,7 @@ from .trajectory import read_trajectory
 
 G = 9.81
 NO_SLIP = 0.02      # |v - omega R| below this fraction of v counts as rolling on the flat
+FLAKE_DRIFT = 0.03  # m either side of a flake's width: room to drift sideways on the way
 
 
 class Settings(TestSettings):
@@ -125,10 +126,10 @@ class InclineRoll(BenchTest):
             start = contact_point + lift * np.array([sn, c])
             shape = flakes.single_flake_context(s.flake, r, material.density, (start[0], 0.0, start[1]),
                                                 s.slope_angle_deg)
-            up = max(up, s.slope_length + s.flake.side)
-            slope = meshes.parallelogram((0.0, -s.flake.side, 0.0), (0.0, 2.0 * s.flake.side, 0.0),
-                                         (-up * c, 0.0, up * sn))
-            y_half = s.flake.side + 2.0 * r
+            # a flake turned by the slope's foot may drift sideways: room for it (a body
+            # leaving the box is lost) on a slope as wide as the box
+            up, y_half = max(up, s.slope_length + s.flake.side), s.flake.side + FLAKE_DRIFT
+            slope = meshes.parallelogram((0.0, -y_half, 0.0), (0.0, 2.0 * y_half, 0.0), (-up * c, 0.0, up * sn))
         chunk_time = 0.02
         ctx = contact.context() | shape | {
             "rolling_model": s.rolling_model,

@@ -330,8 +330,9 @@ replication:
     source: {kind: verification, output: film-steel-wall, test: roll, response: roll_distance}
     note: >-
       The lab reading (released 140 mm up the 45-degree plate), simulated with a flake: it
-      slides, and a Coulomb slider with the friction of the 24-degree slip stops short of
-      150 mm, which asks a sliding friction of 0.40 or less.
+      slides, and a Coulomb slider with the friction of the 24-degree slip goes at most 124
+      mm (150 mm asks a sliding friction of 0.40); a rigid flake also loses most of its speed
+      where its edge meets the floor, which bending film does not.
 
 validation:
   - quantity: film-picking torque on the elastic teeth, simulated

@@ -19,21 +19,24 @@
 # mu = H / (L cos + S) = 0.40 (Eq. 12 is exactly this lossless slide) and any loss at the
 # foot asks less. LIGGGHTS has one friction coefficient, so the 24-degree slip and
 # S = 150 mm cannot both hold; the study's 0.40 is a sliding (kinetic) friction below its
-# static 0.45.
+# static 0.45. Simulated at the calibrated point the flake goes S = 25 mm (-83 %): a rigid
+# flake loses most of its speed where its leading edge meets the floor (it hops), which a
+# real film, bending over the foot, does not (tests/test_wall_flakes_liggghts.py: 24.5 and
+# 6.4 mm at mu 0.35 and 0.50, against 184 and 99 mm lossless).
 # The collision: LIGGGHTS damps each sphere's contact with the whole clump's mass, so a
 # flake landing flat on its 9 spheres rebounds far below the deck's coefficientRestitution
 # (0.10 at 0.5, 0.77 at 0.9): the deck value here is a model parameter, not the film's
 # restitution. S1 and t2 together ask a down-slope rebound ratio of 0.37 (dem-calib measure
 # collision: normal restitution 0.57, speed ratio 0.48); t2 is only checked.
 # The tilt runs at 10 deg/s (flakes need a 1.5e-6 s timestep: 4 s a slip run).
-# Run here (30 runs: 26 Box-Behnken, 2 verify, 2 after one corrective step; 82 s on one
-# core): film-steel static friction 0.440 (tan 24 = 0.445), deck restitution 0.83 (the
+# Run here (31 runs: 26 Box-Behnken, 2 verify, 2 after one corrective step, the slide; 85 s
+# on one core): film-steel static friction 0.440 (tan 24 = 0.445), deck restitution 0.83 (the
 # flake's own normal restitution 0.61, speed ratio 0.46, down-slope ratio 0.22), rolling
 # friction unidentified (0.49, the point nearest the centre). Verified: slip 23.69 deg
 # (-1.3 %), S1 29.8 mm (-0.7 %); t2 0.180 s against 0.16 (+12.8 %): the flake keeps less
 # of its down-slope speed (0.22) than the readings ask (0.37) and flies longer. `met` is
-# false on t2 alone. Not reached: S = 150 mm (not simulated, and out of reach of one
-# friction coefficient, above).
+# false on t2 and S. Not reached: S = 150 mm (out of reach of one friction coefficient and
+# of a rigid flake, above).
 name: film-steel-wall
 description: Film-steel restitution and static friction from the slip and collision tests, film as flakes
 materials:

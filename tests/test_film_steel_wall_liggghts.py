@@ -26,12 +26,13 @@ def test_the_solved_readings_are_reproduced(calibration):
     # the flake flies longer than the readings say (measured +12.8 %): only checked
     assert not checks["flight_time"]["target"] and 5.0 < checks["flight_time"]["error_percent"] < 20.0
     # with the slip's friction a Coulomb slider stops short of 150 mm: no farther than the
-    # lossless slide from 140 mm up the 45-degree slope, L (sin / mu - cos)
+    # lossless slide from 140 mm up the 45-degree slope, L (sin / mu - cos) = 124 mm, and
+    # a rigid flake loses most of its speed at the slope's foot
     mu = calibration["parameters"]["film-steel.static_friction"]["value"]
     lossless = 0.140 * (math.sin(math.pi / 4) / mu - math.cos(math.pi / 4))
     slide = checks["roll_distance"]
-    assert not slide["target"] and slide["n"] == 1 and slide["simulated_mean"] <= lossless + 0.002, slide
-    assert slide["error_percent"] < -10.0, slide
+    assert not slide["target"] and slide["n"] == 1 and 0.0 < slide["simulated_mean"] < lossless, slide
+    assert slide["error_percent"] < -50.0, slide
 
 
 def test_the_film_steel_parameters(calibration):

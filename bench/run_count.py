@@ -50,7 +50,10 @@ GRAINLEARNING = "grainlearning==2.0.5"
 GL_SEED_BASE = 700_000
 DEM_CALIB = Path(sys.executable).parent / "dem-calib"
 #: GrainLearning's ensemble: 3 parameter sets per parameter (+1) an iteration, at most 8
-GL_SAMPLES_PER_PARAMETER, GL_MAX_ITERATIONS = 3, 8
+#: iterations, and at most GL_MAX_RUNS LIGGGHTS runs before its verification, about twice
+#: the Box-Behnken route's (four: 13 sets x 3 tests = 39 runs an iteration, so 4 iterations;
+#: all 8 would take about 66 minutes a seed set on 2 cores)
+GL_SAMPLES_PER_PARAMETER, GL_MAX_ITERATIONS, GL_MAX_RUNS = 3, 8, 160
 SYMBOLS = {"restitution": "e", "static_friction": "mu", "rolling_friction": "mu_r", "cohesion": "cohesion"}
 
 
@@ -114,11 +117,12 @@ def grainlearning_route(folder: Path, source: Path, seed_set: int, out: Path) ->
     path.write_text(source.read_text())
     verify = next(s for s in campaign.stages if s.kind == "verify")
     targets = [m for m in campaign.measurements if m.target and not m.held_out]
+    samples = GL_SAMPLES_PER_PARAMETER * len(campaign.parameters) + 1
+    iterations = min(GL_MAX_ITERATIONS, GL_MAX_RUNS // (samples * len({m.test for m in targets})))
     args = [str(grainlearning_venv(out)), str(Path(__file__).parent / "grainlearning_driver.py"),
             "--campaign", str(path), "--dem-calib", str(DEM_CALIB), "--jobs", str(campaign.engine.jobs),
             "--seed-base", str(GL_SEED_BASE + 10_000 * seed_set), "--out", str(folder / "filter"),
-            "--samples-per-iteration", str(GL_SAMPLES_PER_PARAMETER * len(campaign.parameters) + 1),
-            "--max-iterations", str(GL_MAX_ITERATIONS)]
+            "--samples-per-iteration", str(samples), "--max-iterations", str(iterations)]
     for m in targets:
         args += ["--target", f"{m.test}:{m.response}:{m.value}:{m.std or 0.01 * abs(m.value)}"]
     for name, r in campaign.parameters.items():

@@ -98,7 +98,8 @@ class InclineRoll(BenchTest):
     deterministic = True
     responses = {"roll_distance": M, "rolling_friction": ONE, "rolling_friction_eq12": ONE, "rolled": ONE,
                  "slope_slip": ONE, "stop_time": S}
-    failures = {"not_stopped": "the ball or flake still moved at the end", "ran_off": "the ball or flake ran off the floor"}
+    failures = {"not_stopped": "the ball or flake still moved at the end",
+                "ran_off": "the ball or flake ran off the floor"}
 
     def contact_roles(self, s):
         """One sample against the wall: only the particle-wall contact is measured."""

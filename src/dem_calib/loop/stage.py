@@ -336,8 +336,8 @@ class Loop:
         placed, widths = np.zeros((0, k)), None
         while surfaces and first + len(placed) + batch <= budget:
             by_label = {self._label(i): s for i, s in surfaces.items()}
-            measured = {self._label(i): (self.measurements[i].value, measurement_se(
-                (self.measurements[i].value, self.measurements[i].std, self.measurements[i].n))) for i in surfaces}
+            ms = {self._label(i): self.measurements[i] for i in surfaces}
+            measured = {label: (m.value, measurement_se((m.value, m.std, m.n))) for label, m in ms.items()}
             w = seq.weights(seq.log_plausibility(by_label, measured, x))
             lo, hi = seq.intervals(x, w, space.lows, space.highs)
             if widths is not None and not np.any(hi - lo < (1 - self.stage.shrink) * widths):

@@ -122,7 +122,10 @@ def verify(runner, result: CampaignResult, name: str, stage) -> tuple[pd.DataFra
 
 def checked_cases(campaign) -> list[tuple[str, tuple]]:
     """Cases of the checked measurements (`target: false`, not held out) that no
-    calibration target shares: the design never runs them, the verification does."""
+    calibration target shares: the design never runs them, the verification does, unless
+    a loop stage follows (it simulates every case at the calibrated point itself)."""
+    if any(s.kind == "loop" for s in campaign.stages):
+        return []
     targets = set(measurement_cases(calibration_targets(campaign)))
     checked = [m for m in campaign.measurements if not m.target and not m.held_out]
     return [c for c in measurement_cases(checked) if c not in targets]

@@ -178,8 +178,10 @@ class LoopStage(StageConfig):
     def check(self, earlier, n_parameters, active):
         if not any(s.kind == "verify" for s in earlier):
             raise ValueError("needs a verify stage before it (the loop starts from the verified calibration)")
-        if self.design_points is not None and self.recalibration != "gaussian_process":
-            raise ValueError("design_points needs recalibration: gaussian_process (a Box-Behnken's are fixed)")
+        placing = {"design_points", "shrink"} & self.model_fields_set
+        if placing and self.recalibration != "gaussian_process":
+            raise ValueError(f"{', '.join(sorted(placing))} needs recalibration: gaussian_process "
+                             "(a Box-Behnken's design points are fixed)")
         for name in self.candidates or []:
             if name not in EFFECTS:
                 raise ValueError(f"candidate {name!r} must be one of {sorted(EFFECTS)}")

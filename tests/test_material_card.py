@@ -15,7 +15,7 @@ from dem_calib.execution.local import LocalExecutor
 from dem_calib.pipeline import run_campaign
 from dem_calib.progress import Progress
 from dem_calib.report.material import campaign_hash, card_lines
-from dem_calib.report.numbers import fmt, fmt_p, fmt_pm, significant
+from dem_calib.report.numbers import fmt, fmt_difference, fmt_p, fmt_pm, significant
 from dem_calib.report.pdf import write_report
 from dem_calib.report.tables import write_tables
 from fake_liggghts import FakeLauncher
@@ -81,6 +81,9 @@ def test_report_outputs_and_rounding(calibrated):
     assert fmt_pm(910.55, 7.95, "kg/m3", True) == "910.5 +- 8.0 kg/m3"
     assert fmt_pm(0.012803, 0.000397, "m") == "0.01280 +- 0.00040"
     assert significant(0.4996) == "0.500" and significant(52345) == "52300" and fmt(None) == ""
+    # errors and tolerances: two significant digits, fixed notation, angles to 0.1 degree
+    assert fmt_difference(-2.01e-4, "m") == "-0.00020" and fmt_difference(0.0205, "s") == "0.021"
+    assert fmt_difference(-0.34, "deg") == "-0.3" and fmt_difference(0.0045, "m") == "0.0045"
     assert fmt(50000.0, "J/m3", True) == "50000 J/m3" and fmt_p(3e-6) == "< 0.0001" and fmt_p(0.01234) == "0.0123"
 
 

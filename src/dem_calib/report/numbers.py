@@ -86,6 +86,19 @@ def fmt_pm(mean, spread, unit: str = "1", with_unit: bool = False) -> str:
     return text
 
 
+def fmt_difference(value, unit: str = "1") -> str:
+    """An error or tolerance beside a measurement: angles to 0.1 degree, otherwise two
+    significant digits in fixed notation, never e notation (-0.00020, not -2.01e-04), so
+    it reads against the measured value's decimals."""
+    if missing(value) or unit in ("deg", "count"):
+        return fmt(value, unit)
+    v = float(value)
+    if v == 0:
+        return "0"
+    decimals = max(0, 1 - math.floor(math.log10(abs(v))))
+    return f"{v:.{decimals}f}"
+
+
 def fmt_interval(bounds, unit: str = "1") -> str:
     """'[lo, hi]' or blank."""
     if not bounds or any(missing(b) for b in bounds):

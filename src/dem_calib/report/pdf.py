@@ -25,7 +25,7 @@ from .surface_plots import (contour_plot, normal_probability_plot, pareto_chart,
                             predicted_vs_actual, residuals_vs_run_order, surface_3d_plot)
 
 from .layout import A4, Book, Sheet  # noqa: E402
-from .numbers import PROPERTY_SYMBOLS, fmt, fmt_interval, fmt_p, fmt_pm, fmt_stat, missing, unit_of  # noqa: E402
+from .numbers import PROPERTY_SYMBOLS, fmt, fmt_difference, fmt_interval, fmt_p, fmt_pm, fmt_stat, missing, unit_of  # noqa: E402
 
 
 def _short(column: str) -> str:
@@ -273,12 +273,12 @@ def _verification_table(sheet: Sheet, c, cal: dict) -> None:
         name = f"{v['test']} {v['response']}" + (f" ({_conditions(v['conditions'])})" if v["conditions"] else "")
         if v.get("held_out"):
             name += " [held out]"
-        err = "" if missing(v.get("error")) else (f"{fmt(v['error'], unit)} ({v['error_percent']:+.1f} %)")
+        err = "" if missing(v.get("error")) else f"{fmt_difference(v['error'], unit)} ({v['error_percent']:+.1f} %)"
         met = {True: "yes", False: "NO", None: "-"}[v.get("met")]
         rows.append([name, fmt_pm(v["measured"], v.get("measured_std"), unit, True),
                      fmt_pm(v.get("simulated_mean"), v.get("simulated_std"), unit, True), str(v["n"]), err,
-                     fmt(v.get("tolerance"), unit), met])
-    sheet.table(header, rows, [0.27, 0.13, 0.16, 0.04, 0.13, 0.08, 0.05],
+                     fmt_difference(v.get("tolerance"), unit), met])
+    sheet.table(header, rows, [0.25, 0.12, 0.16, 0.04, 0.16, 0.08, 0.05],
                 align=["left", "right", "right", "right", "right", "right", "left"])
 
 

@@ -15,7 +15,9 @@ The material may be film flakes (`flake`, see `benchtests.flake`): flat rigid cl
 the material's spheres (`fix multisphere`, inserted at random orientations) with the real
 film's mass; `n_particles` then counts flakes, and the heap is read from the spheres'
 positions. Light flakes need a short timestep (the Rayleigh time at the film's mass): a
-run costs several times a sphere run of the same sphere count.
+run costs several times a sphere run of the same sphere count. Flexible flakes
+(`flake: {flexible: true}`) are sheets of springs read from a data file (`sheets.data`,
+placed from the template seed) instead of inserted clumps.
 
 The lift speed changes the angles by 7-15 degrees between 0.005 and 0.05 m/s (DESIGN
 section 6): set it to the lab's. The default plate is wide enough for a 10-degree heap of
@@ -35,7 +37,7 @@ from typing import ClassVar, Literal
 import numpy as np
 from pydantic import Field, model_validator
 
-from ..decks import meshes
+from ..decks import data_file, meshes
 from ..materials import rayleigh_time, sphere_mass
 from ..responses.angle_of_repose import heap_angle, runout
 from ..responses.dump import read_dump
@@ -119,17 +121,32 @@ def particles(s: Settings, material) -> Particles:
         dt = s.timestep_fraction * rayleigh_time(r_min, material.density, material.shear_modulus, material.poisson)
         fill = s.n_particles * (4.0 / 3.0) * math.pi * r ** 3 * sizes.mean_volume_factor / PACKING_AT_INSERTION
         return Particles(dt, r_max, fill, sphere_mass(r, material.density) * sizes.mean_volume_factor,
-                         6.0 * r, {"flake": False})
+                         6.0 * r, {"flake": False, "sheets": False})
     if s.cylinder_radius < 2.0 * f.side:
         raise ValueError(f"cylinder radius {s.cylinder_radius} m is under 2 flake sides")
-    dt = s.timestep_fraction * flakes.flake_rayleigh_time(f, r, material.density, material.shear_modulus,
-                                                          material.poisson)
-    spheres = [c for centre in flakes.sphere_offsets(f, r) for c in (*centre, r)]
-    mass = flakes.mass(f, material.density)
+    elastic = (material.shear_modulus, material.poisson)
+    dt = s.timestep_fraction * flakes.flake_rayleigh_time(f, r, material.density, *elastic)
+    if f.flexible:
+        dt = min(dt, flakes.sheet_timestep(f, r, material.density, *elastic))
+        context = {"flake": False, "sheets": True, "flake_nspheres": f.spheres_per_side ** 2,
+                   "springs": flakes.spring_constants(f, r, *elastic)}
+    else:
+        context = flakes.deck_context(f, r, material.density) | {"sheets": False}
     return Particles(dt, flakes.bounding_radius(f, r),
-                     s.n_particles * flakes.box_volume(f, r) / FLAKE_PACKING_AT_INSERTION, mass, f.side,
-                     {"flake": True, "flake_nspheres": f.spheres_per_side ** 2, "flake_spheres": spheres,
-                      "flake_mass": mass, "flake_inertia": list(flakes.inertia_tensor(f, material.density, r))})
+                     s.n_particles * flakes.box_volume(f, r) / FLAKE_PACKING_AT_INSERTION,
+                     flakes.mass(f, material.density), f.side, context)
+
+
+def _sheets_data(s: Settings, material, ctx: dict) -> str:
+    """The data file of the flexible flakes, placed at random in the fill region from the
+    template seed: each sphere carries the film's mass in equal shares."""
+    f, r = s.flake, material.radius
+    centres = flakes.sheet_placements(f, r, s.n_particles, ctx["fill_radius"], ctx["fill_bottom"], ctx["fill_top"],
+                                      ctx["seed_template"])
+    per_sphere = flakes.mass(f, material.density) / f.spheres_per_side ** 2
+    box = (-ctx["box_half"], ctx["box_half"], -ctx["box_half"], ctx["box_half"], ctx["floor_z"] - 0.002, ctx["box_top"])
+    return data_file.bonded_spheres(box, 2, 2, centres, 2.0 * r, per_sphere / sphere_mass(r, 1.0), 1,
+                                    flakes.sheet_bonds(f))
 
 
 def _check_slumped(atoms, s: Settings, column_height: float) -> None:
@@ -199,6 +216,8 @@ class CylinderLift(BenchTest):
         }
         files = {"plate.stl": meshes.to_stl(meshes.disk(plate, 0.0), "plate"),
                  "tube.stl": meshes.to_stl(meshes.frustum(s.cylinder_radius, s.cylinder_radius, 0.0, tube_h), "tube")}
+        if shape.context.get("sheets"):
+            files["sheets.data"] = _sheets_data(s, material, ctx)
         return ctx, files
 
     def parse(self, run_dir: Path, s: Settings) -> dict[str, float]:

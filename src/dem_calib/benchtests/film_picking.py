@@ -252,7 +252,7 @@ class FilmPicking(BenchTest):
         film_tables = (inputs.contact("material", "film", wall_wall="film"), inputs.contact("film", "wall"))
         m, r = model(s), s.grain_radius
         flake_r = flake_radius(s)
-        spheres = [c for centre in flakes.sphere_offsets(s.flake, flake_r) for c in (*centre, flake_r)]
+        spheres = [c for centre in flakes.sphere_offsets(flakes.rigid(s.flake), flake_r) for c in (*centre, flake_r)]
         if m["tooth_width"] < 2.0 * r:
             raise ValueError(f"the model tooth ({m['tooth_width']} m) is narrower than a grain diameter")
         if m["bin_depth"] < m["penetration"] + 2.0 * r:

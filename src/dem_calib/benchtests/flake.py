@@ -1,4 +1,5 @@
-"""Film flakes: a film fragment as a flat rigid clump of spheres (LIGGGHTS `fix multisphere`).
+"""Film flakes: a film fragment as a flat rigid clump of spheres (LIGGGHTS `fix multisphere`),
+or as a flexible sheet of them (`flexible`).
 
 A flake is a square `side` wide (edge to edge) of `spheres_per_side`^2 spheres of the
 material's radius r on a grid in its own plane (z = 0 in the template frame, centred on the
@@ -8,13 +9,25 @@ square plate; the spheres only give it a contact surface. `mass_scale` makes the
 that many times heavier (DEM's density scaling): the timestep grows with its square root,
 and a heap of frictional flakes feels the weight only through the overlap under load
 (bench/film_heap.py measures what it changes). A calibration with it holds for flakes of
-the same scale. Pure functions, SI units.
+the same scale.
+
+A `flexible` flake is a sheet: its spheres carry the film's mass in equal shares and are
+held by harmonic springs (`bond_style harmonic`) to their grid neighbours and diagonals,
+at the film's in-plane stiffness E t, so it keeps its area but bends and folds freely (no
+bending stiffness: 10 um film has almost none). Its spheres do not spin (`fix nve`): a
+film element slides, it does not roll on its beads. Its spheres just touch their grid
+neighbours (side = 2 r x spheres per side): this build's granular contacts ignore
+`special_bonds`, so overlapping neighbours would push the sheet apart, while touching ones
+meet only when the sheet is squeezed, and a sheet folded onto itself meets itself. Debian's LIGGGHTS has no bond
+insertion, so the sheets are placed by `sheet_placements` and read from a data file.
+Pure functions, SI units.
 """
 
 from __future__ import annotations
 
 import math
 
+import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_serializer
 
 from ..materials import rayleigh_time
@@ -29,11 +42,12 @@ class Flake(BaseModel):
     mass_scale: float = Field(default=1.0, ge=1.0, le=1.0e4, description="flake mass over the real film's")
     bend_deg: float = Field(default=0.0, ge=0.0, le=180.0,
                             description="the flake curled about one in-plane axis into an arc of this angle")
+    flexible: bool = Field(default=False, description="a sheet of spheres held by springs (cylinder_lift only)")
 
     @model_serializer(mode="wrap")
     def _plain_flakes_keep_their_keys(self, handler):
         out = handler(self)
-        for name, default in (("mass_scale", 1.0), ("bend_deg", 0.0)):
+        for name, default in (("mass_scale", 1.0), ("bend_deg", 0.0), ("flexible", False)):
             if out.get(name) == default:
                 out.pop(name)
         return out
@@ -41,8 +55,12 @@ class Flake(BaseModel):
 
 def pitch(flake: Flake, radius_m: float) -> float:
     """Centre-to-centre spacing of the spheres (m). Raises ValueError unless the spheres
-    overlap or touch (a closed sheet: another flake's sphere cannot sink between them)."""
+    overlap or touch (a closed sheet: another flake's sphere cannot sink between them), and
+    for a flexible flake unless they touch."""
     p = (flake.side - 2.0 * radius_m) / (flake.spheres_per_side - 1)
+    if flake.flexible and abs(p - 2.0 * radius_m) > 1e-6 * radius_m:
+        raise ValueError(f"a flexible flake's spheres must touch: side = 2 r x spheres_per_side = "
+                         f"{2.0 * radius_m * flake.spheres_per_side:.6g} m for radius {radius_m} m, not {flake.side}")
     if not 0.0 < p <= 2.0 * radius_m:
         raise ValueError(f"a flake {flake.side} m wide of {flake.spheres_per_side} spheres per side "
                          f"needs a sphere radius between {flake.side / (2 * flake.spheres_per_side):.4g} "
@@ -115,9 +133,17 @@ PLACEMENT_CUBE = 0.0011
 PLACEMENT_SEEDS = (15485863, 15485867, 32452843)
 
 
+def rigid(flake: Flake) -> Flake:
+    """The flake, or a ValueError for a flexible one (only cylinder_lift builds sheets)."""
+    if flake.flexible:
+        raise ValueError("flexible flakes are built by cylinder_lift only; this test takes a rigid flake")
+    return flake
+
+
 def deck_context(flake: Flake, radius_m: float, density_kg_m3: float) -> dict:
-    """Template values of one flake for `particletemplate/multisphere`: its spheres
+    """Template values of one rigid flake for `particletemplate/multisphere`: its spheres
     (x y z r each), mass and thin-plate inertia tensor."""
+    rigid(flake)
     spheres = [c for centre in sphere_offsets(flake, radius_m) for c in (*centre, radius_m)]
     return {"flake": True, "flake_nspheres": flake.spheres_per_side ** 2, "flake_spheres": spheres,
             "flake_mass": mass(flake, density_kg_m3),
@@ -143,3 +169,85 @@ def sphere_mass_equivalent(flake: Flake, density_kg_m3: float) -> float:
     """The flake's mass per sphere (kg): what one sphere's contact carries when the flake
     lands flat on all of them."""
     return mass(flake, density_kg_m3) / flake.spheres_per_side ** 2
+
+
+# --- flexible flakes: sheets of spheres joined by springs -----------------------------------
+
+def sheet_bonds(flake: Flake) -> list[tuple[int, int, int]]:
+    """The springs of one sheet as (kind, i, j) over its sphere indices (row-major, the
+    order of `sphere_offsets`): kind 1 joins grid neighbours, kind 2 diagonal ones (they
+    give the sheet its shear stiffness)."""
+    n = flake.spheres_per_side
+    at = lambda a, b: a * n + b
+    out = []
+    for a in range(n):
+        for b in range(n):
+            if a + 1 < n:
+                out.append((1, at(a, b), at(a + 1, b)))
+            if b + 1 < n:
+                out.append((1, at(a, b), at(a, b + 1)))
+            if a + 1 < n and b + 1 < n:
+                out += [(2, at(a, b), at(a + 1, b + 1)), (2, at(a + 1, b), at(a, b + 1))]
+    return out
+
+
+def spring_constants(flake: Flake, radius_m: float, shear_modulus_pa: float, poisson: float) -> list[tuple[float, float]]:
+    """(K, r0) of `bond_style harmonic` (energy K (r - r0)^2, J/m2 and m) for the two kinds
+    of spring: a grid spring carries the film's in-plane stiffness E t (N/m, E the Young's
+    modulus from G and nu, t the real film's thickness), a diagonal one half of it."""
+    p = pitch(flake, radius_m)
+    stiffness = 2.0 * shear_modulus_pa * (1.0 + poisson) * flake.thickness
+    return [(stiffness / 2.0, p), (stiffness / 4.0, p * math.sqrt(2.0))]
+
+
+def sheet_timestep(flake: Flake, radius_m: float, density_kg_m3: float, shear_modulus_pa: float,
+                   poisson: float) -> float:
+    """A tenth of the period (s) of a sphere on the springs that hold it (four grid and
+    four diagonal ones at most), so that the springs are integrated as finely as contacts."""
+    m = mass(flake, density_kg_m3) / flake.spheres_per_side ** 2
+    k = sum(4.0 * 2.0 * big_k for big_k, _ in spring_constants(flake, radius_m, shear_modulus_pa, poisson))
+    return 0.1 * 2.0 * math.pi * math.sqrt(m / k)
+
+
+def _rotation(rng: np.random.Generator) -> np.ndarray:
+    """A uniformly random rotation matrix (from a random unit quaternion)."""
+    q = rng.normal(size=4)
+    w, x, y, z = q / np.linalg.norm(q)
+    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+                     [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+                     [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
+
+
+def sheet_placements(flake: Flake, radius_m: float, n_flakes: int, fill_radius_m: float, bottom_m: float,
+                     top_m: float, seed: int, max_tries: int = 200) -> np.ndarray:
+    """Sphere centres (n_flakes, n^2, 3) of sheets at random places and orientations in
+    the vertical cylinder of `fill_radius_m` about the z axis between `bottom_m` and
+    `top_m`: each sheet whole inside it and no sphere of it within 2 r of another sheet's.
+    Random sequential addition from `seed` (the same sheets every run); a ValueError when
+    a sheet finds no room in `max_tries` tries."""
+    from scipy.spatial import cKDTree
+
+    rng = np.random.default_rng(seed)
+    local = np.array(sphere_offsets(flake, radius_m))
+    reach = bounding_radius(flake, radius_m) - radius_m
+    if fill_radius_m <= reach or top_m - bottom_m <= 2.0 * reach:
+        raise ValueError("the fill region is smaller than a sheet")
+    placed, tree, recent = [], None, np.empty((0, 3))
+    for k in range(n_flakes):
+        for _ in range(max_tries):
+            rho = (fill_radius_m - reach) * math.sqrt(rng.uniform())
+            phi = rng.uniform(0.0, 2.0 * math.pi)
+            centre = np.array([rho * math.cos(phi), rho * math.sin(phi), rng.uniform(bottom_m + reach, top_m - reach)])
+            spheres = centre + local @ _rotation(rng).T
+            near = tree is not None and any(tree.query_ball_point(spheres, 2.0 * radius_m))
+            if not near and len(recent):
+                near = bool((np.linalg.norm(spheres[:, None] - recent[None], axis=2) < 2.0 * radius_m).any())
+            if not near:
+                break
+        else:
+            raise ValueError(f"no room for sheet {k + 1} of {n_flakes} in the fill region")
+        placed.append(spheres)
+        recent = np.vstack([recent, spheres])
+        if len(recent) >= 64 * len(local):
+            tree, recent = cKDTree(np.vstack(placed)), np.empty((0, 3))
+    return np.array(placed)

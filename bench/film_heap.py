@@ -9,9 +9,13 @@ Levers, each at four seeds:
   grains the weight enters only through rho g r / G, the overlap under load, so a heavier
   film is the same lever as a softer one (G / 10 = mass x 10); what it does to the angle is
   measured here, not assumed;
-- `1200` and `2400` flakes (mass x100, the tube widened to keep the column's aspect).
+- `1200` and `2400` flakes (mass x100, the tube widened to keep the column's aspect);
+- `1200 flexible`: the 1200 flakes as sheets of springs that bend (`flexible`; 4.2 mm
+  wide, so that their 0.7 mm spheres touch), also at film-film static friction 0.30 and
+  0.52 (the others at 0.89).
 Both readings come from every run: the sector slope (`angle_of_repose`) and atan(H/R98)
-(`height_angle`). Usage: python bench/film_heap.py [seeds, default 4]
+(`height_angle`). Usage: python bench/film_heap.py [seeds, default 4] [lever ...,
+default all]
 """
 
 from __future__ import annotations
@@ -41,7 +45,12 @@ LEVERS = {   # name -> cylinder_lift settings over the campaign's
     "mass x100": {"flake": FLAKE | {"mass_scale": 100}},
     "1200, mass x100": {"flake": FLAKE | {"mass_scale": 100}, "n_particles": 1200, "cylinder_radius": 0.0216},
     "2400, mass x100": {"flake": FLAKE | {"mass_scale": 100}, "n_particles": 2400, "cylinder_radius": 0.0272},
+    "1200 flexible, mass x100": {"flake": FLAKE | {"side": 0.0042, "mass_scale": 100, "flexible": True}, "n_particles": 1200,
+                                 "cylinder_radius": 0.0216},
 }
+for _mu in (0.15, 0.30, 0.52):   # flexible sheets at lower film-film static friction
+    LEVERS[f"1200 flexible, mu {_mu:.2f}"] = LEVERS["1200 flexible, mass x100"] | {
+        "point": POINT | {"film-film.static_friction": _mu}}
 
 
 def load(folder: Path):
@@ -52,21 +61,22 @@ def load(folder: Path):
     return load_campaign(folder / CAMPAIGN.name)
 
 
-def main(n_seeds: int = 4) -> None:
+def main(n_seeds: int = 4, levers: list[str] | None = None) -> None:
     launcher = Launcher()
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         root = Path(tmp)
         campaign = load(root)
-        specs = [build_run(campaign, "lift", POINT, seed, launcher.version, labels={"lever": lever, "seed": seed},
-                           settings_override=over)
-                 for lever, over in LEVERS.items() for seed in range(n_seeds)]
+        specs = [build_run(campaign, "lift", over.get("point", POINT), seed, launcher.version,
+                           labels={"lever": lever, "seed": seed},
+                           settings_override={k: v for k, v in over.items() if k != "point"})
+                 for lever, over in LEVERS.items() if lever in (levers or LEVERS) for seed in range(n_seeds)]
         for spec, record in LocalExecutor(2).map(specs, root, launcher, 3600):
             responses = record.get("responses") or {}
             rows.append({"lever": spec.labels["lever"], "seed": spec.labels["seed"], "state": record["state"],
                          "wall_s": record.get("wall_s"), "timestep_s": _timestep(root / "runs" / spec.key),
                          "angle": responses.get("angle_of_repose"), "height_angle": responses.get("height_angle"),
-                         "on_plate": responses.get("particles_on_plate")})
+                         "on_plate": responses.get("particles_on_plate"), "failure": record.get("kind")})
             print(rows[-1], file=sys.stderr, flush=True)
     report(pd.DataFrame(rows))
 
@@ -91,4 +101,4 @@ def report(runs: pd.DataFrame) -> None:
 
 
 if __name__ == "__main__":
-    main(int(sys.argv[1]) if len(sys.argv) > 1 else 4)
+    main(int(sys.argv[1]) if len(sys.argv) > 1 else 4, sys.argv[2:] or None)

@@ -182,31 +182,30 @@ replication:
     study: 0.4
     source: {kind: parameter, output: fang2025-film, name: film-film.restitution}
     note: >-
-      dem-calib's value is NOT a calibration: its rigid flat flakes cannot reach the lab's
-      43-degree heap (fang2025-film.yaml, bench/RESULTS.md), and this is the best reachable
-      point, the corner of the box, verified at 36.8 degrees. Section 3.1 gives restitution
-      0.4 and rolling friction 0.57; the Conclusions give them the other way round ("rolling friction coefficient and collision recovery coefficient
-      were calibrated at 0.4 and 0.57, respectively"). dem-calib's film is flat rigid flakes
-      of 3 x 3 spheres in a 30 mm tube; the study's film model (its Figure 8b) and cylinder
-      size are not given.
+      Calibrated on flexible film sheets (fang2025-film.yaml: 3 x 3 spheres held by springs;
+      rigid flakes could not reach the lab's 43-degree heap) and verified at 43.2 degrees,
+      but not identified: one heap angle leaves restitution anywhere in 0.21-0.59. Section
+      3.1 gives restitution 0.4 and rolling friction 0.57; the Conclusions give them the
+      other way round ("rolling friction coefficient and collision recovery coefficient
+      were calibrated at 0.4 and 0.57, respectively"). The study's film model (its Figure
+      8b) and cylinder size are not given.
   - quantity: film-film rolling friction (EDEM convention)
     section: "3.1"
     study: 0.57
     source: {kind: parameter, output: fang2025-film, name: film-film.rolling_friction}
     note: >-
-      Not a calibration (see film-film restitution): the best reachable point. Both in
-      EDEM's convention; LIGGGHTS runs twice the value (dem_calib_liggghts). For
-      flakes the factor two is only the sphere-level reading: EDEM's lever arm for a clump
-      is the distance to its centre of mass, LIGGGHTS' the spheres' R*.
+      Not calibrated: held at the study's value, since a sheet's spheres do not spin and
+      rolling friction has no effect on the sheets. Both in EDEM's convention; LIGGGHTS runs
+      twice the value (dem_calib_liggghts).
   - quantity: film-film static friction
     section: "3.1"
     study: 0.52
     source: {kind: parameter, output: fang2025-film, name: film-film.static_friction}
     note: >-
-      Not a calibration (see film-film restitution): the best reachable point, the top of
-      the widened range. The study measures it by slip (tan 27.5 deg = 0.52) and holds it. dem-calib's
-      Box-Behnken needs a third factor, and a flake heap answers to this one most, so it is
-      calibrated over a widened range.
+      Calibrated on flexible film sheets against the 43-degree heap: 0.489, 95 % interval
+      0.456-0.519. The study measures it by slip (tan 27.5 deg = 0.52) and holds it; the
+      sheets' heap answers to it most, and its calibrated value lies just under the
+      study's.
   - quantity: film angle, measured (cylinder lift)
     section: "3.1"
     unit: deg
@@ -231,9 +230,8 @@ replication:
     study: 43.0
     source: {kind: verification, output: fang2025-film, test: lift, response: angle_of_repose}
     note: >-
-      One EDEM heap against the mean of dem-calib's six verification seeds on 2,400
-      LIGGGHTS flakes (seed sd about 1 degree). The flakes' heap saturates near 38
-      degrees: this is the best reachable point, not a match (fang2025-film.yaml).
+      One EDEM heap against the mean of dem-calib's six verification seeds on 1,200
+      LIGGGHTS flexible film sheets (seed sd 0.8 degree; fang2025-film.yaml).
   - quantity: film angle error, simulation vs experiment
     section: "3.1"
     unit: "%"

@@ -3,11 +3,11 @@
 # names are the ones campaigns/fang2025-study.yaml reads (`peel`, `picking`):
 #   dem-calib simulate campaigns/fang2025-validation.yaml --test peel --seed 0 --out out/peel-0
 #   dem-calib simulate campaigns/fang2025-validation.yaml --test picking --seed 0 --out out/picking-0
-# Every contact but film-film is the one dem-calib calibrated, taken from the
-# calibrations' out folders (scripts/reference-study.sh runs them first, in order).
-# Film-film keeps the study's values: dem-calib's flakes cannot reach the lab's 43-degree
-# heap (fang2025-film.yaml), so there is no calibrated film-film contact to take. The
-# study's values for every pair are in reference-materials.yaml (EDEM convention).
+# Every contact is the one dem-calib calibrated, taken from the calibrations' out folders
+# (scripts/reference-study.sh runs them first, in order). Film-film was calibrated on
+# flexible sheets (fang2025-film.yaml); the picking pass's film pieces are rigid flakes,
+# and meet one another rarely, so the film-film value changes little there. The study's
+# values for every pair are in reference-materials.yaml (EDEM convention).
 #
 # The peel (Section 3.4): the study gives only the pull speed, 0.01 m/s; not the film's
 # size, its burial depth, nor whether 0.37 N is the peak or the mean. Drawn along its
@@ -44,7 +44,7 @@ interactions:
   soil-steel: {calibration: ../out/soil-steel-wall/calibration.json}   # 2.4.1
   soil-film: {calibration: ../out/soil-film-wall/calibration.json}     # 2.4.2
   film-steel: {calibration: ../out/film-steel-wall/calibration.json}   # 2.4.3
-  film-film: {restitution: 0.40, static_friction: 0.52, rolling_friction: 0.57}    # 3.1, the study's (see above)
+  film-film: {calibration: ../out/fang2025-film/calibration.json}     # 3.1
   soil-soil: {calibration: ../out/fang2025-soil/calibration.json}      # 3.2
 tests:
   # expected peak: 0.55 x W, W about 0.67 N -> about 0.37 N. Seeds 0, 1: W 0.659 / 0.664 N,

@@ -25,6 +25,7 @@ from ..execution.store import read_json
 from ..materials import edem_to_liggghts_rolling
 from ..study import (ANOVA_COLUMNS, FitSource, NoSource, ParameterSource, PublishedAnova, Row, SimulatedSource, Study,
                      VerificationSource, load_study, printed_number, table_path)
+from .numbers import fmt, missing
 from .pdf import _table_page, _text_page
 
 COLUMNS = ["group", "quantity", "section", "unit", "study", "printed", "dem_calib", "dem_calib_liggghts",
@@ -256,12 +257,21 @@ def _cell(v) -> str:
     return "" if v is None or (isinstance(v, float) and math.isnan(v)) else f"{v:.4g}"
 
 
+def _percent(v) -> str:
+    """A difference in percent to 0.1 (what two runs of a heap can tell apart)."""
+    if missing(v):
+        return ""
+    text = f"{float(v):+.1f}"
+    return "0.0" if text in ("+0.0", "-0.0") else text
+
+
 def _rows_page(pdf: PdfPages, title: str, rows: pd.DataFrame, first_note: int) -> list[str]:
     """A table of rows (numbered notes) and the notes' lines."""
     shown = pd.DataFrame({
         "#": range(first_note, first_note + len(rows)), "quantity": rows.quantity, "section": rows.section,
         "study": [p or _cell(s) for p, s in zip(rows.printed, rows.study)],
-        "dem-calib": rows.dem_calib.map(_cell), "diff %": rows.difference_percent.map(_cell), "unit": rows.unit})
+        "dem-calib": [fmt(v, u if isinstance(u, str) and u else "1") for v, u in zip(rows.dem_calib, rows.unit)],
+        "diff %": rows.difference_percent.map(_percent), "unit": rows.unit})
     _table_page(pdf, title, shown, max_rows=len(shown), col_widths=[0.04, 0.5, 0.06, 0.12, 0.09, 0.08, 0.05])
     lines = []
     for i, r in enumerate(rows.itertuples(), start=first_note):

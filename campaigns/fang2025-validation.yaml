@@ -52,8 +52,10 @@ tests:
   # mean over the pull 0.290 / 0.293 N
   peel: {template: peel, material: soil, wall: film, strip_length: 0.100, strip_width: 0.040,
          burial_depth: 0.020, bed_margin: 0.020, pull_speed: 0.01, grain_radius: 0.001}
-  # seeds 0, 1 (60.6 / 61.1 s): torque_mean 123.3 / 120.4 N m full size (the study 5-6),
-  # torque_peak 238 / 172 N m, pick_rate 1.00 / 1.00 (the study 0.90 simulated, 0.92 lab)
+  # seeds 0, 1 (about 60 s each), film-film calibrated (fang2025-film): torque_mean 128.1 /
+  # 117.8 N m full size (the study 5-6), torque_peak 234 / 259 N m, pick_rate 1.00 / 0.94
+  # (the study 0.90 simulated, 0.92 lab); with the study's film-film values they were 123.3
+  # / 120.4, 238 / 172 and 1.00 / 1.00
   picking: {template: film_picking, material: soil, wall: steel, film: film}
 measurements:
   - {test: peel, response: peel_force, value: 0.37}      # 3.4: five lab pulls

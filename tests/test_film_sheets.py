@@ -103,3 +103,5 @@ def test_flexible_flakes_are_refused_where_no_test_builds_them():
     with pytest.raises(ValueError, match="cylinder_lift only"):
         flake.rigid(SHEET)
     assert flake.rigid(SHEET.model_copy(update={"flexible": False})).flexible is False
+    with pytest.raises(ValueError, match="bend_deg is for rigid flakes"):
+        flake.Flake(side=0.006, flexible=True, bend_deg=90)

@@ -17,10 +17,10 @@ at the film's in-plane stiffness E t, so it keeps its area but bends and folds f
 bending stiffness: 10 um film has almost none). Its spheres do not spin (`fix nve`): a
 film element slides, it does not roll on its beads. Its spheres just touch their grid
 neighbours (side = 2 r x spheres per side): this build's granular contacts ignore
-`special_bonds`, so overlapping neighbours would push the sheet apart, while touching ones
-meet only when the sheet is squeezed, and a sheet folded onto itself meets itself. Debian's LIGGGHTS has no bond
-insertion, so the sheets are placed by `sheet_placements` and read from a data file.
-Pure functions, SI units.
+`special_bonds`, so overlapping neighbours would push the sheet apart, while touching
+ones meet only when the sheet is squeezed, and a sheet folded onto itself meets itself.
+Debian's LIGGGHTS has no bond insertion, so the sheets are placed by `sheet_placements`
+and read from a data file. Pure functions, SI units.
 """
 
 from __future__ import annotations
@@ -28,7 +28,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, model_serializer
+from pydantic import BaseModel, ConfigDict, Field, model_serializer, model_validator
 
 from ..materials import rayleigh_time
 
@@ -43,6 +43,12 @@ class Flake(BaseModel):
     bend_deg: float = Field(default=0.0, ge=0.0, le=180.0,
                             description="the flake curled about one in-plane axis into an arc of this angle")
     flexible: bool = Field(default=False, description="a sheet of spheres held by springs (cylinder_lift only)")
+
+    @model_validator(mode="after")
+    def _a_sheet_takes_its_shape_from_the_heap(self):
+        if self.flexible and self.bend_deg:
+            raise ValueError("bend_deg is for rigid flakes: a flexible flake bends by itself")
+        return self
 
     @model_serializer(mode="wrap")
     def _plain_flakes_keep_their_keys(self, handler):

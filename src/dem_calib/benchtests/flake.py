@@ -29,6 +29,8 @@ import math
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_serializer, model_validator
+from scipy.spatial import cKDTree
+from scipy.spatial.transform import Rotation
 
 from ..materials import rayleigh_time
 
@@ -215,15 +217,6 @@ def sheet_timestep(flake: Flake, radius_m: float, density_kg_m3: float, shear_mo
     return 0.1 * 2.0 * math.pi * math.sqrt(m / k)
 
 
-def _rotation(rng: np.random.Generator) -> np.ndarray:
-    """A uniformly random rotation matrix (from a random unit quaternion)."""
-    q = rng.normal(size=4)
-    w, x, y, z = q / np.linalg.norm(q)
-    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-                     [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-                     [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
-
-
 def sheet_placements(flake: Flake, radius_m: float, n_flakes: int, fill_radius_m: float, bottom_m: float,
                      top_m: float, seed: int, max_tries: int = 200) -> np.ndarray:
     """Sphere centres (n_flakes, n^2, 3) of sheets at random places and orientations in
@@ -231,8 +224,6 @@ def sheet_placements(flake: Flake, radius_m: float, n_flakes: int, fill_radius_m
     `top_m`: each sheet whole inside it and no sphere of it within 2 r of another sheet's.
     Random sequential addition from `seed` (the same sheets every run); a ValueError when
     a sheet finds no room in `max_tries` tries."""
-    from scipy.spatial import cKDTree
-
     rng = np.random.default_rng(seed)
     local = np.array(sphere_offsets(flake, radius_m))
     reach = bounding_radius(flake, radius_m) - radius_m
@@ -244,7 +235,8 @@ def sheet_placements(flake: Flake, radius_m: float, n_flakes: int, fill_radius_m
             rho = (fill_radius_m - reach) * math.sqrt(rng.uniform())
             phi = rng.uniform(0.0, 2.0 * math.pi)
             centre = np.array([rho * math.cos(phi), rho * math.sin(phi), rng.uniform(bottom_m + reach, top_m - reach)])
-            spheres = centre + local @ _rotation(rng).T
+            q = rng.normal(size=4)          # a uniformly random rotation: a random unit quaternion
+            spheres = centre + Rotation.from_quat(q[[1, 2, 3, 0]]).apply(local)
             near = tree is not None and any(tree.query_ball_point(spheres, 2.0 * radius_m))
             if not near and len(recent):
                 near = bool((np.linalg.norm(spheres[:, None] - recent[None], axis=2) < 2.0 * radius_m).any())

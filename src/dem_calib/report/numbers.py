@@ -79,7 +79,7 @@ def fmt_pm(mean, spread, unit: str = "1", with_unit: bool = False) -> str:
     if missing(spread) or unit in ("deg", "count") or float(spread) <= 0:
         text = fmt(mean, unit) + ("" if missing(spread) else f" +- {fmt(spread, unit)}")
     else:
-        decimals = max(0, 1 - math.floor(math.log10(abs(float(spread)))))
+        decimals = _two_digit_decimals(float(spread))
         text = f"{float(mean):.{decimals}f} +- {float(spread):.{decimals}f}"
     if with_unit and unit not in ("1", "count", ""):
         text += " deg" if unit == "deg" else f" {unit}"
@@ -93,10 +93,12 @@ def fmt_difference(value, unit: str = "1") -> str:
     if missing(value) or unit in ("deg", "count"):
         return fmt(value, unit)
     v = float(value)
-    if v == 0:
-        return "0"
-    decimals = max(0, 1 - math.floor(math.log10(abs(v))))
-    return f"{v:.{decimals}f}"
+    return "0" if v == 0 else f"{v:.{_two_digit_decimals(v)}f}"
+
+
+def _two_digit_decimals(v: float) -> int:
+    """Decimal places that show a nonzero `v` to two significant digits."""
+    return max(0, 1 - math.floor(math.log10(abs(v))))
 
 
 def fmt_interval(bounds, unit: str = "1") -> str:

@@ -89,7 +89,7 @@ def _timestep(run_dir: Path) -> float | None:
 
 
 def report(runs: pd.DataFrame) -> None:
-    print(header(f"bench/film_heap.py: film heap levers at e 0.58, mu_r 0.80 (EDEM), mu 0.89 ({CAMPAIGN.name})"))
+    print(header(f"bench/film_heap.py: film heap levers at e 0.58, mu_r 0.80 (EDEM), mu 0.89 unless the lever names it ({CAMPAIGN.name})"))
     print(runs.to_string(index=False, float_format=lambda v: f"{v:.4g}"))
     done = runs[runs.state == "done"]
     table = done.groupby("lever", sort=False).agg(

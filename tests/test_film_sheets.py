@@ -96,11 +96,46 @@ def test_flexible_deck_reads_sheets_of_the_film_mass(tmp_path):
     assert set(re.sub(r"[0-9eE.+\- \n]", "", data.split("Atoms", 1)[1])) <= set("Bonds")
 
 
+WALL_SHEETS = FILM.replace("""  lift: {template: cylinder_lift, material: film, wall: steel, cylinder_radius: 0.015, n_particles: 300,
+         flake: {side: 0.005, spheres_per_side: 3, thickness: 1.0e-5}}""", """  slip: {template: incline_slip, material: film, wall: steel, flake: {side: 0.006, flexible: true}}
+  collision: {template: collision, material: film, wall: steel, flake: {side: 0.006, flexible: true}}
+  roll: {template: incline_roll, material: film, wall: steel, flake: {side: 0.006, flexible: true}}
+  lift: {template: cylinder_lift, material: film, wall: steel, cylinder_radius: 0.015, n_particles: 300,
+         flake: {side: 0.005, spheres_per_side: 3, thickness: 1.0e-5}}""")
+
+
+@pytest.mark.parametrize("test, plane_normal", [("slip", (0.0, 0.0, 1.0)),
+                                                ("collision", (math.sqrt(0.5), 0.0, math.sqrt(0.5))),
+                                                ("roll", (math.sqrt(0.5), 0.0, math.sqrt(0.5)))])
+def test_a_single_flake_test_reads_one_sheet_parallel_to_its_plate(tmp_path, test, plane_normal):
+    """One sheet of 9 spheres and 20 springs, flat in the plane of the plate or slope it
+    lies or falls on, its spheres a ninth of the film's mass each, integrated without spin;
+    the collision's sheet starts at the speed of the drop."""
+    campaign = load_campaign(write_campaign(tmp_path, WALL_SHEETS))
+    spec = build_run(campaign, test, {}, 0, "test")
+    deck, data = spec.files["in.deck"], spec.files["sheets.data"]
+    lint(deck)
+    assert "read_data       sheets.data" in deck and "create_box" not in deck and "multisphere" not in deck
+    assert "fix integr all nve\n" in deck and "9 atoms" in data and "20 bonds" in data
+    atoms = np.array([[float(v) for v in line.split()] for line in
+                      data.split("\nAtoms\n\n")[1].split("\n\nBonds")[0].splitlines()])
+    heights = atoms[:, 2:5] @ np.array(plane_normal)
+    assert np.ptp(heights) < 1e-9 and set(atoms[:, 7]) == {1.0}
+    volume = 4 / 3 * math.pi * 0.001 ** 3
+    assert np.allclose(atoms[:, 6] * volume, flake.mass(SHEET, 915.0) / 9)
+    velocity = [float(v) for v in re.search(r"^velocity +all set (\S+) (\S+) (\S+) units box$", deck, re.M).groups()]
+    if test == "collision":
+        assert velocity[:2] == [0.0, 0.0] and velocity[2] < -1.5    # most of a 0.2 m drop's 1.98 m/s
+    else:
+        assert velocity == [0.0, 0.0, 0.0]
+    (k1, r1), (k2, r2) = flake.spring_constants(SHEET, 0.001, 1.12e6, 0.21)
+    coeffs = [[float(v) for v in line.split()[2:]] for line in deck.splitlines() if line.startswith("bond_coeff")]
+    assert coeffs == [pytest.approx([k1, r1]), pytest.approx([k2, r2])]
+
+
 def test_flexible_flakes_are_refused_where_no_test_builds_them():
-    """The single-flake tests (collision, slip, roll) and the film-picking pass take rigid flakes."""
-    with pytest.raises(ValueError, match="cylinder_lift only"):
-        flake.single_flake_context(SHEET, 0.001, 915.0, (0.0, 0.0, 0.01), 0.0)
-    with pytest.raises(ValueError, match="cylinder_lift only"):
+    """The film-picking pass takes rigid flakes."""
+    with pytest.raises(ValueError, match="this test takes a rigid flake"):
         flake.rigid(SHEET)
     assert flake.rigid(SHEET.model_copy(update={"flexible": False})).flexible is False
     with pytest.raises(ValueError, match="bend_deg is for rigid flakes"):

@@ -10,7 +10,11 @@ one flat rigid clump (fix multisphere) of 3 x 3 spheres, 4 mm square, 10 um film
   rises with it, but it is not it. What comes back is the rebound of a rigid body: the
   flake leaves the plate once, spinning, and its flight is the lab's reading.
 - incline_roll: the flake slides down the 45-degree slope (it does not roll), loses most
-  of its speed where it meets the floor and stops short of a lossless slide."""
+  of its speed where it meets the floor and stops short of a lossless slide.
+
+The same tests with a flexible sheet (3 x 3 touching spheres on springs, each its share of
+the film's mass): it slips at the same tangent, and its normal restitution is the deck's
+coefficient (each sphere's contact is damped with its own mass), as a sphere's is."""
 
 import shutil
 
@@ -48,11 +52,13 @@ stages:
   - {kind: box_behnken, centre_points: 1}
 engine: {jobs: 1, timeout_s: 300}
 """
+SHEETS = FLAKES.replace("flake: {side: 0.004, spheres_per_side: 3, thickness: 1.0e-5}",
+                        "flake: {side: 0.0042, spheres_per_side: 3, thickness: 1.0e-5, flexible: true}")
 
 
-def _run(tmp_path, test, points):
+def _run(tmp_path, test, points, text=FLAKES):
     """{name: responses} of one real run per point."""
-    campaign = load_campaign(write_campaign(tmp_path, FLAKES))
+    campaign = load_campaign(write_campaign(tmp_path, text))
     return {name: r for name, (r, _) in run_points(campaign, test, points, tmp_path).items()}
 
 
@@ -102,3 +108,19 @@ def test_a_flake_slides_off_the_slope_no_farther_than_a_lossless_slide(tmp_path)
         assert 0.0 < res[k]["roll_distance"] < lossless, (k, lossless, res[k])
         assert res[k]["rolling_friction_eq12"] > mu, (k, res[k])
     assert res["low"]["roll_distance"] > 2.0 * res["high"]["roll_distance"], res
+
+
+def test_a_sheet_slips_at_the_tangent_and_rebounds_at_the_decks_restitution(tmp_path):
+    """A sheet's spheres carry their own mass: LIGGGHTS damps each contact with it, so the
+    normal rebound of a sheet landing flat is the deck's coefficient (measured 0.569 at
+    0.57 and 0.830 at 0.83), unlike a rigid clump's; it slides at tan(angle) = mu."""
+    (tmp_path / "slip").mkdir(), (tmp_path / "collision").mkdir()
+    slip = _run(tmp_path / "slip", "slip", {"mu": {"film-steel.static_friction": 0.40}}, SHEETS)["mu"]
+    assert slip["static_friction"] == pytest.approx(0.40, abs=0.015), slip
+    points = {"low": {"film-steel.restitution": 0.5}, "high": {"film-steel.restitution": 0.8},
+              "slippery": {"film-steel.restitution": 0.5, "film-steel.static_friction": 0.30}}
+    res = _run(tmp_path / "collision", "collision", points, SHEETS)
+    for k in ("low", "high"):
+        assert res[k]["restitution"] == pytest.approx(points[k]["film-steel.restitution"], abs=0.03), (k, res[k])
+    # friction takes the down-slope speed: less of it keeps more
+    assert 0.0 < res["low"]["tangential_ratio"] < res["slippery"]["tangential_ratio"] < 1.0, res

@@ -18,9 +18,11 @@ trajectory (`trajectory.txt`):
 - `contact_time` (s): how long the particle touched the plate.
 
 A film piece (`flake`, `benchtests.flake`): one flat rigid clump of the material's
-spheres (`fix multisphere`) with the film's mass, falling parallel to the plate so that it
-lands flat; the trajectory is its centre of mass, and the contact is timed with the mass
-each sphere carries (the flake's over its sphere count).
+spheres (`fix multisphere`) with the film's mass, or a flexible sheet of them, falling
+parallel to the plate so that it lands flat; the trajectory is its centre of mass, and the
+contact is timed with the mass each sphere carries (the flake's over its sphere count).
+A sheet's spheres are damped with their own mass, so its `restitution` is the deck's; a
+rigid clump's is far below it (each sphere's contact is damped with the clump's mass).
 
 The timestep is the smaller of `timestep_fraction` Rayleigh times and 1/`steps_per_contact`
 of the Hertz contact time at the impact speed: restitution needs the contact resolved.
@@ -102,7 +104,7 @@ class Collision(BenchTest):
         a, normal, tangent = _frame(s)
         v_impact = math.sqrt(2.0 * G * s.drop_height)
         gap = s.start_gap * r
-        density, half, y_half, shape = material.density, 12.0 * r, 4.0 * r, {"flake": False}
+        density, half, y_half, shape = material.density, 12.0 * r, 4.0 * r, {"flake": False, "sheets": False}
         if s.flake is not None:
             # the placement cube moves the centre by up to its half-diagonal in x-z
             gap += math.sqrt(2.0) * 0.5 * flakes.PLACEMENT_CUBE
@@ -116,26 +118,31 @@ class Collision(BenchTest):
         t_c = hertz_contact_time(r, density, contact.youngs, contact.poisson, v_impact * math.cos(a))
         dt = min(s.timestep_fraction * rayleigh_time(r, density, material.shear_modulus, material.poisson),
                  t_c / s.steps_per_contact)
+        if s.flake is not None:
+            dt = min(dt, flakes.flake_timestep(s.flake, r, material.density, material.shear_modulus,
+                                               material.poisson, s.timestep_fraction))
         t_approach = fall / max(start_speed, 1e-3)
         run_time = t_approach + 4.0 * t_c + 40.0 * dt
         if s.flake is not None:
             run_time = t_approach * 1.5 + 8.0 * t_c + 40.0 * dt
-            shape = flakes.single_flake_context(s.flake, r, material.density, (0.0, 0.0, z_touch + fall),
-                                                s.plate_angle_deg, (0.0, 0.0, -start_speed))
         corner = -half * np.array([tangent[0], 0.0, tangent[1]]) + np.array([0.0, -y_half, 0.0])
         # u (down the slope) x v (+y) is the outward normal
         plate = meshes.parallelogram(corner, 2.0 * half * np.array([tangent[0], 0.0, tangent[1]]),
                                      np.array([0.0, 2.0 * y_half, 0.0]))
         reach = half * max(math.cos(a), math.sin(a)) + 2.0 * r
+        box = [-reach, reach, -y_half - r, y_half + r, -reach, max(reach, z_touch + fall + 4.0 * r)]
+        files = {}
+        if s.flake is not None:
+            shape, files = flakes.single_flake(s.flake, material, (0.0, 0.0, z_touch + fall), s.plate_angle_deg, box,
+                                               (0.0, 0.0, -start_speed))
         ctx = contact.context() | shape | {
             "rolling_model": s.rolling_model,
-            "box_x": [-reach, reach], "box_y": [-y_half - r, y_half + r],
-            "box_z": [-reach, max(reach, z_touch + fall + 4.0 * r)],
+            "box_x": box[0:2], "box_y": box[2:4], "box_z": box[4:6],
             "skin": r, "timestep": dt, "radius": r, "density": material.density,
             "start": [0.0, z_touch + fall], "start_speed": start_speed,
             "print_every": 1, "thermo_every": 10_000, "n_steps": int(math.ceil(run_time / dt)),
         }
-        return ctx, {"plate.stl": meshes.to_stl(plate, "plate")}
+        return ctx, files | {"plate.stl": meshes.to_stl(plate, "plate")}
 
     def parse(self, run_dir: Path, s: Settings) -> dict[str, float]:
         """Impact and rebound velocities from the trajectory; the lab readings from the rebound."""

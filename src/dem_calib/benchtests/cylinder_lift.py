@@ -37,7 +37,7 @@ from typing import ClassVar, Literal
 import numpy as np
 from pydantic import Field, model_validator
 
-from ..decks import data_file, meshes
+from ..decks import meshes
 from ..materials import rayleigh_time, sphere_mass
 from ..responses.angle_of_repose import heap_angle, runout
 from ..responses.dump import read_dump
@@ -125,9 +125,8 @@ def particles(s: Settings, material) -> Particles:
     if s.cylinder_radius < 2.0 * f.side:
         raise ValueError(f"cylinder radius {s.cylinder_radius} m is under 2 flake sides")
     elastic = (material.shear_modulus, material.poisson)
-    dt = s.timestep_fraction * flakes.flake_rayleigh_time(f, r, material.density, *elastic)
+    dt = flakes.flake_timestep(f, r, material.density, *elastic, s.timestep_fraction)
     if f.flexible:
-        dt = min(dt, flakes.sheet_timestep(f, r, material.density, *elastic))
         context = {"flake": False, "sheets": True, "flake_nspheres": f.spheres_per_side ** 2,
                    "springs": flakes.spring_constants(f, r, *elastic)}
     else:
@@ -139,14 +138,12 @@ def particles(s: Settings, material) -> Particles:
 
 def _sheets_data(s: Settings, material, ctx: dict) -> str:
     """The data file of the flexible flakes, placed at random in the fill region from the
-    template seed: each sphere carries the film's mass in equal shares."""
+    template seed."""
     f, r = s.flake, material.radius
     centres = flakes.sheet_placements(f, r, s.n_particles, ctx["fill_radius"], ctx["fill_bottom"], ctx["fill_top"],
                                       ctx["seed_template"])
-    per_sphere = flakes.mass(f, material.density) / f.spheres_per_side ** 2
     box = (-ctx["box_half"], ctx["box_half"], -ctx["box_half"], ctx["box_half"], ctx["floor_z"] - 0.002, ctx["box_top"])
-    return data_file.bonded_spheres(box, 2, 2, centres, 2.0 * r, per_sphere / sphere_mass(r, 1.0), 1,
-                                    flakes.sheet_bonds(f))
+    return flakes.sheets_data(f, r, material.density, centres, box)
 
 
 def _check_slumped(atoms, s: Settings, column_height: float) -> None:

@@ -20,7 +20,8 @@ neighbours (side = 2 r x spheres per side): this build's granular contacts ignor
 `special_bonds`, so overlapping neighbours would push the sheet apart, while touching
 ones meet only when the sheet is squeezed, and a sheet folded onto itself meets itself.
 Debian's LIGGGHTS has no bond insertion, so the sheets are placed by `sheet_placements`
-and read from a data file. Pure functions, SI units.
+and read from a data file. The single-flake tests (slip, roll, collision) build either kind
+of flake, one at a time. Pure functions, SI units.
 """
 
 from __future__ import annotations
@@ -32,7 +33,8 @@ from pydantic import BaseModel, ConfigDict, Field, model_serializer, model_valid
 from scipy.spatial import cKDTree
 from scipy.spatial.transform import Rotation
 
-from ..materials import rayleigh_time
+from ..decks import data_file
+from ..materials import rayleigh_time, sphere_mass
 
 
 class Flake(BaseModel):
@@ -44,7 +46,7 @@ class Flake(BaseModel):
     mass_scale: float = Field(default=1.0, ge=1.0, le=1.0e4, description="flake mass over the real film's")
     bend_deg: float = Field(default=0.0, ge=0.0, le=180.0,
                             description="the flake curled about one in-plane axis into an arc of this angle")
-    flexible: bool = Field(default=False, description="a sheet of spheres held by springs (cylinder_lift only)")
+    flexible: bool = Field(default=False, description="a sheet of spheres held by springs")
 
     @model_validator(mode="after")
     def _a_sheet_takes_its_shape_from_the_heap(self):
@@ -142,9 +144,10 @@ PLACEMENT_SEEDS = (15485863, 15485867, 32452843)
 
 
 def rigid(flake: Flake) -> Flake:
-    """The flake, or a ValueError for a flexible one (only cylinder_lift builds sheets)."""
+    """The flake, or a ValueError for a flexible one (for a test that builds rigid ones only)."""
     if flake.flexible:
-        raise ValueError("flexible flakes are built by cylinder_lift only; this test takes a rigid flake")
+        raise ValueError("flexible flakes are built by the cylinder lift and the slip, roll and collision "
+                         "tests; this test takes a rigid flake")
     return flake
 
 
@@ -158,19 +161,39 @@ def deck_context(flake: Flake, radius_m: float, density_kg_m3: float) -> dict:
             "flake_inertia": list(inertia_tensor(flake, density_kg_m3, radius_m))}
 
 
-def single_flake_context(flake: Flake, radius_m: float, density_kg_m3: float, centre, tilt_deg: float,
-                         velocity=(0.0, 0.0, 0.0)) -> dict:
-    """Deck values placing one flake: its template, the insertion cube around `centre`
-    (x, y, z in m; the centre lands within PLACEMENT_CUBE / 2 of it, the same place every
-    run), its plane turned by `tilt_deg` about +y (the normal (sin, 0, cos) of a plate
-    descending toward +x) as a unit quaternion, and its initial velocity (m/s)."""
+def flake_timestep(flake: Flake, radius_m: float, density_kg_m3: float, shear_modulus_pa: float,
+                          poisson: float, fraction: float) -> float:
+    """`fraction` of the flake's spheres' Rayleigh time (s), and for a sheet at most
+    `sheet_timestep`."""
+    dt = fraction * flake_rayleigh_time(flake, radius_m, density_kg_m3, shear_modulus_pa, poisson)
+    if flake.flexible:
+        dt = min(dt, sheet_timestep(flake, radius_m, density_kg_m3, shear_modulus_pa, poisson))
+    return dt
+
+
+def single_flake(flake: Flake, material, centre, tilt_deg: float, box, velocity=(0.0, 0.0, 0.0)
+                 ) -> tuple[dict, dict[str, str]]:
+    """Deck values and files placing one flake of `material` (its radius, density and
+    elastic constants): its centre at `centre` (x, y, z in m), its plane turned by
+    `tilt_deg` about +y (the normal (sin, 0, cos) of a plate descending toward +x), moving
+    at `velocity` (m/s). A rigid flake is inserted by `fix insert/pack` in a cube around
+    the centre (it lands within PLACEMENT_CUBE / 2 of it, the same place every run); a
+    sheet is read from `sheets.data` in `box` (xlo xhi ylo yhi zlo zhi, m), exactly there."""
+    r, density = material.radius, material.density
+    if flake.flexible:
+        local = Rotation.from_euler("y", tilt_deg, degrees=True).apply(np.array(sphere_offsets(flake, r)))
+        context = {"flake": True, "sheets": True, "flake_nspheres": flake.spheres_per_side ** 2,
+                   "springs": spring_constants(flake, r, material.shear_modulus, material.poisson),
+                   "flake_velocity": list(velocity)}
+        return context, {"sheets.data": sheets_data(flake, r, density, (np.asarray(centre) + local)[None], box)}
     half = PLACEMENT_CUBE / 2.0
     a = math.radians(tilt_deg) / 2.0
-    return deck_context(flake, radius_m, density_kg_m3) | {
+    return deck_context(flake, r, density) | {
+        "sheets": False,
         "flake_region": [centre[0] - half, centre[0] + half, centre[1] - half, centre[1] + half,
                          centre[2] - half, centre[2] + half],
         "flake_quat": [math.cos(a), 0.0, math.sin(a), 0.0], "flake_velocity": list(velocity),
-        "flake_seeds": list(PLACEMENT_SEEDS)}
+        "flake_seeds": list(PLACEMENT_SEEDS)}, {}
 
 
 def sphere_mass_equivalent(flake: Flake, density_kg_m3: float) -> float:
@@ -215,6 +238,15 @@ def sheet_timestep(flake: Flake, radius_m: float, density_kg_m3: float, shear_mo
     m = mass(flake, density_kg_m3) / flake.spheres_per_side ** 2
     k = sum(4.0 * 2.0 * big_k for big_k, _ in spring_constants(flake, radius_m, shear_modulus_pa, poisson))
     return 0.1 * 2.0 * math.pi * math.sqrt(m / k)
+
+
+def sheets_data(flake: Flake, radius_m: float, density_kg_m3: float, centres: np.ndarray, box) -> str:
+    """The `read_data` file of sheets whose spheres sit at `centres` (sheets, n^2, 3; m) in
+    `box` (xlo xhi ylo yhi zlo zhi, m): each sphere carries the film's mass in equal
+    shares, every sheet its springs (`sheet_bonds`)."""
+    per_sphere = mass(flake, density_kg_m3) / flake.spheres_per_side ** 2
+    return data_file.bonded_spheres(tuple(box), 2, 2, centres, 2.0 * radius_m, per_sphere / sphere_mass(radius_m, 1.0),
+                                    1, sheet_bonds(flake))
 
 
 def sheet_placements(flake: Flake, radius_m: float, n_flakes: int, fill_radius_m: float, bottom_m: float,

@@ -22,8 +22,8 @@ prints the ball's state to `trajectory.txt`. Responses:
 The floor is `floor_length` long (default: twice the ideal Eq. 12 distance for the deck's
 rolling friction, 0.1-3 m); a ball that reaches its end fails the run (`ran_off`).
 
-A film piece (`flake`, `benchtests.flake`): one flat rigid clump lying on the slope, its
-centre of mass `slope_length` up from the foot. It slides (static friction below
+A film piece (`flake`, `benchtests.flake`): one flat rigid clump, or a flexible sheet,
+lying on the slope, its centre of mass `slope_length` up from the foot. It slides (static friction below
 tan theta), so `roll_distance` is where its centre of mass stops and Eq. 12 applied to it
 is the friction of a lossless slide, S = L (sin theta / mu - cos theta); `rolled` is 0 and
 there is no `rolling_friction` to read. The floor's default is twice that slide.
@@ -118,31 +118,32 @@ class InclineRoll(BenchTest):
         slope = meshes.parallelogram((0.0, -4.0 * r, 0.0), (0.0, 8.0 * r, 0.0), (-up * c, 0.0, up * sn))
         contact_point = np.array([-s.slope_length * c, s.slope_length * sn])
         start = contact_point + r * np.array([sn, c])
-        shape, y_half = {"flake": False}, 5.0 * r
+        y_half = 5.0 * r
         if s.flake is not None:
-            dt = s.timestep_fraction * flakes.flake_rayleigh_time(s.flake, r, material.density,
-                                                                  material.shear_modulus, material.poisson)
+            dt = flakes.flake_timestep(s.flake, r, material.density, material.shear_modulus, material.poisson,
+                                       s.timestep_fraction)
             # flat on the slope: the placement cube's reach along the normal (sin + cos) / 2 above touching
             lift = r + 0.5 * flakes.PLACEMENT_CUBE * (sn + c) + 5e-5
             start = contact_point + lift * np.array([sn, c])
-            shape = flakes.single_flake_context(s.flake, r, material.density, (start[0], 0.0, start[1]),
-                                                s.slope_angle_deg)
             # a flake turned by the slope's foot may drift sideways: room for it (a body
             # leaving the box is lost) on a slope as wide as the box
             up, y_half = max(up, s.slope_length + s.flake.side), s.flake.side + FLAKE_DRIFT
             slope = meshes.parallelogram((0.0, -y_half, 0.0), (0.0, 2.0 * y_half, 0.0), (-up * c, 0.0, up * sn))
+        box = [-up * c - 2.0 * r, floor + 0.05 + 2.0 * r, -y_half, y_half, -2.0 * r, up * sn + 3.0 * r]
+        shape, files = {"flake": False, "sheets": False}, {}
+        if s.flake is not None:
+            shape, files = flakes.single_flake(s.flake, material, (start[0], 0.0, start[1]), s.slope_angle_deg, box)
         chunk_time = 0.02
         ctx = contact.context() | shape | {
             "rolling_model": s.rolling_model,
-            "box_x": [-up * c - 2.0 * r, floor + 0.05 + 2.0 * r], "box_y": [-y_half, y_half],
-            "box_z": [-2.0 * r, up * sn + 3.0 * r],
+            "box_x": box[0:2], "box_y": box[2:4], "box_z": box[4:6],
             "skin": r, "timestep": dt, "radius": r, "density": material.density,
             "start": [float(start[0]), float(start[1])],
             "print_every": max(1, round(1e-3 / dt)), "thermo_every": max(1, round(0.1 / dt)),
             "chunk_steps": max(1, round(chunk_time / dt)), "floor_end": floor - 2.0 * r,
             "min_time": 0.05, "max_time": s.max_time, "stop_speed": s.stop_speed,
         }
-        return ctx, {"slope.stl": meshes.to_stl(slope, "slope")}
+        return ctx, files | {"slope.stl": meshes.to_stl(slope, "slope")}
 
     def parse(self, run_dir: Path, s: Settings) -> dict[str, float]:
         """Roll distance, deceleration on the flat and the slope's slip from the trajectory."""

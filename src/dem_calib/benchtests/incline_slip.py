@@ -24,9 +24,10 @@ looks like (the angle does not depend on its size). `sample: free` integrates ro
 too and shows the roll-off.
 
 A film piece (`flake`, `benchtests.flake`): the sample is one flat rigid clump of the
-material's spheres (`fix multisphere`) with the film's mass, laid flat on the plate; it
-slides as the locked raft does (`sample` is then unused). Light flakes need the short
-timestep of their Rayleigh time at the film's mass (see `flake.flake_rayleigh_time`).
+material's spheres (`fix multisphere`) with the film's mass, or a flexible sheet of them,
+laid flat on the plate; it slides as the locked raft does (`sample` is then unused).
+Light flakes need the short timestep of their Rayleigh time at the film's mass (see
+`flake.flake_timestep`).
 
 The slip is detected after `slip_distance` (0.01 radii by default; the tangential spring
 creeps a few hundredths of that before): a raft accelerating from rest with
@@ -88,14 +89,14 @@ class InclineSlip(BenchTest):
         settle_steps = max(1, round(s.settle_time / dt))
         print_dt = math.radians(0.01) / rate               # a sample every 0.01 degrees
         box_half = (n + 12) * r
-        shape = {"flake": False}
+        shape, files = {"flake": False, "sheets": False}, {}
         if s.flake is not None:
-            dt = s.timestep_fraction * flakes.flake_rayleigh_time(s.flake, r, material.density,
-                                                                  material.shear_modulus, material.poisson)
+            dt = flakes.flake_timestep(s.flake, r, material.density, material.shear_modulus, material.poisson,
+                                       s.timestep_fraction)
             # the centre starts at most 0.1 mm above resting on the plate (the placement cube)
             z0 = r + 0.5 * flakes.PLACEMENT_CUBE + 5e-5
-            shape = flakes.single_flake_context(s.flake, r, material.density, (0.0, 0.0, z0), 0.0)
             box_half = max(box_half, s.flake.side + 12.0 * r)
+            shape, files = flakes.single_flake(s.flake, material, (0.0, 0.0, z0), 0.0, [-box_half, box_half] * 3)
             settle_steps = max(1, round(max(s.settle_time, 0.05) / dt))
         ctx = contact.context() | shape | {
             "rolling_model": s.rolling_model, "locked": s.sample == "locked",
@@ -106,7 +107,7 @@ class InclineSlip(BenchTest):
             "print_every": max(1, round(print_dt / dt)), "thermo_every": max(1, round(1.0 / dt)),
             "chunk_steps": max(1, round(math.radians(0.5) / rate / dt)),
         }
-        return ctx, {}
+        return ctx, files
 
     def parse(self, run_dir: Path, s: Settings) -> dict[str, float]:
         """The tilt at which the raft has slid `slip_distance` radii, and its tangent."""

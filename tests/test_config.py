@@ -37,7 +37,7 @@ BROKEN = [
      "  - {kind: steepest_ascent}\n  - {kind: box_behnken, centre_points: 1}\n", 17,
      ["stages.0", "steepest_ascent", "plackett_burman stage just before"]),
     ("verify without a surface", "  - {kind: box_behnken, centre_points: 1}\n", "", 17,
-     ["stages.0", "verify", "box_behnken or sequential stage before"]),
+     ["stages.0", "verify", "box_behnken, central_composite or sequential stage before"]),
     ("too few factors for Box-Behnken", "  soil-soil.restitution: {low: 0.4, high: 0.6}\n", "", 16,
      ["stages.0", "at least 3 active factors"]),
 ]

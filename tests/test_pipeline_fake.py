@@ -11,6 +11,9 @@ import pandas as pd
 import pytest
 
 from campaign_text import CAMPAIGN, write_campaign
+from click.testing import CliRunner
+
+from dem_calib.cli import main
 from dem_calib.config import load_campaign
 from dem_calib.execution.local import LocalExecutor
 from dem_calib.pipeline import run_campaign
@@ -54,6 +57,25 @@ def test_calibration_hits_target_and_resume_reruns_nothing(tmp_path):
     result2 = _run(campaign, tmp_path / "out", functools.partial(fake_liggghts_run, calls=again))
     assert again == [] and result2.runs.reused.all()
     assert result2.calibration["parameters"] == cal["parameters"]
+
+
+def test_two_parameters_are_calibrated_on_a_central_composite(tmp_path):
+    """A Box-Behnken needs three factors; a face-centred central composite takes two: 4
+    corners, 4 face centres and the centre point, every run inside the ranges."""
+    two = CAMPAIGN.replace("  soil-soil.restitution: {low: 0.4, high: 0.6}\n", "").replace(
+        "{kind: box_behnken, centre_points: 1}", "{kind: central_composite, centre_points: 1}")
+    campaign = load_campaign(write_campaign(tmp_path, two))
+    calls = []
+    result = _run(campaign, tmp_path / "out", functools.partial(fake_liggghts_run, calls=calls))
+    assert len(calls) == 9 + 2
+    design = result.runs[result.runs.stage == "1-central_composite"]
+    assert sorted(set(design["soil-soil.static_friction"].round(6))) == [0.5, 0.75, 1.0]
+    check = result.calibration["verification"][0]
+    assert check["n"] == 2 and abs(check["error"]) < 1.0 and check["met"]
+    # the same two parameters are refused by a Box-Behnken, at its line
+    path = write_campaign(tmp_path, two.replace("central_composite", "box_behnken"), name="bb.yaml")
+    out = CliRunner().invoke(main, ["validate", str(path)])
+    assert out.exit_code == 2 and "needs at least 3 active factors" in out.output and "Traceback" not in out.output
 
 
 def test_verification_simulates_a_checked_measurement_no_target_shares(tmp_path):

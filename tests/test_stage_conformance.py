@@ -23,10 +23,12 @@ from fake_liggghts import FakeLauncher, fake_liggghts_run
 
 KINDS = sorted(REGISTRY)
 #: the shortest stage list that ends in each kind (what it needs before it)
-NEEDS = {"plackett_burman": [], "steepest_ascent": ["plackett_burman"], "box_behnken": [], "sequential": [],
+NEEDS = {"plackett_burman": [], "steepest_ascent": ["plackett_burman"], "box_behnken": [], "central_composite": [],
+         "sequential": [],
          "verify": ["box_behnken"], "loop": ["box_behnken", "verify"], "advise": ["box_behnken", "verify"]}
 ENTRY = {"plackett_burman": "{kind: plackett_burman}", "steepest_ascent": "{kind: steepest_ascent, steps: 3}",
-         "box_behnken": "{kind: box_behnken, centre_points: 1}", "sequential": "{kind: sequential, budget: 10}", "verify": "{kind: verify, replicates: 2}",
+         "box_behnken": "{kind: box_behnken, centre_points: 1}", "central_composite": "{kind: central_composite, centre_points: 1}",
+         "sequential": "{kind: sequential, budget: 10}", "verify": "{kind: verify, replicates: 2}",
          "loop": "{kind: loop, replicates: 2}",
          "advise": "{kind: advise, candidates: [{test: funnel, response: height_angle, conditions: {plate_radius: 0.025}}]}"}
 

@@ -1,6 +1,6 @@
 """`dem-calib design`: the design matrix of a campaign's first design stage, before any run.
 
-Only the first design stage (Plackett-Burman or Box-Behnken) can be known in advance: it
+Only the first design stage (Plackett-Burman, Box-Behnken, central composite) can be known in advance: it
 works in the campaign's declared factor space. Every later stage's design depends on the
 results of the stages before it (screening holds factors, the ascent moves the region,
 verification solves the fitted surface).

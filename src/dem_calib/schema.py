@@ -17,9 +17,9 @@ from .source import Strict
 
 PROPERTIES = ("restitution", "static_friction", "rolling_friction", "cohesion")
 #: stage kinds that solve for, or step toward, the calibration targets
-NEEDS_TARGETS = ("plackett_burman", "steepest_ascent", "box_behnken", "sequential", "verify")
+NEEDS_TARGETS = ("plackett_burman", "steepest_ascent", "box_behnken", "central_composite", "sequential", "verify")
 #: stage kinds whose surrogates give the point a verify stage simulates
-DESIGNS = ("box_behnken", "sequential")
+DESIGNS = ("box_behnken", "central_composite", "sequential")
 #: joins the model-level problems of one validation (config splits them again)
 PROBLEMS_SEP = "\n"
 
@@ -108,6 +108,18 @@ class BoxBehnkenStage(StageConfig):
         return active
 
 
+class CentralCompositeStage(StageConfig):
+    """Face-centred (axial points on the faces: every run inside the ranges)."""
+    kind: Literal["central_composite"]
+    centre_points: int = Field(default=5, ge=1)
+    replicates: int = Field(default=1, ge=1, description="seed replicates of every point")
+
+    def check(self, earlier, n_parameters, active):
+        if active < 2:
+            raise ValueError(f"a central composite design needs at least 2 active factors, {active} are left")
+        return active
+
+
 class SequentialStage(StageConfig):
     """Sequential design on Gaussian-process surrogates that carry the seed noise: a small
     Latin hypercube (after every matching finished run already in the output folder's
@@ -152,7 +164,8 @@ class VerifyStage(StageConfig):
 
     def check(self, earlier, n_parameters, active):
         if not any(s.kind in DESIGNS for s in earlier):
-            raise ValueError(f"needs a {' or '.join(DESIGNS)} stage before it (its surrogate gives the point)")
+            raise ValueError(f"needs a {', '.join(DESIGNS[:-1])} or {DESIGNS[-1]} stage before it "
+                             "(its surrogate gives the point)")
         return active
 
 
@@ -216,7 +229,7 @@ class AdviseStage(StageConfig):
         return active
 
 
-Stage = Annotated[Union[PlackettBurmanStage, SteepestAscentStage, BoxBehnkenStage, SequentialStage,
+Stage = Annotated[Union[PlackettBurmanStage, SteepestAscentStage, BoxBehnkenStage, CentralCompositeStage, SequentialStage,
                         VerifyStage, LoopStage, AdviseStage],
                   Field(discriminator="kind")]
 

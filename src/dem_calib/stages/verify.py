@@ -29,14 +29,18 @@ class Verify(Stage):
 
 def identify(campaign, result: CampaignResult, progress, name: str):
     """The family of parameter sets consistent with every calibration target on its
-    latest surface (`analysis.identification.family`), or None when no target has one."""
+    latest surface (`analysis.identification.family`), or None when no target has one.
+    A reading with no std is known to its scale (1 % of its value), as the solver weighs
+    it: taken as exact, a deterministic test's near-exact surface would pin the family
+    to a width of nothing, and to conflicting readings' own compromise, not the solver's."""
     targets = [m for m in calibration_targets(campaign) if surface_of(result, m) is not None]
     if not targets:
         return None
     space = result.space
     try:
         fam = family({target_label(m): surface_of(result, m) for m in targets},
-                     {target_label(m): (m.value, m.std, m.n) for m in targets},
+                     {target_label(m): (m.value, m.std, m.n) if m.std is not None else (m.value, target_scale(m))
+                      for m in targets},
                      space.names, space.lows, space.highs)
     except ValueError as exc:              # a saturated surface and an exact measurement
         progress.log(f"{name}: no parameter intervals: {exc}")
@@ -105,7 +109,11 @@ def verify(runner, result: CampaignResult, name: str, stage) -> tuple[pd.DataFra
         jacobian = np.array([s.gradient(coded) for s in surfaces]) / scales[:, None]
         if not np.any(jacobian):
             break
-        coded = np.clip(coded - np.linalg.lstsq(jacobian, errors / scales, rcond=None)[0], -1.0, 1.0)
+        step = np.clip(coded - np.linalg.lstsq(jacobian, errors / scales, rcond=None)[0], -1.0, 1.0)
+        if np.allclose(step, coded, atol=1e-3):     # the misses are the targets' compromise
+            progress.log(f"{name}: no corrective step moves the point (the targets conflict on the surfaces)")
+            break
+        coded = step
         progress.log(f"{name}: " + ", ".join(f"{target_label(m)} {v:.4g} misses {m.value} by {e:+.3g}"
                                              for m, v, e in zip(targets, means, errors))
                      + f"; corrective step {attempt + 1} to coded {np.round(coded, 3).tolist()}")

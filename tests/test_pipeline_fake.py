@@ -342,6 +342,16 @@ def test_calibration_reports_the_family_and_its_intervals(tmp_path):
     assert len(fam) > 500 and abs(np.median(angles) - 38.0) < 0.5 and np.percentile(np.abs(angles - 38), 95) < 3.0
 
 
+def test_a_reading_without_a_std_is_known_to_one_percent_in_the_family(tmp_path):
+    """The solver weighs a reading with no std by 1 % of its value; the family takes it as
+    known to that, not as exact (which would make a deterministic test's intervals as
+    narrow as its surface's fit)."""
+    text = CAMPAIGN.replace("value: 38.0, std: 1.0, n: 20}", "value: 38.0}")
+    cal = _run(load_campaign(write_campaign(tmp_path, text)), tmp_path / "out", fake_liggghts_run).calibration
+    used = cal["family"]["measurements"]["funnel.angle_of_repose"]
+    assert used["standard_error"] == pytest.approx(0.38) and used["value"] == 38.0
+
+
 def test_loop_recalibrates_the_declared_parameters_when_they_explain_the_misfit(tmp_path):
     """Verification seeds (and the loop's, which come after them) read 3 degrees higher
     than the design's surface, so the calibrated point misses both plates; no candidate

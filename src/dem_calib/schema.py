@@ -108,11 +108,9 @@ class BoxBehnkenStage(StageConfig):
         return active
 
 
-class CentralCompositeStage(StageConfig):
+class CentralCompositeStage(BoxBehnkenStage):
     """Face-centred (axial points on the faces: every run inside the ranges)."""
     kind: Literal["central_composite"]
-    centre_points: int = Field(default=5, ge=1)
-    replicates: int = Field(default=1, ge=1, description="seed replicates of every point")
 
     def check(self, earlier, n_parameters, active):
         if active < 2:

@@ -171,6 +171,27 @@ def test_sequential_stage_verifies_in_fewer_runs_and_verify_reuses_its_replicate
     assert pd.read_csv(folder / "out" / "sequence_1-sequential.csv")["runs"].is_monotonic_increasing
 
 
+def test_a_sequential_stage_has_the_anova_of_a_polynomial_on_its_runs(whole):
+    """Beside its Gaussian processes, a polynomial by OLS on the same runs (the model
+    Design-Expert's fit summary suggests) gives the stage Design-Expert's ANOVA: its
+    model F test is statsmodels' on those runs."""
+    import statsmodels.formula.api as smf
+    campaign, folder, result, _ = whole
+    sequence = result.stages[0]
+    (key, quadratic), = result.quadratics.items()
+    assert key == (sequence.name, "funnel", "angle_of_repose") and hasattr(quadratic, "anova")
+    done = sequence.runs[sequence.runs.status == "done"]
+    names = ["soil-soil.restitution", "soil-soil.static_friction", "soil-soil.rolling_friction"]
+    df = pd.DataFrame({f"x{i}": done[f"{n}_coded"].to_numpy() for i, n in enumerate(names)})
+    df["y"] = done["resp_angle_of_repose"].to_numpy()
+    formula = {"linear": "x0 + x1 + x2", "2fi": "(x0 + x1 + x2)**2",
+               "quadratic": "(x0 + x1 + x2)**2 + I(x0**2) + I(x1**2) + I(x2**2)"}[quadratic.model]
+    ols = smf.ols("y ~ " + formula, df).fit()
+    model = quadratic.anova.set_index("term").loc["Model"]
+    assert len(df) == len(quadratic.y) and model["p"] == pytest.approx(ols.f_pvalue, rel=1e-6)
+    assert (folder / "out" / f"anova_{sequence.name}_angle_of_repose.csv").exists()
+
+
 def test_a_resumed_sequence_proposes_the_same_points_and_reruns_nothing_finished(whole, tmp_path):
     campaign, folder, result, _ = whole
     runs = result.runs[result.runs.stage == "1-sequential"]

@@ -117,6 +117,9 @@ def write_report(result) -> Path:
             _frame_page(book, f"Steepest ascent {stage}", steps.rename(columns=_short))
         space, chosen = _chosen(result)
         _sequence_pages(book, result)
+        for (stage, case, response), surface in result.quadratics.items():   # beside Gaussian processes
+            unit = response_unit(result.campaign, case.partition("[")[0], response)
+            _anova_page(book, f"ANOVA {stage} {case}: {response} (a polynomial on the stage's runs)", surface, unit)
         for (stage, case, response), surface in result.surfaces.items():
             unit = response_unit(result.campaign, case.partition("[")[0], response)
             polynomial = hasattr(surface, "anova")        # else a Gaussian process: no ANOVA, no residual plots
@@ -273,6 +276,8 @@ def _verification_table(sheet: Sheet, c, cal: dict) -> None:
         name = f"{v['test']} {v['response']}" + (f" ({_conditions(v['conditions'])})" if v["conditions"] else "")
         if v.get("held_out"):
             name += " [held out]"
+        elif v.get("target") is False:
+            name += " [checked]"
         err = "" if missing(v.get("error")) else f"{fmt_difference(v['error'], unit)} ({v['error_percent']:+.1f} %)"
         met = {True: "yes", False: "NO", None: "-"}[v.get("met")]
         rows.append([name, fmt_pm(v["measured"], v.get("measured_std"), unit, True),
@@ -280,6 +285,8 @@ def _verification_table(sheet: Sheet, c, cal: dict) -> None:
                      fmt_difference(v.get("tolerance"), unit), met])
     sheet.table(header, rows, [0.25, 0.12, 0.16, 0.04, 0.16, 0.08, 0.05],
                 align=["left", "right", "right", "right", "right", "right", "left"])
+    if any(v.get("target") is False and not v.get("held_out") for v in cal["verification"]):
+        sheet.para("[checked]: simulated at the calibrated values, not solved for (target: false).", size=7.5)
 
 
 def _solution_sentences(sheet: Sheet, c, cal: dict) -> None:

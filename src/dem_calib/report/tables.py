@@ -26,12 +26,14 @@ def write_tables(result) -> list[Path]:
         for stage, table in tables.items():
             written.append(out / f"{kind}_{stage}.csv")
             table.to_csv(written[-1], index=False)
-    for (stage, case, response), surface in result.surfaces.items():
+    # a sequential stage's surrogates are Gaussian processes (their kernel and noise); the
+    # quadratics beside them give its ANOVA
+    for (stage, case, response), surface in [*result.surfaces.items(), *result.quadratics.items()]:
         slug = "" if "[" not in case else re.sub(r"[^A-Za-z0-9.=_-]+", "_", case).strip("_") + "_"
         if hasattr(surface, "anova"):
             written.append(out / f"anova_{stage}_{slug}{response}.csv")
             surface.anova.to_csv(written[-1], index=False)
-        else:                                   # a Gaussian process: its kernel and noise
+        else:
             written.append(out / f"surrogate_{stage}_{slug}{response}.json")
             write_json(written[-1], surface.to_dict())
     for stage, history in result.sequences.items():

@@ -48,8 +48,9 @@ def target_tolerance(m, stage) -> float:
     return max(stage.tolerance or 0.0, m.std or 0.0, (stage.tolerance_percent or 0.0) * abs(m.value) / 100)
 
 
-def fit_stage(runs: pd.DataFrame, campaign, stage: str, space: FactorSpace) -> dict:
-    """Quadratic surface per measured (case, response) on the stage's finished runs."""
+def fit_stage(runs: pd.DataFrame, campaign, stage: str, space: FactorSpace, model: str = "quadratic") -> dict:
+    """Quadratic (or `model`) surface per measured (case, response) on the stage's finished
+    runs; a ValueError when the runs cannot estimate its terms."""
     names = list(space.names)
     surfaces = {}
     for m in calibration_targets(campaign):
@@ -58,7 +59,7 @@ def fit_stage(runs: pd.DataFrame, campaign, stage: str, space: FactorSpace) -> d
             continue
         coded = ok[[f"{n}_coded" for n in names]].rename(columns=lambda c: c[:-6])
         surfaces[(stage, case_label(case_of(m)), m.response)] = fit_response_surface(
-            coded, ok[f"resp_{m.response}"].to_numpy(), model="quadratic", names=names)
+            coded, ok[f"resp_{m.response}"].to_numpy(), model=model, names=names)
     return surfaces
 
 

@@ -40,7 +40,7 @@ from ..execution.store import RunStore, read_json, write_json
 from ..materials import seed_index
 from ..measurements import calibration_targets, case_label, case_of, measurement_cases
 from .base import CampaignResult, DesignResult, Stage
-from .common import solve, target_label, target_scale, target_tolerance
+from .common import fit_stage, solve, target_label, target_scale, target_tolerance
 from .verify import VERIFY_SEED_BASE
 
 #: seed indices of the stage's exploring runs
@@ -53,6 +53,7 @@ MIN_RUNS = 3
 class SequentialResult(DesignResult):
     history: pd.DataFrame | None = None    # one row per batch: what was run and why
     warm_start: int = 0                    # finished runs taken from the store
+    quadratics: dict = dataclasses.field(default_factory=dict)   # for the ANOVA only, see `result`
 
 
 class Sequential(Stage):
@@ -250,8 +251,22 @@ class _Sequence:
             solution = at_point(solution, surfaces, chosen, self.scale)
             self.progress.log(f"{self.name}: chosen point (the most likely to verify) " + ", ".join(
                 f"{n}={v:.4g}" for n, v in zip(self.space.names, self.space.actual(chosen))))
+        data = self.data()
+        quadratics = _anova_polynomials(data.assign(stage=self.name), self.campaign, self.name, self.space) \
+            if len(data) else {}
         return SequentialResult(self.name, self.runs, self.space, surfaces, solution,
-                                history=pd.DataFrame(self.history), warm_start=len(self.warm))
+                                history=pd.DataFrame(self.history), warm_start=len(self.warm), quadratics=quadratics)
+
+
+def _anova_polynomials(data: pd.DataFrame, campaign, name: str, space) -> dict:
+    """Polynomials by OLS on the stage's runs, for Design-Expert's ANOVA of them (is the
+    response significant over the box; lack of fit against the replicates' pure error):
+    the model Design-Expert's fit summary suggests (`fit_response_surface(model="auto")`).
+    The Gaussian processes stay the surrogates."""
+    try:
+        return fit_stage(data, campaign, name, space, "auto")
+    except ValueError:          # too few distinct points for even a linear model
+        return {}
 
 
 class _Quiet:

@@ -294,9 +294,8 @@ replication:
     source: {kind: parameter, output: film-steel-wall, name: film-steel.restitution}
     note: >-
       A speed ratio (0.83 / 1.67 m/s; 1.67 m/s is not the free-fall speed from the stated
-      150 mm, 1.72 m/s). dem-calib's film is a flake, whose sphere contacts LIGGGHTS damps
-      with the whole clump's mass: the deck value is a model parameter, not the film's
-      restitution.
+      150 mm, 1.72 m/s); S1 and t by the same equations give a normal restitution of 0.57.
+      dem-calib drops a flexible sheet of film, whose normal rebound is the deck's value.
   - quantity: film-steel static friction
     section: "2.4.3"
     study: 0.45
@@ -307,30 +306,32 @@ replication:
     study: 0.40
     source: {kind: parameter, output: film-steel-wall, name: film-steel.rolling_friction}
     note: >-
-      Eq. 12 with H 100, L 140 mm, 45 deg, S 150 mm gives 0.40. A flake slides rather than
-      rolls, so neither the slip nor the landing pins it: dem-calib reports it unidentified.
+      Eq. 12 with H 100, L 140 mm, 45 deg, S 150 mm gives 0.40. dem-calib rolls a crumpled
+      piece (a ball of the film's spheres: a flat piece cannot go 150 mm at the slip's
+      friction) and its S pins the rolling friction; Eq. 12 books the ball's loss where the
+      slope meets the floor as rolling friction, so it reads high.
   - quantity: film-steel slip angle, simulated at the calibrated point
     section: "2.4.3"
     unit: deg
     study: 24.0
     source: {kind: verification, output: film-steel-wall, test: slip, response: slip_angle}
-    note: The lab reading (film pieces on 65Mn steel), simulated with a flake.
+    note: The lab reading (film pieces on 65Mn steel), simulated with a flat sheet.
   - quantity: film-steel landing distance S1, simulated at the calibrated point
     section: "2.4.3"
     unit: m
     study: 0.030
     source: {kind: verification, output: film-steel-wall, test: collision, response: landing_distance}
-    note: The lab reading (a film piece dropped 150 mm onto the 45-degree plate), simulated with a flake.
-  - quantity: film-steel slide distance S, simulated at the calibrated point
+    note: The lab reading (a film piece dropped 150 mm onto the 45-degree plate), simulated with a flat sheet.
+  - quantity: film-steel roll distance S, simulated at the calibrated point
     section: "2.4.3"
     unit: m
     study: 0.150
     source: {kind: verification, output: film-steel-wall, test: roll, response: roll_distance}
     note: >-
-      The lab reading (released 140 mm up the 45-degree plate), simulated with a flake: it
-      slides, and a Coulomb slider with the friction of the 24-degree slip goes at most 124
-      mm (150 mm asks a sliding friction of 0.40); a rigid flake also loses most of its speed
-      where its edge meets the floor, which bending film does not.
+      The lab reading ("five different forms" of film released 140 mm up the 45-degree
+      plate), simulated with a crumpled piece, a ball: a flat piece slides, and a Coulomb
+      slider with the friction of the 24-degree slip goes at most 124 mm even with no loss
+      where the slope meets the floor (a sheet stops at 20 mm, a rigid flake at 25).
 
 validation:
   - quantity: film-picking torque on the elastic teeth, simulated

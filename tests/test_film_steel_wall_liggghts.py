@@ -1,6 +1,7 @@
-"""campaigns/film-steel-wall.yaml on the real binary (about 85 s on one core):
-film flakes against steel calibrated jointly to the study's raw readings (Section 2.4.3:
-slip 24 degrees, collision S1 = 30 mm; t2 = 0.16 s and the slide S = 150 mm only checked)."""
+"""campaigns/film-steel-wall.yaml on the real binary (about 75 s on two cores): film against
+steel calibrated jointly to the study's raw readings (Section 2.4.3: slip 24 degrees and
+collision S1 = 30 mm of a flat sheet, the roll S = 150 mm of a crumpled piece, a ball;
+t2 = 0.16 s only checked)."""
 
 import math
 import shutil
@@ -21,24 +22,23 @@ def calibration(tmp_path_factory):
 def test_the_solved_readings_are_reproduced(calibration):
     checks = {c["response"]: c for c in calibration["verification"]}
     assert set(checks) == {"slip_angle", "landing_distance", "flight_time", "roll_distance"}
-    for name in ("slip_angle", "landing_distance"):
-        assert abs(checks[name]["error_percent"]) <= 3.0, checks[name]
-    # the flake flies longer than the readings say (measured +12.8 %): only checked
+    for name in ("slip_angle", "landing_distance", "roll_distance"):
+        assert checks[name]["target"] and abs(checks[name]["error_percent"]) <= 3.0, checks[name]
+    # at the slip's friction the sheet keeps less of its down-slope speed than S1 and t2
+    # ask (0.22 against 0.37) and flies longer (measured +12.5 %): only checked
     assert not checks["flight_time"]["target"] and 5.0 < checks["flight_time"]["error_percent"] < 20.0
-    # with the slip's friction a Coulomb slider stops short of 150 mm: no farther than the
-    # lossless slide from 140 mm up the 45-degree slope, L (sin / mu - cos) = 124 mm, and
-    # a rigid flake loses most of its speed at the slope's foot
-    mu = calibration["parameters"]["film-steel.static_friction"]["value"]
-    lossless = 0.140 * (math.sin(math.pi / 4) / mu - math.cos(math.pi / 4))
-    slide = checks["roll_distance"]
-    assert not slide["target"] and slide["n"] == 1 and 0.0 < slide["simulated_mean"] < lossless, slide
-    assert slide["error_percent"] < -50.0, slide
 
 
 def test_the_film_steel_parameters(calibration):
     p = {k: v["value"] for k, v in calibration["parameters"].items()}
-    # a flake slides at tan(angle) = mu: 24 degrees -> 0.445
+    # a sheet slides at tan(angle) = mu: 24 degrees -> 0.445
     assert abs(p["film-steel.static_friction"] - math.tan(math.radians(24.0))) < 0.02
-    # the deck value a flat-landing flake needs for S1 = 30 mm (its own restitution is lower)
-    assert 0.7 < p["film-steel.restitution"] < 0.95
-    assert calibration["solution_set"]["unidentified"] == ["film-steel.rolling_friction"]
+    # a sheet's normal rebound is the deck's coefficient: near the 0.57 that S1 and t give
+    assert 0.5 < p["film-steel.restitution"] < 0.7
+    # the ball rolls S = 150 mm at a rolling friction far below Eq. 12's 0.40, which books
+    # its loss where the slope meets the floor as rolling friction
+    assert 0.1 < p["film-steel.rolling_friction"] < 0.3
+    assert calibration["solution_set"]["unidentified"] == []
+    for name, entry in calibration["parameters"].items():
+        lo, hi = entry["interval_95"]
+        assert entry["identified"] and lo <= entry["value"] <= hi, (name, entry)

@@ -42,3 +42,11 @@ def test_the_film_steel_parameters(calibration):
     for name, entry in calibration["parameters"].items():
         lo, hi = entry["interval_95"]
         assert entry["identified"] and lo <= entry["value"] <= hi, (name, entry)
+
+
+def test_deterministic_tests_are_not_asked_for_seed_replicates(calibration):
+    """Every seed gives the same slip, drop and roll: the surfaces say so, instead of
+    asking for replicates with other seeds."""
+    warnings = calibration["surface_warnings"]
+    assert not any("replicate design points" in w for w in warnings), warnings
+    assert {w.split()[0] for w in warnings if "is deterministic" in w} == {"slip", "collision", "roll"}

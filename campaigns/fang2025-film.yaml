@@ -30,14 +30,18 @@
 # with both cores busy. The contact values calibrated here hold for sheets of this size and
 # mass scale: use the same in a production deck.
 #
-# What it gave here (LIGGGHTS 3.8.0, 2 cores, film-steel from out/film-steel-wall): 12
-# runs in 12.2 minutes (a 4-run Latin hypercube, 6 runs at the point most likely to
-# verify, 2 more while the intervals shrank; verify reused the 6). Verified at film-film
-# restitution 0.53, static friction 0.489: 43.2 +- 0.8 degrees (n = 6, seeds 42.2-44.0)
-# against 43.0; the surrogate's seed noise sd 0.73 degrees, the heap over the box 33-47.
-# 95 % intervals: static friction 0.456-0.519 (the study's measured 0.52 at its top),
-# restitution 0.21-0.59, not identified by one heap angle (measure a 45-degree plate
-# collision of film on film to pin it).
+# What it gave here (LIGGGHTS 3.8.0, 2 cores, film-steel from out/film-steel-wall on
+# sheets): 12 runs in 18 minutes (a 4-run Latin hypercube, then replicates at the point
+# most likely to verify; verify reused the last 6). Verified at film-film restitution
+# 0.46, static friction 0.459: 43.0 +- 1.8 degrees (n = 6, seeds 39.3-44.1: one heap
+# 4 degrees under the other five, within 1.2 of each other) against 43.0; the surrogate's
+# seed noise sd 1.5 degrees, the heap over the box 37-48. ANOVA of a linear model on the
+# 12 runs (the fit summary's choice): model p 0.003, static friction p 0.005, restitution
+# p 0.14, lack of fit p 0.58. 95 % intervals: static friction 0.357-0.622, restitution
+# 0.21-0.59, neither identified by one heap angle over these runs (the heap barely rises
+# from mu 0.50 to 0.58 at low restitution; measure a 45-degree plate collision of film on
+# film to pin restitution). The run before (film-steel on rigid flakes) verified at
+# 43.2 +- 0.8 with static friction 0.456-0.519: the seed noise, not the model, moves it.
 name: fang2025-film
 description: "Film-film restitution and static friction by cylinder lift, the film as 1,200 flexible sheets of 3 x 3 spheres (mass x100), by a sequential design on Gaussian-process surrogates"
 rolling_friction_convention: edem

@@ -183,7 +183,7 @@ replication:
     source: {kind: parameter, output: fang2025-film, name: film-film.restitution}
     note: >-
       Calibrated on flexible film sheets (fang2025-film.yaml: 3 x 3 spheres held by springs;
-      rigid flakes could not reach the lab's 43-degree heap) and verified at 43.2 degrees,
+      rigid flakes could not reach the lab's 43-degree heap) and verified at 43.0 degrees,
       but not identified: one heap angle leaves restitution anywhere in 0.21-0.59. Section
       3.1 gives restitution 0.4 and rolling friction 0.57; the Conclusions give them the
       other way round ("rolling friction coefficient and collision recovery coefficient
@@ -202,10 +202,10 @@ replication:
     study: 0.52
     source: {kind: parameter, output: fang2025-film, name: film-film.static_friction}
     note: >-
-      Calibrated on flexible film sheets against the 43-degree heap: 0.489, 95 % interval
-      0.456-0.519. The study measures it by slip (tan 27.5 deg = 0.52) and holds it; the
-      sheets' heap answers to it most, and its calibrated value lies just under the
-      study's.
+      Calibrated on flexible film sheets against the 43-degree heap: 0.459, 95 % interval
+      0.357-0.622 (not identified by one heap angle over 12 runs; the run before gave
+      0.489, 0.456-0.519). The study measures it by slip (tan 27.5 deg = 0.52) and holds
+      it; the sheets' heap answers to it most (ANOVA p 0.005, restitution p 0.14).
   - quantity: film angle, measured (cylinder lift)
     section: "3.1"
     unit: deg

@@ -47,15 +47,15 @@ interactions:
   film-film: {calibration: ../out/fang2025-film/calibration.json}     # 3.1
   soil-soil: {calibration: ../out/fang2025-soil/calibration.json}      # 3.2
 tests:
-  # expected peak: 0.55 x W, W about 0.67 N -> about 0.37 N. Seeds 0, 1: W 0.659 / 0.664 N,
-  # peak 0.345 / 0.366 N (0.95 / 1.00 mu W; 0.355 +- 0.015 N against the lab's 0.37 N),
-  # mean over the pull 0.290 / 0.293 N
+  # expected peak: 0.55 x W, W about 0.67 N -> about 0.37 N. Seeds 0, 1, every pair
+  # calibrated: W 0.672 / 0.676 N, peak 0.338 / 0.331 N (0.335 N against the lab's 0.37 N),
+  # mean over the pull 0.270 / 0.265 N
   peel: {template: peel, material: soil, wall: film, strip_length: 0.100, strip_width: 0.040,
          burial_depth: 0.020, bed_margin: 0.020, pull_speed: 0.01, grain_radius: 0.001}
-  # seeds 0, 1 (about 60 s each), film-film calibrated (fang2025-film): torque_mean 128.1 /
-  # 117.8 N m full size (the study 5-6), torque_peak 234 / 259 N m, pick_rate 1.00 / 0.94
-  # (the study 0.90 simulated, 0.92 lab); with the study's film-film values they were 123.3
-  # / 120.4, 238 / 172 and 1.00 / 1.00
+  # seeds 0, 1 (about 65 s each), every pair calibrated (film-steel on sheets and a ball,
+  # film-film on sheets): torque_mean 123.2 / 116.7 N m full size (the study 5-6),
+  # torque_peak 275 / 223 N m, pick_rate 1.00 / 0.94 (the study 0.90 simulated, 0.92 lab);
+  # with the study's film-film values they were 123.3 / 120.4, 238 / 172 and 1.00 / 1.00
   picking: {template: film_picking, material: soil, wall: steel, film: film}
 measurements:
   - {test: peel, response: peel_force, value: 0.37}      # 3.4: five lab pulls

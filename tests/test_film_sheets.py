@@ -18,7 +18,10 @@ from dem_calib.decks.render import lint
 from test_film_flakes import FILM
 
 SHEET = flake.Flake(side=0.006, spheres_per_side=3, thickness=1.0e-5, flexible=True)   # touching spheres of 1 mm
-FLEXIBLE = FILM.replace("side: 0.005,", "side: 0.006,").replace("thickness: 1.0e-5}", "thickness: 1.0e-5, flexible: true}")
+ROLLING_ON_SHEETS = FILM.replace("side: 0.005,", "side: 0.006,").replace("thickness: 1.0e-5}",
+                                                                         "thickness: 1.0e-5, flexible: true}")
+FLEXIBLE = ROLLING_ON_SHEETS.replace("film-film.rolling_friction: {low: 0.4, high: 0.8}",
+                                     "film-steel.static_friction: {low: 0.3, high: 0.6}")
 
 
 def test_sheet_springs_join_grid_and_diagonal_neighbours_at_rest():
@@ -42,6 +45,17 @@ def test_a_flexible_flake_needs_touching_spheres(tmp_path):
     path = write_campaign(tmp_path, FLEXIBLE.replace("side: 0.006,", "side: 0.0055,"))
     result = CliRunner().invoke(main, ["validate", str(path)])
     assert result.exit_code == 2 and "must touch" in result.output and "Traceback" not in result.output, result.output
+
+
+def test_rolling_friction_on_sheets_alone_is_refused_at_its_line(tmp_path):
+    """A sheet's spheres do not spin: calibrating film-film rolling friction on sheets only
+    would spend runs on a factor that does nothing (the rigid flakes' campaign is fine)."""
+    assert load_campaign(write_campaign(tmp_path, FILM)) and load_campaign(write_campaign(tmp_path, FLEXIBLE))
+    path = write_campaign(tmp_path, ROLLING_ON_SHEETS, name="sheets.yaml")
+    result = CliRunner().invoke(main, ["validate", str(path)])
+    line = ROLLING_ON_SHEETS.splitlines().index("  film-film.rolling_friction: {low: 0.4, high: 0.8}") + 1
+    assert result.exit_code == 2 and "Traceback" not in result.output, result.output
+    assert f"sheets.yaml:{line}" in result.output and "do not spin" in result.output, result.output
 
 
 def test_sheet_timestep_resolves_a_sphere_on_its_springs():

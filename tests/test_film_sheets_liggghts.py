@@ -17,7 +17,8 @@ from test_film_flakes_liggghts import SMALL
 pytestmark = [pytest.mark.liggghts,
               pytest.mark.skipif(shutil.which("liggghts") is None, reason="needs Debian's liggghts")]
 
-FLEXIBLE = SMALL.replace("side: 0.004,", "side: 0.0042,").replace("thickness: 1.0e-4}", "thickness: 1.0e-4, flexible: true}")
+FLEXIBLE = SMALL.replace("side: 0.004,", "side: 0.0042,").replace("thickness: 1.0e-4}", "thickness: 1.0e-4, flexible: true}").replace(
+    "film-film.rolling_friction: {low: 0.4, high: 0.8}", "film-steel.static_friction: {low: 0.3, high: 0.6}")   # sheets do not roll
 SHEET = flake.Flake(side=0.0042, spheres_per_side=3, thickness=1.0e-4, flexible=True)   # touching spheres of 0.7 mm
 R = 0.0007
 

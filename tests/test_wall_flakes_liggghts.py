@@ -53,7 +53,9 @@ stages:
 engine: {jobs: 1, timeout_s: 300}
 """
 SHEETS = FLAKES.replace("flake: {side: 0.004, spheres_per_side: 3, thickness: 1.0e-5}",
-                        "flake: {side: 0.0042, spheres_per_side: 3, thickness: 1.0e-5, flexible: true}")
+                        "flake: {side: 0.0042, spheres_per_side: 3, thickness: 1.0e-5, flexible: true}").replace(
+    "  film-steel.rolling_friction: {low: 0.2, high: 0.6}\n", "").replace(     # sheets do not roll
+    "{kind: box_behnken, centre_points: 1}", "{kind: central_composite, centre_points: 1}")
 
 
 def _run(tmp_path, test, points, text=FLAKES):

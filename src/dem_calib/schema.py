@@ -360,25 +360,36 @@ class Campaign(Strict):
         return out
 
     def _parameters_seen(self) -> list[str]:
-        """Every calibrated parameter is felt by at least one measured test's deck."""
+        """Every calibrated parameter is felt by at least one measured test's deck; a
+        rolling friction only where the pair's particles spin (a flexible flake's spheres
+        do not: `fix nve`)."""
         targets = [m for m in self.measurements if m.target and not m.held_out]
         if not targets or not self.parameters:
             return []
         seen: set[frozenset] = set()
+        spinning: set[frozenset] = set()
         names: list[str] = []
         for name in dict.fromkeys(m.test for m in targets):
             test = self.tests[name]
             bench = BENCH_TESTS[test.template]
             roles = bench.roles(test)
+            sheets = getattr(getattr(test, "flake", None), "flexible", False)
             for a, b in bench.contact_roles(test):
                 if a in roles and b in roles:
                     seen.add(frozenset((roles[a], roles[b])))
                     names.append(f"{roles[a]}-{roles[b]}")
+                    if not sheets:
+                        spinning.add(frozenset((roles[a], roles[b])))
         out = []
         for key in self.parameters:
             pair = key.rpartition(".")[0]
             a, _, b = pair.partition("-")
-            if frozenset((a, b)) not in seen:
+            if key.endswith(".rolling_friction") and frozenset((a, b)) in seen - spinning:
+                out.append(f"parameters: {key}: every measured test that sees the {pair} contact builds "
+                           "flexible sheets, whose spheres do not spin (fix nve), so rolling friction does "
+                           "nothing there: measure a test whose particles roll, or fix this value under "
+                           "interactions")
+            elif frozenset((a, b)) not in seen:
                 measured = ", ".join(sorted(dict.fromkeys(m.test for m in targets)))
                 out.append(f"parameters: {key}: no measured test sees the {pair} contact (the "
                            f"calibration targets are of {measured}, whose decks use "

@@ -27,6 +27,19 @@ def defaults(name: str) -> TestSettings:
     return REGISTRY[name].Settings(template=name, material="soil")
 
 
+def variant(name: str, label: str | None) -> TestSettings:
+    """The defaults, or the test's named deck variant over them."""
+    s = defaults(name)
+    return s if label is None else REGISTRY[name].Settings.model_validate(
+        s.model_dump() | REGISTRY[name].deck_variants[label])
+
+
+#: every test's defaults and each of its deck variants
+DECKS = [(n, None) for n in TESTS] + [(n, v) for n in TESTS for v in REGISTRY[n].deck_variants]
+#: words a data file (`read_data`) may hold besides numbers
+DATA_WORDS = {"atoms", "bonds", "atom", "bond", "types", "xlo", "xhi", "ylo", "yhi", "zlo", "zhi", "Atoms", "Bonds"}
+
+
 def inputs(test: BenchTest, s: TestSettings, seed_index: int = 0) -> DeckInputs:
     materials = {"soil": SOIL, "steel": STEEL, "film": FILM}
     names = test.roles(s)
@@ -54,24 +67,28 @@ def test_settings_from_template_and_material_alone_and_the_union_knows_them(name
     assert TypeAdapter(SETTINGS_MODELS).validate_python(s.model_dump() | {"template": name}) == s
 
 
-@pytest.mark.parametrize("name", TESTS)
-def test_defaults_render_a_lint_clean_deck_of_numbers(name):
+@pytest.mark.parametrize("name, label", DECKS)
+def test_defaults_and_variants_render_a_lint_clean_deck_and_files_of_numbers(name, label):
     test = bench_test(name)
-    s = defaults(name)
+    s = variant(name, label)
     files = test.files(s, inputs(test, s))
     lint(files["in.deck"])
-    assert all(n == "in.deck" or n.endswith(".stl") for n in files)
+    assert all(n == "in.deck" or n.endswith((".stl", ".data")) for n in files)
     assert "{{" not in files["in.deck"] and "{%" not in files["in.deck"]
+    for n, text in files.items():         # a data file: a title line, then numbers and its section words
+        if n.endswith(".data"):
+            for token in text.split("\n", 1)[1].split():
+                assert token in DATA_WORDS or float(token) == float(token), (n, token)
 
 
-@pytest.mark.parametrize("name", TESTS)
-def test_deck_depends_on_the_seed_and_on_nothing_else(name):
+@pytest.mark.parametrize("name, label", DECKS)
+def test_deck_depends_on_the_seed_and_on_nothing_else(name, label):
     test = bench_test(name)
-    s = defaults(name)
+    s = variant(name, label)
     a, b, c = (test.files(s, inputs(test, s, i)) for i in (0, 0, 1))
     assert a == b                                  # byte-identical for the same inputs
     # replicates differ by their insertion seeds, unless the test inserts nothing at random
-    assert (a["in.deck"] == c["in.deck"]) == test.deterministic
+    assert (a == c) == test.deterministic
 
 
 @pytest.mark.parametrize("name", TESTS)

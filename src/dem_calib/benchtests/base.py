@@ -109,6 +109,9 @@ class BenchTest:
     #: other conditions the advisor tries this test at: setting -> factors on its value
     #: (a lab repeats a test with another tube, lift speed, drum speed or orifice)
     advise_variants: ClassVar[dict[str, tuple[float, ...]]] = {}
+    #: named settings over the defaults that build another kind of deck (a flake, a sheet),
+    #: for a 1 mm material: the conformance suite renders each of them as it does the defaults
+    deck_variants: ClassVar[dict[str, dict]] = {}
 
     def __init_subclass__(cls, **kwargs):
         super().__init_subclass__(**kwargs)

@@ -87,6 +87,7 @@ class Collision(BenchTest):
     name = "collision"
     Settings = Settings
     deterministic = True
+    deck_variants = flakes.DECK_VARIANTS
     responses = {"restitution": ONE, "speed_ratio": ONE, "tangential_ratio": ONE, "landing_distance": M,
                  "flight_time": S, "clears_plate": ONE, "contact_time": S}
     failures = {"no_impact": "the particle never touched the plate, or started touching it",

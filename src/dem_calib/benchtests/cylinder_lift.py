@@ -163,6 +163,7 @@ class CylinderLift(BenchTest):
     name = "cylinder_lift"
     Settings = Settings
     advise_variants = {"lift_speed": (0.2,), "cylinder_radius": (1.5,)}
+    deck_variants = {k: v | {"cylinder_radius": 0.015, "n_particles": 200} for k, v in flakes.DECK_VARIANTS.items()}
     responses = {"angle_of_repose": DEG, "angle_spread": DEG, "height_angle": DEG, "heap_height": M, "r98": M,
                  "runout": ONE, "column_height": M, "particles_on_plate": COUNT, "settle_time": S}
     failures = SHORT_INSERTION | {"not_settled": "the heap still moved at max_time",

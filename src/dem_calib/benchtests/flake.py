@@ -135,6 +135,11 @@ def flake_rayleigh_time(flake: Flake, radius_m: float, density_kg_m3: float, she
     return rayleigh_time(radius_m, density, shear_modulus_pa, poisson)
 
 
+#: a rigid and a flexible flake of 1 mm spheres, the `deck_variants` of the tests that take flakes
+DECK_VARIANTS = {"rigid flake": {"flake": {"side": 0.005, "spheres_per_side": 3, "thickness": 1.0e-5}},
+                 "flexible flake": {"flake": {"side": 0.006, "spheres_per_side": 3, "thickness": 1.0e-5,
+                                              "flexible": True}}}
+
 #: a single flake is placed by `fix insert/pack` in a cube this wide around the wanted centre
 #: (m): this build refuses smaller insertion regions ("Unable to calculate region volume",
 #: measured below about 1e-9 m3); a fixed insertion seed keeps the place the same every run

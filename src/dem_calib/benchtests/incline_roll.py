@@ -96,6 +96,7 @@ class InclineRoll(BenchTest):
     name = "incline_roll"
     Settings = Settings
     deterministic = True
+    deck_variants = flakes.DECK_VARIANTS
     responses = {"roll_distance": M, "rolling_friction": ONE, "rolling_friction_eq12": ONE, "rolled": ONE,
                  "slope_slip": ONE, "stop_time": S}
     failures = {"not_stopped": "the ball or flake still moved at the end",

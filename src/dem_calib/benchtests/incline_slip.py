@@ -69,6 +69,7 @@ class InclineSlip(BenchTest):
     name = "incline_slip"
     Settings = Settings
     deterministic = True
+    deck_variants = flakes.DECK_VARIANTS
     responses = {"slip_angle": DEG, "static_friction": ONE}
     failures = {"no_slip": "the raft did not slip before max_angle_deg"}
 

@@ -178,17 +178,17 @@ def test_a_sequential_stage_has_the_anova_of_a_polynomial_on_its_runs(whole):
     import statsmodels.formula.api as smf
     campaign, folder, result, _ = whole
     sequence = result.stages[0]
-    (key, quadratic), = result.quadratics.items()
-    assert key == (sequence.name, "funnel", "angle_of_repose") and hasattr(quadratic, "anova")
+    (key, polynomial), = result.polynomials.items()
+    assert key == (sequence.name, "funnel", "angle_of_repose") and hasattr(polynomial, "anova")
     done = sequence.runs[sequence.runs.status == "done"]
     names = ["soil-soil.restitution", "soil-soil.static_friction", "soil-soil.rolling_friction"]
     df = pd.DataFrame({f"x{i}": done[f"{n}_coded"].to_numpy() for i, n in enumerate(names)})
     df["y"] = done["resp_angle_of_repose"].to_numpy()
     formula = {"linear": "x0 + x1 + x2", "2fi": "(x0 + x1 + x2)**2",
-               "quadratic": "(x0 + x1 + x2)**2 + I(x0**2) + I(x1**2) + I(x2**2)"}[quadratic.model]
+               "quadratic": "(x0 + x1 + x2)**2 + I(x0**2) + I(x1**2) + I(x2**2)"}[polynomial.model]
     ols = smf.ols("y ~ " + formula, df).fit()
-    model = quadratic.anova.set_index("term").loc["Model"]
-    assert len(df) == len(quadratic.y) and model["p"] == pytest.approx(ols.f_pvalue, rel=1e-6)
+    model = polynomial.anova.set_index("term").loc["Model"]
+    assert len(df) == len(polynomial.y) and model["p"] == pytest.approx(ols.f_pvalue, rel=1e-6)
     assert (folder / "out" / f"anova_{sequence.name}_angle_of_repose.csv").exists()
 
 

@@ -167,7 +167,7 @@ def deck_context(flake: Flake, radius_m: float, density_kg_m3: float) -> dict:
 
 
 def flake_timestep(flake: Flake, radius_m: float, density_kg_m3: float, shear_modulus_pa: float,
-                          poisson: float, fraction: float) -> float:
+                   poisson: float, fraction: float) -> float:
     """`fraction` of the flake's spheres' Rayleigh time (s), and for a sheet at most
     `sheet_timestep`."""
     dt = fraction * flake_rayleigh_time(flake, radius_m, density_kg_m3, shear_modulus_pa, poisson)

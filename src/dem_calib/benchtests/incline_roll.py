@@ -23,10 +23,11 @@ The floor is `floor_length` long (default: twice the ideal Eq. 12 distance for t
 rolling friction, 0.1-3 m); a ball that reaches its end fails the run (`ran_off`).
 
 A film piece (`flake`, `benchtests.flake`): one flat rigid clump, or a flexible sheet,
-lying on the slope, its centre of mass `slope_length` up from the foot. It slides (static friction below
-tan theta), so `roll_distance` is where its centre of mass stops and Eq. 12 applied to it
-is the friction of a lossless slide, S = L (sin theta / mu - cos theta); `rolled` is 0 and
-there is no `rolling_friction` to read. The floor's default is twice that slide.
+lying on the slope, its centre of mass `slope_length` up from the foot. It slides (static
+friction below tan theta), so `roll_distance` is where its centre of mass stops and Eq. 12
+applied to it is the friction of a lossless slide, S = L (sin theta / mu - cos theta);
+`rolled` is 0 and there is no `rolling_friction` to read. The floor's default is twice
+that slide.
 """
 
 from __future__ import annotations

@@ -117,7 +117,7 @@ def write_report(result) -> Path:
             _frame_page(book, f"Steepest ascent {stage}", steps.rename(columns=_short))
         space, chosen = _chosen(result)
         _sequence_pages(book, result)
-        for (stage, case, response), surface in result.quadratics.items():   # beside Gaussian processes
+        for (stage, case, response), surface in result.polynomials.items():   # beside Gaussian processes
             unit = response_unit(result.campaign, case.partition("[")[0], response)
             _anova_page(book, f"ANOVA {stage} {case}: {response} (a polynomial on the stage's runs)", surface, unit)
         for (stage, case, response), surface in result.surfaces.items():

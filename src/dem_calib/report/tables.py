@@ -27,8 +27,8 @@ def write_tables(result) -> list[Path]:
             written.append(out / f"{kind}_{stage}.csv")
             table.to_csv(written[-1], index=False)
     # a sequential stage's surrogates are Gaussian processes (their kernel and noise); the
-    # quadratics beside them give its ANOVA
-    for (stage, case, response), surface in [*result.surfaces.items(), *result.quadratics.items()]:
+    # polynomials beside them give its ANOVA
+    for (stage, case, response), surface in [*result.surfaces.items(), *result.polynomials.items()]:
         slug = "" if "[" not in case else re.sub(r"[^A-Za-z0-9.=_-]+", "_", case).strip("_") + "_"
         if hasattr(surface, "anova"):
             written.append(out / f"anova_{stage}_{slug}{response}.csv")

@@ -113,10 +113,10 @@ class CampaignResult:
         return {k: s for r in self._of(DesignResult) for k, s in r.surfaces.items()}
 
     @property
-    def quadratics(self) -> dict:
-        """Quadratic surfaces fitted beside a sequential stage's Gaussian processes, for
+    def polynomials(self) -> dict:
+        """Polynomial surfaces fitted beside a sequential stage's Gaussian processes, for
         their ANOVA: (stage, case, response) -> ResponseSurface."""
-        return {k: s for r in self.stages for k, s in getattr(r, "quadratics", {}).items()}
+        return {k: s for r in self.stages for k, s in getattr(r, "polynomials", {}).items()}
 
     @property
     def screening(self) -> dict:

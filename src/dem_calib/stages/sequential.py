@@ -53,7 +53,7 @@ MIN_RUNS = 3
 class SequentialResult(DesignResult):
     history: pd.DataFrame | None = None    # one row per batch: what was run and why
     warm_start: int = 0                    # finished runs taken from the store
-    quadratics: dict = dataclasses.field(default_factory=dict)   # for the ANOVA only, see `result`
+    polynomials: dict = dataclasses.field(default_factory=dict)   # for the ANOVA only, see `result`
 
 
 class Sequential(Stage):
@@ -252,10 +252,10 @@ class _Sequence:
             self.progress.log(f"{self.name}: chosen point (the most likely to verify) " + ", ".join(
                 f"{n}={v:.4g}" for n, v in zip(self.space.names, self.space.actual(chosen))))
         data = self.data()
-        quadratics = _anova_polynomials(data.assign(stage=self.name), self.campaign, self.name, self.space) \
+        polynomials = _anova_polynomials(data.assign(stage=self.name), self.campaign, self.name, self.space) \
             if len(data) else {}
         return SequentialResult(self.name, self.runs, self.space, surfaces, solution,
-                                history=pd.DataFrame(self.history), warm_start=len(self.warm), quadratics=quadratics)
+                                history=pd.DataFrame(self.history), warm_start=len(self.warm), polynomials=polynomials)
 
 
 def _anova_polynomials(data: pd.DataFrame, campaign, name: str, space) -> dict:

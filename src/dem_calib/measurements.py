@@ -133,3 +133,17 @@ def case_label(case: tuple[str, tuple]) -> str:
     """'funnel' or 'funnel[plate_radius=0.025]': the `case` column of runs.csv."""
     test, conditions = case
     return f"{test}[{','.join(f'{k}={v}' for k, v in conditions)}]" if conditions else test
+
+
+def target_scale(m) -> float:
+    """What one unit of a target's standardised error is: its measurement std, else 1 %
+    of its value (targets in different units must be weighed against each other)."""
+    return float(m.std or 0.01 * abs(m.value) or 1.0)
+
+
+def family_measurement(m) -> tuple:
+    """A measurement as the family takes it (`analysis.identification.family`): its
+    (value, std, n), or a reading with no std known to its scale, as the solver weighs it
+    (taken as exact, a deterministic test's near-exact surface would pin the family to a
+    width of nothing, and conflicting readings to their own compromise, not the solver's)."""
+    return (m.value, m.std, m.n) if m.std is not None else (m.value, target_scale(m))

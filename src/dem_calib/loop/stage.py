@@ -28,7 +28,7 @@ from ..doe.box_behnken import box_behnken
 from ..doe.central_composite import central_composite
 from ..doe.coding import to_coded
 from ..doe.latin_hypercube import latin_hypercube
-from ..measurements import calibration_targets, case_label, case_of, measurement_cases
+from ..measurements import calibration_targets, case_label, case_of, family_measurement, measurement_cases
 from ..runner import Job
 from ..space import FactorSpace
 from .attribution import combined_sigma, misfit, score, stats_within
@@ -359,7 +359,7 @@ class Loop:
         ms = self.measurements
         try:
             fam = family({self._label(i): s for i, s in surfaces.items()},
-                         {self._label(i): (ms[i].value, ms[i].std, ms[i].n) for i in surfaces},
+                         {self._label(i): family_measurement(ms[i]) for i in surfaces},
                          space.names, space.lows, space.highs)
         except ValueError:
             return None

@@ -7,10 +7,10 @@ import numpy as np
 import pandas as pd
 
 from ..analysis.response_surface import fit_response_surface
-from ..benchtests import bench_test
 from ..analysis.target import solve_target, solve_targets
+from ..benchtests import bench_test
 from ..doe.table import design_table
-from ..measurements import calibration_targets, case_label, case_of
+from ..measurements import calibration_targets, case_label, case_of, target_scale
 from ..space import FactorSpace
 
 
@@ -36,12 +36,6 @@ def target_runs(runs: pd.DataFrame, stage: str, m) -> pd.DataFrame:
 def target_label(m) -> str:
     """'funnel.height_angle' or 'funnel[plate_radius=0.015].height_angle'."""
     return f"{case_label(case_of(m))}.{m.response}"
-
-
-def target_scale(m) -> float:
-    """What one unit of a target's standardised error is: its measurement std, else 1 %
-    of its value (targets in different units must be weighed against each other)."""
-    return float(m.std or 0.01 * abs(m.value) or 1.0)
 
 
 def target_tolerance(m, stage) -> float:

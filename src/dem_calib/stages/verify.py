@@ -7,7 +7,7 @@ import numpy as np
 import pandas as pd
 
 from ..analysis.identification import family
-from ..measurements import calibration_targets, case_label, case_of, measurement_cases
+from ..measurements import calibration_targets, case_label, case_of, family_measurement, measurement_cases
 from .base import CampaignResult, Stage, VerifyResult
 from .common import replicated, surface_of, target_label, target_runs, target_scale, target_tolerance
 
@@ -29,18 +29,15 @@ class Verify(Stage):
 
 def identify(campaign, result: CampaignResult, progress, name: str):
     """The family of parameter sets consistent with every calibration target on its
-    latest surface (`analysis.identification.family`), or None when no target has one.
-    A reading with no std is known to its scale (1 % of its value), as the solver weighs
-    it: taken as exact, a deterministic test's near-exact surface would pin the family
-    to a width of nothing, and to conflicting readings' own compromise, not the solver's."""
+    latest surface (`analysis.identification.family`, the readings by `family_measurement`),
+    or None when no target has one."""
     targets = [m for m in calibration_targets(campaign) if surface_of(result, m) is not None]
     if not targets:
         return None
     space = result.space
     try:
         fam = family({target_label(m): surface_of(result, m) for m in targets},
-                     {target_label(m): (m.value, m.std, m.n) if m.std is not None else (m.value, target_scale(m))
-                      for m in targets},
+                     {target_label(m): family_measurement(m) for m in targets},
                      space.names, space.lows, space.highs)
     except ValueError as exc:              # a saturated surface and an exact measurement
         progress.log(f"{name}: no parameter intervals: {exc}")

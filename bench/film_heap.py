@@ -11,8 +11,9 @@ Levers, each at four seeds:
   measured here, not assumed;
 - `1200` and `2400` flakes (mass x100, the tube widened to keep the column's aspect);
 - `1200 flexible`: the 1200 flakes as sheets of springs that bend (`flexible`; 4.2 mm
-  wide, so that their 0.7 mm spheres touch), also at film-film static friction 0.30 and
-  0.52 (the others at 0.89).
+  wide, so that their 0.7 mm spheres touch), also at film-film static friction 0.15, 0.30
+  and 0.52 (the others at 0.89), and 1,200 and 2,400 sheets at fang2025-film's calibrated
+  point (`calibrated`).
 Both readings come from every run: the sector slope (`angle_of_repose`) and atan(H/R98)
 (`height_angle`). Usage: python bench/film_heap.py [seeds, default 4] [lever ...,
 default all]
@@ -51,6 +52,11 @@ LEVERS = {   # name -> cylinder_lift settings over the campaign's
 for _mu in (0.15, 0.30, 0.52):   # flexible sheets at lower film-film static friction
     LEVERS[f"1200 flexible, mu {_mu:.2f}"] = LEVERS["1200 flexible, mass x100"] | {
         "point": POINT | {"film-film.static_friction": _mu}}
+#: sheets at fang2025-film's calibrated point (e 0.46, mu 0.459): 1,200 and 2,400 of them
+CALIBRATED = POINT | {"film-film.restitution": 0.46, "film-film.static_friction": 0.459}
+LEVERS["1200 flexible, calibrated"] = LEVERS["1200 flexible, mass x100"] | {"point": CALIBRATED}
+LEVERS["2400 flexible, calibrated"] = LEVERS["1200 flexible, mass x100"] | {
+    "point": CALIBRATED, "n_particles": 2400, "cylinder_radius": 0.0272}
 
 
 def load(folder: Path):

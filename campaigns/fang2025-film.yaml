@@ -42,6 +42,8 @@
 # from mu 0.50 to 0.58 at low restitution; measure a 45-degree plate collision of film on
 # film to pin restitution). The run before (film-steel on rigid flakes) verified at
 # 43.2 +- 0.8 with static friction 0.456-0.519: the seed noise, not the model, moves it.
+# Six more seeds at this point (bench/film_heap.py): 42.6 +- 0.92 with 1,200 sheets, 43.0
+# +- 0.84 with 2,400 (280 s a run), whose height angle scatters only 0.22.
 name: fang2025-film
 description: "Film-film restitution and static friction by cylinder lift, the film as 1,200 flexible sheets of 3 x 3 spheres (mass x100), by a sequential design on Gaussian-process surrogates"
 rolling_friction_convention: edem

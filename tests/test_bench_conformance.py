@@ -145,3 +145,15 @@ def test_a_campaign_accepts_every_registered_test():
         "interactions": {"soil-soil": PAIR, "soil-steel": PAIR}, "parameters": {}, "tests": tests,
         "measurements": [], "stages": []})
     assert sorted(c.tests) == TESTS
+
+
+@pytest.mark.parametrize("name, label", DECKS)
+def test_particles_spin_unless_they_are_flexible_sheets(name, label):
+    """Rolling friction acts only where the particles spin: a flexible flake's spheres are
+    integrated without spin (`fix nve` in the deck), every other sample spins."""
+    test = bench_test(name)
+    s = variant(name, label)
+    deck = test.files(s, inputs(test, s))["in.deck"]
+    assert test.spins(s) == (label != "flexible flake")
+    if not test.spins(s):
+        assert "fix integr all nve\n" in deck and "nve/sphere" not in deck

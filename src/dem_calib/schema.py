@@ -373,12 +373,11 @@ class Campaign(Strict):
             test = self.tests[name]
             bench = BENCH_TESTS[test.template]
             roles = bench.roles(test)
-            sheets = getattr(getattr(test, "flake", None), "flexible", False)
             for a, b in bench.contact_roles(test):
                 if a in roles and b in roles:
                     seen.add(frozenset((roles[a], roles[b])))
                     names.append(f"{roles[a]}-{roles[b]}")
-                    if not sheets:
+                    if bench.spins(test):
                         spinning.add(frozenset((roles[a], roles[b])))
         out = []
         for key in self.parameters:

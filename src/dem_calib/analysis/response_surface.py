@@ -200,6 +200,16 @@ def _fit(coded: pd.DataFrame, y: np.ndarray, terms, model: str, alpha: float) ->
     return surface
 
 
+def mark_deterministic(surface: ResponseSurface, test: str) -> ResponseSurface:
+    """The surface of a deterministic test (every seed gives the same run): its warnings
+    say so instead of asking for seed replicates."""
+    surface.warnings[:] = [w for w in surface.warnings if not w.startswith(("No run is replicated",
+                                                                           "Pure error is zero"))]
+    surface.warnings.append(f"{test} is deterministic (every seed gives the same run): there is no pure "
+                            "error, so lack of fit cannot be tested.")
+    return surface
+
+
 def _warnings(s: ResponseSurface) -> list[str]:
     rows = s.anova.set_index("term")
     pe, lof, resid = rows.loc["Pure error"], rows.loc["Lack of fit"], rows.loc["Residual"]

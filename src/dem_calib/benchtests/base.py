@@ -123,6 +123,12 @@ class BenchTest:
         out = {"material": s.material, "wall": s.wall}
         return out | {r: getattr(s, r) for r in self.extra_roles if getattr(s, r, None) is not None}
 
+    def spins(self, s: TestSettings) -> bool:
+        """Whether the test's particles spin, so that rolling friction acts on them: not a
+        flexible flake's spheres (`fix nve`)."""
+        flake = getattr(s, "flake", None)
+        return not (flake is not None and flake.flexible)
+
     def contact_roles(self, s: TestSettings) -> list[tuple[str, str]]:
         """Role pairs whose contact values the deck's grains feel (which calibrated
         parameters a measurement of this test can see): the grains among themselves and

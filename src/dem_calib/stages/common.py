@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ..analysis.response_surface import fit_response_surface
+from ..analysis.response_surface import fit_response_surface, mark_deterministic
 from ..analysis.target import solve_target, solve_targets
 from ..benchtests import bench_test
 from ..doe.table import design_table
@@ -43,10 +43,6 @@ def target_tolerance(m, stage) -> float:
     return max(stage.tolerance or 0.0, m.std or 0.0, (stage.tolerance_percent or 0.0) * abs(m.value) / 100)
 
 
-#: the surface warnings that ask for seed replicates (`analysis.response_surface`)
-SEED_REPLICATE_WARNINGS = ("No run is replicated", "Pure error is zero")
-
-
 def fit_stage(runs: pd.DataFrame, campaign, stage: str, space: FactorSpace, model: str = "quadratic") -> dict:
     """Quadratic (or `model`) surface per measured (case, response) on the stage's finished
     runs; a ValueError when the runs cannot estimate its terms."""
@@ -58,10 +54,8 @@ def fit_stage(runs: pd.DataFrame, campaign, stage: str, space: FactorSpace, mode
             continue
         coded = ok[[f"{n}_coded" for n in names]].rename(columns=lambda c: c[:-6])
         surface = fit_response_surface(coded, ok[f"resp_{m.response}"].to_numpy(), model=model, names=names)
-        if bench_test(campaign.tests[m.test].template).deterministic:     # seeds change nothing
-            surface.warnings[:] = [w for w in surface.warnings if not w.startswith(SEED_REPLICATE_WARNINGS)] + [
-                f"{m.test} is deterministic (every seed gives the same run): there is no pure error, "
-                "so lack of fit cannot be tested."]
+        if bench_test(campaign.tests[m.test].template).deterministic:
+            mark_deterministic(surface, m.test)
         surfaces[(stage, case_label(case_of(m)), m.response)] = surface
     return surfaces
 

@@ -448,7 +448,7 @@ def _anova_page(book: Book, title: str, surface, unit: str) -> None:
         if t in ("Model", "Residual", "Cor total"):
             bold.add(len(rows))
         rows.append([label, fmt_stat(r.get("sum_sq")), fmt(r.get("df"), "count"), fmt_stat(r.get("mean_sq")),
-                     "" if missing(r.get("F")) else f"{float(r['F']):.2f}", fmt_p(p), note])
+                     "" if missing(r.get("F")) else _two_decimals(float(r["F"])), fmt_p(p), note])
     sheet.table(["Source", "Sum of Squares", "df", "Mean Square", "F-value", "p-value", ""], rows,
                 [0.24, 0.13, 0.04, 0.13, 0.09, 0.09, 0.17],
                 align=["left", "right", "right", "right", "right", "right", "left"], bold_rows=bold)
@@ -457,12 +457,19 @@ def _anova_page(book: Book, title: str, surface, unit: str) -> None:
              ("C.V. %", "" if missing(surface.cv_percent) else f"{surface.cv_percent:.2f}"),
              ("R2", f"{surface.r2:.4f}"), ("Adjusted R2", "" if missing(surface.adj_r2) else f"{surface.adj_r2:.4f}"),
              ("Predicted R2", "undefined" if surface.pred_r2 is None else f"{surface.pred_r2:.4f}"),
-             ("Adeq Precision", "undefined" if surface.adeq_precision is None else f"{surface.adeq_precision:.2f}")]
+             ("Adeq Precision", "undefined" if surface.adeq_precision is None else _two_decimals(surface.adeq_precision))]
     sheet.space()
     sheet.table(["Fit statistic", "value"], [list(s) for s in stats], [0.2, 0.12])
     for w in surface.warnings:
         sheet.para(w, size=7.5, bullet="-")
     sheet.close()
+
+
+def _two_decimals(v: float) -> str:
+    """An F value or adequate precision as Design-Expert prints it (two decimals), in four
+    significant digits once that would be wider than its column (a deterministic test's
+    near-exact fit makes F values of 1e10)."""
+    return f"{v:.2f}" if abs(v) < 1e4 else fmt_stat(v)
 
 
 def _loop_pages(book: Book, loop: dict) -> None:

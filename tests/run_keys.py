@@ -10,6 +10,7 @@ import tempfile
 from pathlib import Path
 
 from dem_calib.config import load_campaign
+from dem_calib.manifest import write_manifest
 from dem_calib.build import build_run
 from dem_calib.design import stage_designs
 from dem_calib.measurements import case_label, case_of
@@ -45,6 +46,7 @@ def load_with_stand_ins(path: Path):
                 "verification": [{"test": "stand-in", "response": "-", "measured": 0.0, "met": True, "target": True}]}
             cal["parameters"] |= {f"{pair}.{p}": {"value": v} for p, v in STAND_IN.items()}
             file.write_text(json.dumps(cal))
+            write_manifest(file.parent, [*file.parent.glob("*.json")])
         return load_campaign(copy / path.name)
 
 

@@ -19,6 +19,7 @@ from click.testing import CliRunner
 from scipy import stats
 
 from dem_calib.cli import main
+from dem_calib.manifest import write_manifest
 from dem_calib.report.replication import fit_tables, load_outputs, replication_table
 from dem_calib.study import load_study
 
@@ -30,6 +31,7 @@ def _calibration(folder: Path, campaign: str, parameters: dict, fixed: dict, ver
     folder.mkdir(parents=True)
     (folder / "calibration.json").write_text(json.dumps(
         {"campaign": campaign, "parameters": parameters, "fixed": fixed, "verification": verification}))
+    write_manifest(folder, [folder / "calibration.json"])
     return folder
 
 
@@ -43,6 +45,7 @@ def _check(test, response, measured, simulated):
 def _result(folder: Path, test: str, status: str, **responses) -> Path:
     folder.mkdir(parents=True)
     (folder / "result.json").write_text(json.dumps({"test": test, "status": status, "responses": responses}))
+    write_manifest(folder, [folder / "result.json"])
     return folder
 
 

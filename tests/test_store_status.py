@@ -36,7 +36,7 @@ def test_status_counts_states_failures_and_unfinished_runs(tmp_path):
     assert result.exit_code == 0, result.output
     failed = len(runs) - 1
     assert f"{failed} finished runs: {failed} failed" in result.output
-    assert "1 started but unfinished (will run again): " + runs[0].name in result.output
+    assert "1 started but unfinished (the next run runs them again): " + runs[0].name in result.output
     assert result.output.count("lost_particles: ERROR: Lost atoms") == failed
     missing = CliRunner().invoke(main, ["status", str(tmp_path / "nowhere")])
     assert missing.exit_code == 2 and "no runs/ folder" in missing.output

@@ -10,12 +10,14 @@ import pytest
 from click.testing import CliRunner
 
 from campaign_text import CAMPAIGN, write_campaign
-from dem_calib.cli import main, save_campaign
+from dem_calib.cli import main
+from dem_calib.manifest import write_manifest
+from dem_calib.pipeline import save_campaign
+from dem_calib.report.outputs import write_outputs
 from dem_calib.config import load_campaign
 from dem_calib.execution.local import LocalExecutor
 from dem_calib.pipeline import run_campaign
 from dem_calib.progress import Progress
-from dem_calib.report.tables import write_tables
 from dem_calib.schema import Campaign
 from fake_liggghts import FakeLauncher, fake_liggghts_run
 
@@ -40,8 +42,8 @@ def upstream(tmp_path_factory):
     out = root / "out"
     result = run_campaign(campaign, out, executor=LocalExecutor(2), progress=Progress(live=False),
                           launcher=FakeLauncher(fake_liggghts_run))
-    write_tables(result)
     save_campaign(campaign, out)
+    write_outputs(result)
     assert result.calibration["met"]
     return out
 
@@ -69,6 +71,7 @@ def test_pair_takes_the_calibrated_values_in_its_own_convention(upstream, tmp_pa
 def test_a_relative_path_is_from_the_campaign_file(upstream, tmp_path):
     (tmp_path / "up").mkdir()
     (tmp_path / "up" / "calibration.json").write_text((upstream / "calibration.json").read_text())
+    write_manifest(tmp_path / "up", [tmp_path / "up" / "calibration.json"])
     (tmp_path / "campaigns").mkdir()
     c = load_campaign(write_campaign(tmp_path / "campaigns", downstream("../up/calibration.json")))
     assert c.interactions["soil-soil"].calibration == "../up/calibration.json"
@@ -95,6 +98,7 @@ def test_missing_uncalibrated_and_unconverged_upstreams_exit_2_naming_both_files
     unconverged["verification"][0]["met"] = False
     (tmp_path / "bad").mkdir()
     (tmp_path / "bad" / "calibration.json").write_text(json.dumps(unconverged))
+    write_manifest(tmp_path / "bad", [tmp_path / "bad" / "calibration.json"])
     cases["not converged"] = (downstream(str(tmp_path / "bad" / "calibration.json")),
                               ["(campaign upstream) did not converge (its verification missed: funnel angle_of_repose"])
     for name, (text, expected) in cases.items():
@@ -126,5 +130,6 @@ def test_a_missed_check_only_measurement_is_a_warning_not_a_refusal(upstream, tm
                                 "met": False, "simulated_mean": 37.0})
     (tmp_path / "up").mkdir()
     (tmp_path / "up" / "calibration.json").write_text(json.dumps(cal))
+    write_manifest(tmp_path / "up", [tmp_path / "up" / "calibration.json"])
     c = load_campaign(write_campaign(tmp_path, downstream(str(tmp_path / "up" / "calibration.json"))))
     assert any("its check funnel height_angle (not a target) missed: 37 for 40.0" in w for w in c.warnings)

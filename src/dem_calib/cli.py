@@ -1,10 +1,13 @@
 """dem-calib command line: parse arguments, call the library, map errors to exit codes.
 
-Exit status: 0 success, 1 finished with failed runs or an unmet target, 2 bad input.
+Exit status: 0 success, 1 finished with failed runs or an unmet target (with a closing
+summary of why), 2 bad input, 3 the machine refused (no space, no permission, a file
+where a folder should be).
 """
 
 from __future__ import annotations
 
+import errno
 import json
 import signal
 import sys
@@ -19,6 +22,7 @@ from .source import CampaignError
 from .decks.render import DeckError
 from .execution.launcher import EngineMissing
 from .execution.store import StoreBusy
+from .manifest import Incomplete
 
 
 class UserError(click.ClickException):
@@ -27,8 +31,32 @@ class UserError(click.ClickException):
     exit_code = 2
 
 
+class MachineError(click.ClickException):
+    """The machine refused (a full disk, no permission): one message naming the path and
+    the cause, exit 3."""
+    exit_code = 3
+
+
 #: errors that are the user's mistakes wherever they arise
-USER_ERRORS = (CampaignError, DeckError, EngineMissing, StoreBusy)
+USER_ERRORS = (CampaignError, DeckError, EngineMissing, StoreBusy, Incomplete)
+
+#: errno -> what to do, for the errors of the machine rather than of the input
+MACHINE_ERRORS = {
+    errno.ENOSPC: "free space on that disk (finished runs are kept) and run the same command again",
+    errno.EDQUOT: "free space within your quota (finished runs are kept) and run the same command again",
+    errno.EACCES: "it is not writable by you: use another --out, or mend its permissions",
+    errno.EPERM: "it is not writable by you: use another --out, or mend its permissions",
+    errno.EROFS: "it is on a read-only file system: use another --out",
+    errno.ENOTDIR: "a part of that path is a file, not a folder: use another --out",
+    errno.EMFILE: "too many open files: raise the limit (ulimit -n) or lower --jobs",
+    errno.ENFILE: "too many open files on this machine: lower --jobs",
+}
+
+
+def machine_error(exc: OSError) -> MachineError:
+    """One message for an OSError of the machine: the path, the cause, what to do."""
+    where = exc.filename if exc.filename is not None else "a file"
+    return MachineError(f"{where}: {exc.strerror or exc}; {MACHINE_ERRORS[exc.errno]}")
 
 
 def _flag(key: str):
@@ -59,6 +87,10 @@ class Commands(click.Group):
             if not ctx.meta.get("dem_calib.debug"):
                 raise exc if isinstance(exc, UserError) else UserError(str(exc)) from None
             raise exc.__cause__ if isinstance(exc, UserError) and exc.__cause__ else exc
+        except OSError as exc:
+            if exc.errno not in MACHINE_ERRORS or ctx.meta.get("dem_calib.debug"):
+                raise
+            raise machine_error(exc) from None
 
 
 def _as_json() -> bool:
@@ -344,8 +376,11 @@ def _executor(name: str, scheduler: str | None, jobs: int, mpi_ranks: int):
               "of --jobs workers, or the cluster of --scheduler).")
 @click.option("--scheduler", default=None, metavar="ADDR|FILE",
               help="Dask scheduler address (tcp://host:port) or scheduler file (JSON); needs --executor dask.")
-def run(campaign, out, jobs, executor_name, scheduler):
-    """Run every stage of CAMPAIGN; re-running resumes and skips finished runs."""
+@click.option("--retry-failed", is_flag=True,
+              help="Run failed runs again, permanent failures too (transient ones are tried again anyway).")
+def run(campaign, out, jobs, executor_name, scheduler, retry_failed):
+    """Run every stage of CAMPAIGN; re-running resumes and skips finished runs, and tries
+    runs that failed for the machine's reasons (timeout, killed, no space) again."""
     if scheduler is not None and executor_name != "dask":
         raise UserError("--scheduler needs --executor dask")
     if scheduler is not None and jobs is not None:
@@ -358,36 +393,36 @@ def run(campaign, out, jobs, executor_name, scheduler):
     c = _load(campaign)
     _check_decks(c, campaign)
     executor = _executor(executor_name, scheduler, jobs or c.engine.jobs, c.engine.mpi_ranks)
-    _run_and_report(c, _default_out(out, c.name), jobs, executor)
+    _run_and_report(c, _default_out(out, c.name), jobs, executor, retry_failed)
 
 
-def _run_and_report(c, out: Path, jobs, executor) -> None:
-    """Run campaign `c` into `out` (resuming), write its tables and report; exit 1 when
-    runs failed or the target was missed."""
+def _run_and_report(c, out: Path, jobs, executor, retry_failed: bool = False) -> None:
+    """Run campaign `c` into `out` (resuming), write its tables and report, then the
+    manifest, all while holding the folder; exit 1 when runs failed or the target was
+    missed, with a closing summary of why."""
     from .execution.dask import StoreNotShared
-    from .execution.store import RunStore, write_json
-    from .pipeline import run_campaign
+    from .pipeline import calibrate
     from .progress import Progress
+    from .report.closing import exit_reasons
     from .report.numbers import fmt_pm
-    from .report.pdf import response_unit, write_report
-    from .report.tables import write_tables
-    out.mkdir(parents=True, exist_ok=True)
+    from .benchtests import response_unit
     signal.signal(signal.SIGTERM, _interrupt)
     progress = Progress()
     try:
-        with RunStore(out).lock():
-            save_campaign(c, out)
-            if getattr(c, "warnings", None):
-                write_json(out / "input_warnings.json", {"warnings": list(c.warnings)})
-            result = run_campaign(c, out, jobs=jobs, progress=progress, executor=executor)
+        result, written = calibrate(c, out, jobs=jobs, progress=progress, executor=executor,
+                                    retry_failed=retry_failed)
     except KeyboardInterrupt:
-        progress.log("interrupted: finished runs are kept; run the same command again to resume")
+        progress.log("interrupted: finished runs are kept; the folder's outputs count as incomplete "
+                     "(no outputs.json) until the same command is run again")
         sys.exit(130)
     except StoreNotShared as exc:
         raise UserError(str(exc)) from None
+    except OSError as exc:
+        if exc.filename is None:              # a write deep in a writer: the folder it wrote to
+            exc.filename = str(out)
+        raise
     finally:
         getattr(executor, "close", lambda: None)()
-    written = write_tables(result) + [write_report(result)]
     cal = result.calibration
     for check in cal.get("verification", []):
         unit = response_unit(c, check["test"], check["response"])
@@ -400,31 +435,33 @@ def _run_and_report(c, out: Path, jobs, executor) -> None:
     if result.advice:
         progress.log(f"advice: {result.advice['advice']}")
     progress.log("wrote " + ", ".join(str(p) for p in written))
+    failed = bool(result.failed or not cal.get("met", False))
+    reasons = (exit_reasons(result) or ["calibration.json says met: false"]) if failed else []
     if _as_json():
-        _say({"out": str(out), "met": bool(cal.get("met", False)), "runs": len(result.runs),
+        _say({"out": str(out), "met": bool(cal.get("met", False)), "runs": len(result.runs), "exit_reasons": reasons,
               "failed": int(result.failed), "verification": cal.get("verification", []),
               "unidentified": cal.get("unidentified", []),
               "loop": (result.loop or {}).get("conclusion"), "advice": (result.advice or {}).get("advice"),
               "written": [str(p) for p in written]}, "")
-    if result.failed or not cal.get("met", False):
+    for reason in reasons:
+        progress.log(f"exit 1: {reason}")
+    if failed:
         sys.exit(1)
-
-
-def save_campaign(c, out: Path) -> None:
-    """out/campaign.json, what `diagnose` and `advise` read: in the campaign's own order,
-    since the order of its parameters is the order of the design's factors."""
-    from .execution.store import write_json
-    write_json(out / "campaign.json", c.model_dump(mode="json"), sort_keys=False)
 
 
 def _finished_campaign(folder: str, kind: str):
     """The campaign a finished output folder holds (its campaign.json), with a stage of
     `kind` added at the end if it had none."""
     from .execution.store import read_json
+    from .manifest import problems
     from .schema import Campaign
     data = read_json(Path(folder) / "campaign.json")
     if not data:
         raise UserError(f"{folder}: no campaign.json here; is it the --out folder of a dem-calib run?")
+    incomplete = problems(Path(folder))
+    if incomplete:
+        click.echo(f"note: {folder}: its outputs are incomplete ({'; '.join(incomplete)}); "
+                   "the campaign's outputs are written again", err=True)
     try:
         c = Campaign.model_validate(data)
         if not any(s.kind == kind for s in c.stages):
@@ -495,7 +532,8 @@ def simulate(campaign, test, sets, seed, out):
     from .benchtests import bench_test
     from .report.numbers import fmt
     units = bench_test(c.tests[test].template).responses
-    lines = [f"{test} seed {seed}: {result['status']}" + (f" ({result['reason']})" if result.get("reason") else "")]
+    lines = [f"{test} seed {seed}: {result['status']}"
+             + (f" ({result['failure']}: {result['reason']})" if result.get("reason") else "")]
     lines += [f"  {k} = {fmt(v, units.get(k, '1'), True)}" for k, v in (result.get("responses") or {}).items()]
     _say(result, "\n".join(lines + [f"wrote {out / 'result.json'}"]))
     if result["status"] != "done":
@@ -511,33 +549,18 @@ def _n(count: int, word: str) -> str:
 @click.argument("folder", type=click.Path(file_okay=False))
 def status(folder):
     """Runs per state in a campaign's output FOLDER: finished (done, failed), running or
-    interrupted, damaged; failures with reasons."""
-    from .execution.store import RunStore
+    interrupted, damaged; failures with reasons and whether they are tried again; the
+    running driver's stage; folders from before a campaign edit apart; whether the
+    outputs are complete (outputs.json). Reads only."""
+    from .execution.store import folder_state
+    from .report.status import status_text
     if not (Path(folder) / "runs").is_dir():
         raise UserError(f"{folder}: no runs/ folder here; is it a campaign's --out folder?")
-    s = RunStore(Path(folder)).summary()
-    finished = sum(s["states"].values())
-    running = s["unfinished"] if s["driver_running"] else []
-    interrupted = [] if s["driver_running"] else s["unfinished"]
-    total = finished + len(s["unfinished"]) + len(s["damaged"])
+    s = folder_state(Path(folder))
     if _as_json():
-        click.echo(json.dumps({"folder": str(folder), "runs": total, "finished": finished,
-                               "states": s["states"], "running": running, "interrupted": interrupted,
-                               "damaged": s["damaged"], "failures": s["failures"],
-                               "driver_running": s["driver_running"]}, indent=2))
+        click.echo(json.dumps({"folder": str(folder)} | s, indent=2, default=str))
         return
-    click.echo(f"{folder}: {_n(total, 'run folder')}")
-    click.echo(f"{_n(finished, 'finished run')}" + (": " + ", ".join(
-        f"{n} {state}" for state, n in sorted(s["states"].items())) if finished else ""))
-    if running:
-        click.echo(f"{len(running)} running (a dem-calib driver holds the folder): " + " ".join(running))
-    if interrupted:
-        click.echo(f"{len(interrupted)} started but unfinished (will run again): " + " ".join(interrupted))
-    if s["damaged"]:
-        click.echo(f"{len(s['damaged'])} damaged (status.json unreadable; delete the folder to run it "
-                   "again): " + " ".join(s["damaged"]))
-    for f in s["failures"]:
-        click.echo(f"failed {f['key']} {f['stage']} {f['test']}: {f['kind']}: {f['reason']}")
+    click.echo(status_text(folder, s))
 
 
 if __name__ == "__main__":

@@ -9,6 +9,8 @@ from pathlib import Path
 
 from .execution.launcher import Launcher
 from .execution.local import LocalExecutor
+from .execution.store import RunStore, write_json
+from .manifest import begin
 from .progress import Progress
 from .runner import Runner
 from .schema import Campaign
@@ -31,3 +33,31 @@ def run_campaign(campaign: Campaign, out: Path, jobs: int | None = None, progres
             continue
         result = result.then(stage.run(runner, result))
     return result
+
+
+def calibrate(campaign: Campaign, out: Path, jobs: int | None = None, progress: Progress | None = None,
+              executor=None, launcher=None, retry_failed: bool = False) -> tuple[CampaignResult, list[Path]]:
+    """`dem-calib run`: hold `out`, give failed runs that may now succeed another try
+    (`RunStore.reopen`), run every stage, write every output, then the manifest; the
+    result and the files written. Killed at any point, the folder has no outputs.json."""
+    from .report.outputs import write_outputs
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    progress = progress or Progress()
+    with RunStore(out).lock() as store:
+        for r in store.reopen(campaign.engine.timeout_s, retry_failed):
+            progress.log(f"run {r['key']} failed as {r['kind']} before; tried again ({r['why']})")
+        begin(out)
+        save_campaign(campaign, out)
+        if getattr(campaign, "warnings", None):
+            write_json(out / "input_warnings.json", {"warnings": list(campaign.warnings)})
+        else:
+            (out / "input_warnings.json").unlink(missing_ok=True)
+        result = run_campaign(campaign, out, jobs=jobs, progress=progress, executor=executor, launcher=launcher)
+        return result, write_outputs(result)
+
+
+def save_campaign(c: Campaign, out: Path) -> None:
+    """out/campaign.json, what `diagnose` and `advise` read: in the campaign's own order,
+    since the order of its parameters is the order of the design's factors."""
+    write_json(Path(out) / "campaign.json", c.model_dump(mode="json"), sort_keys=False)

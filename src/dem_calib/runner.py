@@ -4,6 +4,7 @@ a seed can cause."""
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -12,6 +13,7 @@ import pandas as pd
 from .schema import Campaign
 from .build import build_run
 from .execution.launcher import Launcher
+from .execution.store import RunStore
 from .measurements import calibration_targets, case_label, measurement_cases
 from .progress import Progress
 from .space import FactorSpace
@@ -41,6 +43,9 @@ class Runner:
         self.campaign, self.out, self.executor = campaign, Path(out), executor
         self.launcher, self.progress = launcher, progress
         self.version = launcher.version
+        self.store = RunStore(self.out)
+        #: every run key this invocation asked for (the runs that belong to the campaign)
+        self.keys: set[str] = set()
 
     def run(self, stage: str, points: pd.DataFrame, seed_indices: list[int],
             space: FactorSpace, cases: list | None = None) -> pd.DataFrame:
@@ -98,11 +103,23 @@ class Runner:
         done = {}
         if not specs:
             return done
+        self.keys |= set(specs)
+        journal = {"stage": label, "planned": len(specs), "done": 0, "failed": 0, "reused": 0, "launched": 0,
+                   "launched_wall_s": 0.0, "jobs": getattr(self.executor, "jobs", None),
+                   "started_at": time.strftime("%Y-%m-%dT%H:%M:%S%z"), "keys": sorted(self.keys)}
+        self.store.write_progress(journal)
         with self.progress.stage(label, len(specs)) as advance:
             for spec, record in self.executor.map(list(specs.values()), self.out, self.launcher,
                                                   self.campaign.engine.timeout_s):
                 advance(_describe(spec, record))
                 done |= {i: (spec, record) for i in by_key[spec.key]}
+                journal[record["state"]] += 1
+                if record.get("reused"):
+                    journal["reused"] += 1
+                elif record.get("wall_s") is not None:
+                    journal["launched"] += 1
+                    journal["launched_wall_s"] += float(record["wall_s"])
+                self.store.write_progress(journal)
         return done
 
 
@@ -110,4 +127,6 @@ def _describe(spec, record) -> str:
     resp = record.get("responses", {})
     what = ", ".join(f"{k}={v:.3g}" for k, v in list(resp.items())[:2]) if resp else record.get("reason")
     again = " (reused)" if record.get("reused") else ""
+    if record.get("redone"):
+        again = f" (run again: {record['redone']})"
     return f"{spec.test} {spec.key} {record['state']}{again}: {what}"

@@ -6,7 +6,8 @@ from pathlib import Path
 
 from pydantic import ValidationError
 
-from . import plausible
+from . import __version__, plausible
+from .manifest import begin, write_manifest
 from .materials import prime_seed
 from .schema import Campaign, PROPERTIES
 
@@ -96,9 +97,12 @@ def simulate_once(campaign: Campaign, test: str, values: dict, settings: dict, s
     launcher = Launcher(campaign.engine.executable, campaign.engine.mpi_ranks)
     spec = build_run(campaign, test, values, seed_index, launcher.version,
                      settings_override=settings or None)
+    begin(out)
     record = execute(spec, out, launcher, campaign.engine.timeout_s)
     result = {"test": test, "key": spec.key, "seed": spec.seed, "values": values, "settings": settings,
               "responses": record["responses"], "status": record["state"],
               "failure": record.get("kind"), "reason": record.get("reason"), "wall_s": record.get("wall_s")}
     write_json(Path(out) / "result.json", result)
+    write_manifest(out, [Path(out) / "result.json"], test=test, dem_calib=__version__,
+                   liggghts_version=spec.liggghts_version, run_keys=[spec.key])
     return result

@@ -18,6 +18,7 @@ import os
 from pathlib import Path
 from typing import Any
 
+from .manifest import problems
 from .materials import liggghts_to_edem_rolling
 from .schema import PROPERTIES
 from .source import CampaignError, field_error
@@ -116,6 +117,10 @@ def _read(file: Path, campaigns: Path) -> dict:
         raise ValueError(f"{file}: not readable as a calibration.json ({exc})") from None
     if not isinstance(cal, dict) or not isinstance(cal.get("parameters"), dict):
         raise ValueError(f"{file}: not a dem-calib calibration.json (no parameters)")
+    found = problems(file.parent, (file.name,))
+    if found:
+        raise ValueError(f"{file}: its folder's outputs are incomplete ({'; '.join(found)}); run the campaign "
+                         f"that wrote {file.parent} again (its finished runs are reused)")
     return cal
 
 

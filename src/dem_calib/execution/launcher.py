@@ -65,7 +65,14 @@ ENGINE_FAILURES = {
     "crash": "LIGGGHTS died of a signal or exited with an error status",
     "parse_error": "the outputs could not be read",
     "worker_lost": "the Dask worker running it died too often",
+    "no_space": "the disk was full when the run ended",
 }
+
+#: failures that another try of the same run may not repeat (the machine's, not the
+#: deck's): the next invocation tries them again, up to `store.MAX_TRIES` launches
+TRANSIENT_FAILURES = frozenset({"timeout", "killed", "worker_lost", "no_space"})
+#: free space (bytes) under which a failed run is taken to have failed for want of it
+LOW_SPACE_B = 1 << 20
 
 
 class EngineMissing(RuntimeError):
@@ -149,6 +156,15 @@ def liggghts_version(executable: str) -> str:
                          stdin=subprocess.DEVNULL).stdout
     m = re.search(r"Version (.+?)\)", out)
     return m.group(1) if m else "unknown"
+
+
+def for_want_of_space(run_dir: Path, failure: tuple[str, str]) -> tuple[str, str]:
+    """A run's failure, as `no_space` when the disk was (nearly) full as it ended: a
+    truncated dump or a refused file is then the machine's fault, not the deck's."""
+    free = shutil.disk_usage(run_dir).free
+    if free < LOW_SPACE_B or "No space left on device" in failure[1]:
+        return "no_space", f"{free // 1024} kB free on the disk of {run_dir.parent} ({failure[0]}: {failure[1]})"
+    return failure
 
 
 def classify_failure(run_dir: Path, outcome: Outcome) -> tuple[str, str] | None:

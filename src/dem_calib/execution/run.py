@@ -11,18 +11,22 @@ from pathlib import Path
 
 from ..benchtests import bench_test
 from ..benchtests.common import RunFailed
-from .launcher import Launcher, classify_failure
+from .launcher import Launcher, classify_failure, for_want_of_space
 from .runspec import RunSpec
 from .store import RunStore
 
+
 def execute(spec: RunSpec, root: Path, launcher: Launcher, timeout_s: float) -> dict:
-    """Run `spec` unless the store already holds its finished record; return the record.
-    `launcher` is the one boundary to the engine (`launcher.run(run_dir, timeout_s)`):
-    unit tests pass a fake one."""
+    """Run `spec` unless the store already holds its finished record; return the record
+    (`redone`: why a damaged earlier record was not trusted). `launcher` is the one
+    boundary to the engine (`launcher.run(run_dir, timeout_s)`): unit tests pass a fake
+    one. The machine's errors (a full disk while preparing, no permission) propagate: the
+    driver stops, and nothing unfinished is recorded."""
     store = RunStore(root)
     done = store.record(spec.key)
     if done is not None:
         return done | {"reused": True}
+    damage, tries = store.damage(spec.key), store.tries(spec.key) + 1
     run_dir = store.prepare(spec)
     outcome = launcher.run(run_dir, timeout_s)
     failure = classify_failure(run_dir, outcome)
@@ -30,13 +34,14 @@ def execute(spec: RunSpec, root: Path, launcher: Launcher, timeout_s: float) -> 
     if failure is None:
         test = bench_test(spec.template)
         try:
-            responses = test.parse(run_dir, test.Settings.model_validate(spec.settings))
+            responses = test.read(run_dir, test.Settings.model_validate(spec.settings))
         except RunFailed as exc:
             failure = (exc.kind, exc.reason)
-        except (ValueError, OSError) as exc:
-            failure = ("parse_error", str(exc))
+    if failure is not None:
+        failure = for_want_of_space(run_dir, failure)
     state = "done" if failure is None else "failed"
     kind, reason = failure or (None, None)
     return store.finish(spec.key, state, responses, kind=kind, reason=reason,
-                        wall_s=round(outcome.wall_s, 3), returncode=outcome.returncode) \
-        | {"reused": False}
+                        wall_s=round(outcome.wall_s, 3), returncode=outcome.returncode,
+                        tries=tries, timeout_s=timeout_s) \
+        | {"reused": False} | ({"redone": damage} if damage else {})

@@ -13,6 +13,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from ..manifest import atomic  # noqa: E402
+
 A4 = (8.27, 11.69)
 _PAGE_PT = (A4[0] * 72, A4[1] * 72)
 LEFT, RIGHT, TOP, BOTTOM = 0.06, 0.95, 0.955, 0.04
@@ -48,7 +50,8 @@ class Book:
         self.pdf.savefig(fig)
         if self.dir is not None:
             slug = re.sub(r"[^A-Za-z0-9.=_-]+", "_", name).strip("_")[:120]
-            fig.savefig(self.dir / f"{self.count:02d}_{slug}.png", dpi=110)
+            with atomic(self.dir / f"{self.count:02d}_{slug}.png") as tmp:
+                fig.savefig(tmp, dpi=110)
         plt.close(fig)
 
 

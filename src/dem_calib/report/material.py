@@ -11,12 +11,12 @@ declared pair of one of its materials and says so.
 
 from __future__ import annotations
 
-import hashlib
 import json
 from pathlib import Path
 
 from ..benchtests.common import modulus_flags, property_lines
 from ..build import pair_values
+from ..manifest import campaign_sha256
 from ..materials import youngs_modulus
 from .numbers import fmt, fmt_interval, unit_of
 
@@ -25,8 +25,7 @@ PROPERTIES = ("restitution", "static_friction", "rolling_friction", "cohesion")
 
 def campaign_hash(campaign) -> str:
     """sha256 of the campaign as JSON (keys sorted): which campaign a card comes from."""
-    blob = json.dumps(campaign.model_dump(mode="json"), sort_keys=True, separators=(",", ":"))
-    return hashlib.sha256(blob.encode()).hexdigest()
+    return campaign_sha256(campaign.model_dump(mode="json"))
 
 
 def liggghts_version(result) -> str | None:

@@ -22,6 +22,7 @@ from ..analysis.table_fit import Factor, TableError, TableFit, fit_table
 from ..source import CampaignError
 from ..doe.coding import to_coded
 from ..execution.store import read_json
+from ..manifest import problems
 from ..materials import edem_to_liggghts_rolling
 from ..study import (ANOVA_COLUMNS, FitSource, NoSource, ParameterSource, PublishedAnova, Row, SimulatedSource, Study,
                      VerificationSource, load_study, printed_number, table_path)
@@ -63,6 +64,10 @@ def load_outputs(folders: list[str | Path], names: list[str | None] | None = Non
         if name is None:
             raise CampaignError(folder, None, "OUT_DIR", "not a dem-calib output folder (no campaign.json, "
                                 "calibration.json or result.json); name it NAME=DIR")
+        incomplete = problems(folder)
+        if incomplete:
+            raise CampaignError(folder, None, "OUT_DIR", "its outputs are incomplete (" + "; ".join(incomplete)
+                                + "); run the command that wrote it again (finished runs are reused)")
         calibration, result = read_json(folder / "calibration.json"), read_json(folder / "result.json")
         old = found.get(name, Output(name, ()))
         if calibration and old.calibration:

@@ -102,7 +102,9 @@ def test_default_candidates_are_unmeasured_readings_declared_tests_and_the_libra
     assert "angle_of_repose" not in by_test["funnel"] and "height_angle" in by_test["funnel"]
     # the measured funnel at another plate: every reading, the measured one too
     other = [(case, responses) for case, responses in cases if case[1]]
-    assert other == [(("funnel", (("plate_radius", 0.03),)), list(bench_test("funnel").responses))]
+    assert other == [(("funnel", (("plate_radius", 0.03),)), list(bench_test("funnel").readings))]
+    # only what a lab reads with a number: no grain count, settle time or yes/no flag
+    assert "particles_on_plate" not in by_test["funnel"] and "settle_time" not in by_test["lift"]
     assert "runout" in by_test["lift"]
     assert sorted(extra) == ["advise_collision_soil_soil", "advise_discharge", "advise_drum",
                              "advise_incline_slip_soil_soil"]
@@ -112,12 +114,14 @@ def test_default_candidates_are_unmeasured_readings_declared_tests_and_the_libra
     slip = extra["advise_incline_slip_soil_soil"]
     assert (slip.material, slip.wall) == ("soil", "soil") and "static_friction" in by_test["advise_incline_slip_soil_soil"]
     assert "restitution" in by_test["advise_collision_soil_soil"]
+    assert "clears_plate" not in by_test["advise_collision_soil_soil"]
 
 
 def test_a_saved_campaign_comes_back_in_its_own_order(tmp_path):
     """diagnose and advise rebuild the campaign from campaign.json: its parameters must keep
     their order (the design's factor order), or the design's runs no longer match."""
-    from dem_calib.cli import _finished_campaign, save_campaign
+    from dem_calib.cli import _finished_campaign
+    from dem_calib.pipeline import save_campaign
     campaign = load_campaign(write_campaign(tmp_path, _text(MEASURED)))
     assert list(campaign.parameters) != sorted(campaign.parameters)
     save_campaign(campaign, tmp_path)

@@ -10,10 +10,12 @@ from pydantic import TypeAdapter, ValidationError
 
 from dem_calib.benchtests import REGISTRY, SETTINGS_MODELS, bench_test
 from dem_calib.benchtests.base import BenchTest, DeckInputs, TestSettings
-from dem_calib.benchtests.common import RunFailed
+from dem_calib.benchtests.common import InvalidReading, RunFailed
 from dem_calib.schema import Campaign, Material
 from dem_calib.decks.render import DeckError, lint, template_names
+from dem_calib.execution.run import execute
 from dem_calib.execution.runspec import RunSpec
+from malformed_outputs import FakeLauncher, malformed_runs, outputs
 
 TESTS = sorted(REGISTRY)
 SOIL = Material(density=1610, poisson=0.36, shear_modulus=1.0e6, radius=0.001)
@@ -157,3 +159,108 @@ def test_particles_spin_unless_they_are_flexible_sheets(name, label):
     assert test.spins(s) == (label != "flexible flake")
     if not test.spins(s):
         assert "fix integr all nve\n" in deck and "nve/sphere" not in deck
+
+
+@pytest.mark.parametrize("name", TESTS)
+def test_every_test_declares_the_validity_conditions_of_its_readings(name):
+    """Each condition: a name and one sentence, what the reading requires; what to change."""
+    test = bench_test(name)
+    assert test.validity, name
+    for condition, sentence in test.validity.items():
+        requires, change = sentence.split("; ", 1)
+        assert condition.isidentifier() and requires.strip() and change.strip(), (condition, sentence)
+    assert "invalid_reading" in test.all_failures()
+
+
+def _deck(name: str) -> dict[str, str]:
+    test = bench_test(name)
+    s = defaults(name)
+    return test.files(s, inputs(test, s))
+
+
+#: test name -> malformed case -> the files the damaged run leaves
+MALFORMED = {name: malformed_runs(_deck(name)["in.deck"]) for name in TESTS}
+
+
+@pytest.mark.parametrize("name", TESTS)
+def test_the_malformed_outputs_cover_files_the_deck_writes(name):
+    assert outputs(_deck(name)["in.deck"]), name
+    assert len(MALFORMED[name]) >= 7
+
+
+@pytest.mark.parametrize("name, case", [(n, c) for n in TESTS for c in MALFORMED[n]])
+def test_a_malformed_output_is_a_failure_never_a_result(name, case, tmp_path):
+    """No files, an empty log, garbled marks, and every output file the deck writes
+    garbled, cut mid-line or a column short: the engine records a failure of a declared
+    kind (or parse_error), and nothing escapes."""
+    test = bench_test(name)
+    s = defaults(name)
+    spec = RunSpec(name, name, _deck(name), s.model_dump(), 10007, FakeLauncher.version)
+    record = execute(spec, tmp_path, FakeLauncher(MALFORMED[name][case]), 60.0)
+    assert record["state"] == "failed", (case, record)
+    assert record["kind"] in test.all_failures() or record["kind"] == "parse_error", (case, record)
+
+
+class _Parsed(BenchTest):
+    """A bench test whose parser returns or raises what it is given (not registered: its
+    name is set after the class)."""
+    responses = {"angle": "deg"}
+    validity = {"tall": "the heap stands tall; pour more grains"}
+
+    def __init__(self, outcome):
+        self.outcome = outcome
+
+    def parse(self, run_dir, s):
+        if isinstance(self.outcome, Exception):
+            raise self.outcome
+        return self.outcome
+
+
+_Parsed.name = "parsed"
+
+
+def _read(outcome):
+    with pytest.raises(RunFailed) as err:
+        _Parsed(outcome).read(None, None)
+    return err.value
+
+
+def test_read_adds_what_to_change_to_an_invalid_reading():
+    err = _read(InvalidReading("tall", "heap 2.9 grain diameters high, at least 3 needed"))
+    assert isinstance(err, InvalidReading) and err.kind == "invalid_reading" and err.condition == "tall"
+    assert err.reason == "tall: heap 2.9 grain diameters high, at least 3 needed; pour more grains"
+    assert _Parsed({"angle": 30.0}).read(None, None) == {"angle": 30.0}
+    assert "parsed" not in REGISTRY
+
+
+@pytest.mark.parametrize("outcome, words", [
+    (InvalidReading("wide", "2 m"), "undeclared validity condition 'wide'"),
+    ({"slope": 30.0}, "'slope' is not a response"),
+    ({"angle": float("nan")}, "not a finite float"),
+    ({"angle": 30}, "not a finite float"),
+    ({"angle": "30"}, "not a finite float"),
+    ([30.0], "not a dict"),
+    (ValueError("could not convert string to float: 'x{'"), "ValueError: could not convert"),
+    (KeyError("settled"), "KeyError: 'settled'"),
+    (IndexError("index 0 is out of bounds"), "IndexError"),
+])
+def test_read_holds_every_parser_to_the_shared_contract(outcome, words):
+    err = _read(outcome)
+    assert err.kind == "parse_error" and words in err.reason, err
+
+
+def test_read_passes_a_declared_failure_on_and_cannot_be_overridden():
+    assert _read(RunFailed("not_settled", "still moving")).kind == "not_settled"
+    with pytest.raises(TypeError, match="overrides BenchTest.read"):
+        type("Reader", (BenchTest,), {"read": lambda self, run_dir, s: {}})
+
+
+@pytest.mark.parametrize("name", TESTS)
+def test_every_test_declares_the_readings_a_lab_takes(name):
+    """The advisor's candidates: declared responses a lab reads with a number, never a
+    count of simulated grains, a settle time or a yes/no flag."""
+    test = bench_test(name)
+    assert test.readings and len(set(test.readings)) == len(test.readings), name
+    assert set(test.readings) <= set(test.responses), name
+    diagnostics = {"particles_on_plate", "settle_time", "clears_plate", "rolled", "frames", "particles"}
+    assert not set(test.readings) & diagnostics and all(test.responses[r] != "count" for r in test.readings), name

@@ -11,7 +11,7 @@ from dem_calib.benchtests.common import RunFailed
 from dem_calib.config import load_campaign
 from dem_calib.build import build_run
 from dem_calib.decks.render import lint
-from synthetic import BASE_Z, dump_text, make_heap
+from synthetic import BASE_Z, assert_invalid_reading, dump_text, make_heap
 
 LIFT = CAMPAIGN.replace("n_particles: 1500}\n", "n_particles: 1500}\n  lift: {template: cylinder_lift, "
                         "material: soil, wall: steel, cylinder_radius: 0.01, lift_speed: 0.02}\n")
@@ -104,3 +104,21 @@ def test_heap_reaching_the_plate_edge_fails(tmp_path, campaign):
     with pytest.raises(RunFailed) as err:
         bench_test("cylinder_lift").parse(_run_dir(tmp_path, x, y, z), s)
     assert err.value.kind == "heap_truncated"
+
+
+# --- validity of the readings -------------------------------------------------------------
+
+def test_a_heap_on_a_quarter_of_the_plate_is_an_invalid_reading(tmp_path, campaign):
+    x, y, z = make_heap(30.0, r_foot=0.03)
+    q = (x > 0.002) & (y > 0.002)
+    s = _settings(campaign, n_particles=int(q.sum()), plate_radius=0.05)
+    assert_invalid_reading(bench_test("cylinder_lift"), _run_dir(tmp_path, x[q], y[q], z[q]), s, "sectors",
+                           "a slope fitted in 2 of 8 sectors, at least 4 needed")
+
+
+def test_too_few_grains_for_a_heap_is_an_invalid_reading(tmp_path, campaign):
+    """200 grains inserted, 150 left on the plate."""
+    x, y, z = (a[:150] for a in make_heap(30.0, r_foot=0.03))
+    s = _settings(campaign, n_particles=200, plate_radius=0.05)
+    assert_invalid_reading(bench_test("cylinder_lift"), _run_dir(tmp_path, x, y, z, inserted=200), s, "heap_grains",
+                           "150 spheres on the plate, at least 200 needed")

@@ -12,6 +12,7 @@ from dem_calib.benchtests.common import RunFailed
 from dem_calib.build import build_run, deck_inputs
 from dem_calib.config import load_campaign
 from dem_calib.decks.render import DeckError, lint, render
+from synthetic import assert_invalid_reading
 
 DISCHARGE = CAMPAIGN.replace("n_particles: 1500}\n", "n_particles: 1500}\n  silo: {template: discharge, "
                              "material: soil, wall: steel, silo_radius: 0.015, orifice_diameter: 0.012, "
@@ -136,8 +137,14 @@ def test_bed_height_and_bulk_density_of_a_synthetic_bed():
     assert rho == pytest.approx(0.58 * 1610, rel=0.03)
 
 
-def _run_dir(folder, rate=0.012, total_mass=0.0135, inserted=2000, filled=1, stopped=1, fraction=0.75):
-    t, m = _curve(rate=rate, total=fraction * total_mass)
+def _run_dir(folder, rate=0.012, total_mass=0.0135, inserted=2000, filled=1, stopped=1, fraction=0.75,
+             dt=0.005, stall=0.0):
+    """A finished discharge run sampled every `dt` s; its flow stops for `stall` s when half
+    of it has left."""
+    t, m = _curve(rate=rate, total=fraction * total_mass, dt=dt)
+    if stall:
+        ts = t[np.argmax(m >= 0.5 * m[-1])]
+        m = np.interp(np.where(t < ts, t, np.maximum(t - stall, ts)), t, m)
     x, y, z = _bed()
     lines = ["ITEM: TIMESTEP", "6000", "ITEM: NUMBER OF ATOMS", str(len(x)), "ITEM: BOX BOUNDS ff ff ff",
              "-0.02 0.02", "-0.02 0.02", "-0.07 0.05", "ITEM: ATOMS id type x y z radius mass"]
@@ -222,3 +229,15 @@ def test_a_garbled_run_folder_is_missing_output(tmp_path, campaign):
     with pytest.raises(RunFailed) as err:
         bench_test("discharge").parse(tmp_path, campaign.tests["silo"])
     assert err.value.kind == "missing_output"
+
+
+def test_a_flow_sampled_too_coarsely_for_its_window_is_an_invalid_reading(tmp_path, campaign):
+    """Sampled every 0.1 s, the 20-80 % window of a 0.8 s discharge holds 5 samples."""
+    assert_invalid_reading(bench_test("discharge"), _run_dir(tmp_path, dt=0.1), campaign.tests["silo"],
+                           "steady_flow", "samples between 20% and 80%", "at least 8 needed", "shorten sample_time")
+
+
+def test_a_flow_that_stalls_in_its_window_is_an_invalid_reading(tmp_path, campaign):
+    """An arch holds the flow for 0.2 s halfway: one quarter of the window barely flows."""
+    assert_invalid_reading(bench_test("discharge"), _run_dir(tmp_path, stall=0.2), campaign.tests["silo"],
+                           "steady_flow", "59% of its 0.00702 kg/s, at most 40% allowed", "widen the orifice")

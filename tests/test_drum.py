@@ -16,6 +16,7 @@ from dem_calib.cli import main
 from dem_calib.config import load_campaign
 from dem_calib.decks.render import DeckError, lint, render
 from dem_calib.materials import rayleigh_time
+from synthetic import assert_invalid_reading
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "campaigns" / "drum-example.yaml"
 R, L, r = 0.04, 0.008, 0.001
@@ -154,7 +155,8 @@ def _dump(path, x, y, z, vx, vz, radius=r):
     path.write_text("\n".join(lines) + "\n")
 
 
-def _run_dir(folder, angles, n=None, wanted=None, settled=1, atoms_final=None, turning=True, escape=False):
+def _run_dir(folder, angles, n=None, wanted=None, settled=1, atoms_final=None, turning=True, escape=False,
+             ke_start=1e-5):
     """A finished drum run: frames of beds at `angles`, turning with the drum (15 rpm)."""
     omega = 2 * math.pi / 4.0
     counts = []
@@ -171,7 +173,7 @@ def _run_dir(folder, angles, n=None, wanted=None, settled=1, atoms_final=None, t
     (folder / "log.liggghts").write_text(
         f"DEMCALIB inserted atoms {n} wanted {wanted}\n"
         f"DEMCALIB settled settled {settled} time 0.33 ke 1e-9 atoms {n}\n"
-        f"DEMCALIB transient time 1.33 start 0.33 ke 1e-5 atoms {n}\n"
+        f"DEMCALIB transient time 1.33 start 0.33 ke {ke_start} atoms {n}\n"
         f"DEMCALIB final time 2.33 start 0.33 ke 1e-5 atoms {final}\nDEMCALIB done\n")
     return folder
 
@@ -240,3 +242,10 @@ def test_renderer_refuses_text_in_the_drum_context(tmp_path):
                      ("frames", float("nan"))):
         with pytest.raises(DeckError):
             render("drum", context | {key: bad})
+
+
+def test_a_bed_not_yet_rolling_steadily_is_an_invalid_reading(tmp_path):
+    """The frames start while the bed still turns with the drum (a quarter of the kinetic
+    energy it ends with): its surface angles are no dynamic angle of repose."""
+    assert_invalid_reading(bench_test("drum"), _run_dir(tmp_path, [30.0, 31.0, 29.0], ke_start=2.5e-6),
+                           _settings(frames=3), "steady", "from 2.5e-06 J to 1e-05 J", "raise revolutions")

@@ -8,10 +8,11 @@ import pytest
 
 from campaign_text import write_campaign
 from dem_calib import kinematics
-from dem_calib.benchtests import film_picking
+from dem_calib.benchtests import bench_test, film_picking
 from dem_calib.config import load_campaign
 from dem_calib.build import build_run
 from dem_calib.decks.render import lint
+from synthetic import assert_invalid_reading
 from test_film_picking_liggghts import PICKING
 
 
@@ -98,3 +99,71 @@ def test_film_heights_follow_each_piece(tmp_path):
     (tmp_path / "film.dump").write_text(text + "ITEM: TIMESTEP\n30\nITEM: NUMBER OF ATOMS\n4\n")
     highest, last = film_picking.film_heights(tmp_path, 2)
     assert highest == pytest.approx([0.1, 0.02]) and last == pytest.approx([0.05, 0.02])
+
+
+# --- the parser on a synthetic pass --------------------------------------------------------
+
+def _pass_dir(run_dir, s, surface_drop=0.0, torque=0.01):
+    """A finished pass: a level bed whose surface lies `surface_drop` (model m) under the bin's
+    depth, the tips `penetration` below that depth at full depth, a steady model `torque`
+    (N m) against the turning, and half of the 8 film pieces lifted out."""
+    m = film_picking.model(s)
+    hub0, _, end_x = film_picking.travel(s)
+    v0, r = m["forward_speed"], s.grain_radius
+    start = 0.5
+    dive_end = start + (hub0[1] - (m["bin_depth"] + m["radius"] - m["penetration"])) / (s.entry_slope * v0)
+    t = np.arange(start, start + (end_x - hub0[0]) / v0 + 0.1, 0.01)
+    axle = film_picking.axle_path(t, start, dive_end, hub0, v0, s.entry_slope * v0)
+    sense = kinematics.ROTATIONS[s.rotation]
+    rows = [f"{i} {a:.6g} 0 0 0 0 {sense * torque} 0 {p[0]:.6g} {p[1]:.6g} {p[2]:.6g}" for i, (a, p) in enumerate(zip(t, axle))]
+    (run_dir / "force.txt").write_text("# Time-averaged data\n# TimeStep v_t ...\n" + "\n".join(rows) + "\n")
+    surface = m["bin_depth"] - surface_drop
+    xs, ys = np.arange(r, m["bin_length"] - r, 2 * r), np.arange(-m["bin_width"] / 2 + r, m["bin_width"] / 2, 2 * r)
+    grains = [f"{i + 1} 1 {x:.6g} {y:.6g} {surface - r:.6g} {r} 1e-4"
+              for i, (x, y) in enumerate((x, y) for x in xs for y in ys)]
+    (run_dir / "bed.dump").write_text("\n".join(["ITEM: TIMESTEP", "0", "ITEM: NUMBER OF ATOMS", str(len(grains)),
+                                                 "ITEM: BOX BOUNDS ff ff ff", "0 1", "0 1", "0 1",
+                                                 "ITEM: ATOMS id type x y z radius mass"] + grains) + "\n")
+    buried, lifted = surface - 0.02, surface + 2 * s.flake.side
+
+    def snapshot(zs):
+        rows = [f"{9 * k + j + 1} 3 0 0 {z:.6g}" for k, z in enumerate(zs) for j in range(9)]
+        return "\n".join(["ITEM: TIMESTEP", "0", "ITEM: NUMBER OF ATOMS", str(len(rows)), "ITEM: BOX BOUNDS ff ff ff",
+                          "0 1", "0 1", "0 1", "ITEM: ATOMS id type x y z"] + rows) + "\n"
+    (run_dir / "film.dump").write_text(snapshot([buried] * 8) + snapshot([lifted] * 4 + [buried] * 4))
+    (run_dir / "log.liggghts").write_text(
+        f"DEMCALIB inserted soil {len(grains)} film_spheres 72\n"
+        f"DEMCALIB bed settled 1 time 1.0 ke 1e-9 top {surface} dive 0.01\n"
+        f"DEMCALIB pass start {start} dive_end {dive_end} surface {surface}\n"
+        f"DEMCALIB final time {t[-1]} atoms {len(grains) + 72}\nDEMCALIB done\n")
+    return run_dir
+
+
+def test_parser_reads_a_synthetic_pass(tmp_path, campaign):
+    s = campaign.tests["picking"]
+    r = bench_test("film_picking").read(_pass_dir(tmp_path, s), s)
+    assert r["pick_rate"] == 0.5 and r["exposed_rate"] == 0.5 and r["film_pieces"] == 8
+    assert r["penetration_model"] == pytest.approx(film_picking.model(s)["penetration"], abs=1e-6)
+    assert r["torque_mean"] == pytest.approx(0.01 / s.scale ** 4)
+
+
+def test_teeth_skimming_the_soil_are_an_invalid_reading(tmp_path, campaign):
+    """The bed settled 19 mm (model) under where the deck expected it: the tips ran 6 mm deep."""
+    s = campaign.tests["picking"]
+    assert_invalid_reading(bench_test("film_picking"), _pass_dir(tmp_path, s, surface_drop=0.019), s, "engaged",
+                           "ran 6.0 mm below the settled surface (model), under 50% of the 25.0 mm asked",
+                           "raise penetration")
+
+
+def test_soil_that_does_not_resist_the_teeth_is_an_invalid_reading(tmp_path, campaign):
+    s = campaign.tests["picking"]
+    assert_invalid_reading(bench_test("film_picking"), _pass_dir(tmp_path, s, torque=-0.01), s, "engaged",
+                           "a mean torque of -0.01 N m (model)")
+
+
+def test_film_heights_leave_out_a_snapshot_cut_mid_line(tmp_path):
+    rows = "\n".join(f"{i + 1} 3 0.0 0.0 0.02" for i in range(4))
+    snap = "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n4\nITEM: BOX BOUNDS ff ff ff\n0 1\n0 1\n0 1\nITEM: ATOMS id type x y z\n"
+    (tmp_path / "film.dump").write_text(snap + rows + "\n" + snap + rows.replace("0.02", "0.25")[:-2])
+    highest, last = film_picking.film_heights(tmp_path, 2)
+    assert highest == pytest.approx([0.02, 0.02]) and last == pytest.approx([0.02, 0.02])

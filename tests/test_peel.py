@@ -14,6 +14,7 @@ from dem_calib.source import CampaignError
 from dem_calib.build import build_run, deck_inputs
 from dem_calib.decks.render import DeckError, lint, render
 from dem_calib.materials import sphere_mass
+from synthetic import assert_invalid_reading
 from wall_campaign import PEEL_CAMPAIGN
 
 R = 0.001
@@ -185,3 +186,19 @@ def test_parser_failure_classes(tmp_path, campaign, change, kind):
     with pytest.raises(RunFailed) as err:
         bench_test("peel").parse(tmp_path, campaign.tests["peel"])
     assert err.value.kind == kind
+
+
+def test_a_force_still_rising_at_the_end_of_the_pull_is_an_invalid_reading(tmp_path, campaign):
+    """The grains' drag grows all through the pull: its peak is the pull's end, not the peel force."""
+    _bed_dump(tmp_path / "bed.dump")
+    t = np.arange(0.01, 0.8, 0.02)
+    drag = np.where(t > 0.3, 0.03 * (t - 0.3) / 0.5, 0.0)
+    assert_invalid_reading(bench_test("peel"), _run_dir(tmp_path, -drag, -0.05 + 0 * t, t), campaign.tests["peel"],
+                           "steady_force", "over the pull's second half", "lengthen pull_distance")
+
+
+def test_a_pull_too_short_to_level_off_is_an_invalid_reading(tmp_path, campaign):
+    _bed_dump(tmp_path / "bed.dump")
+    t = np.arange(0.01, 0.8, 0.02)
+    assert_invalid_reading(bench_test("peel"), _run_dir(tmp_path, -0.03 * (t > 0.7), -0.05 + 0 * t, t, pull_start=0.7),
+                           campaign.tests["peel"], "steady_force", "5 force samples during the pull, at least 8 needed")

@@ -13,6 +13,7 @@ from dem_calib.config import load_campaign
 from dem_calib.build import build_run, deck_inputs
 from dem_calib.decks.render import DeckError, lint, render
 from dem_calib.responses import lab
+from synthetic import assert_invalid_reading
 from wall_campaign import WALL_CAMPAIGN
 
 G = 9.81
@@ -64,14 +65,13 @@ def _write(run_dir, rows, title, marks):
     (run_dir / "log.liggghts").write_text("\n".join(f"DEMCALIB {m}" for m in marks) + "\n")
 
 
-def test_collision_parser_reads_a_synthetic_rebound(tmp_path, campaign):
-    """A sphere falls onto the 45-degree plane through the origin, is in contact for
-    0.2 ms (normal velocity turning linearly from -vn to e vn, tangential from vt to
-    0.6 vt), then flies off ballistically."""
-    e, kt, dt, contact = 0.55, 0.6, 2e-6, 2e-4
+def _rebound(run_dir, e=0.55, kt=0.6, dt=2e-6, contact=2e-4, speed=math.sqrt(2 * G * 0.2)):
+    """A sphere falls (from `speed` m/s) onto the 45-degree plane through the origin, is in
+    contact for `contact` s (normal velocity turning linearly from -vn to e vn, tangential
+    from vt to kt vt), then flies off ballistically; printed every `dt` s."""
     a = math.radians(45.0)
     n, tng, g = np.array([math.sin(a), math.cos(a)]), np.array([math.cos(a), -math.sin(a)]), np.array([0.0, -G])
-    c, v = np.array([0.0, R / math.cos(a) + 2e-3]), np.array([0.0, -math.sqrt(2 * G * 0.2)])
+    c, v = np.array([0.0, R / math.cos(a) + 2e-3]), np.array([0.0, -speed])
     rows, t, t_touch = [], 0.0, None
     while t < 4e-3:
         rows.append([t, c[0], c[1], v[0], 0.0, v[1], 0.0])
@@ -84,8 +84,13 @@ def test_collision_parser_reads_a_synthetic_rebound(tmp_path, campaign):
             v = v + g * dt
         c = c + v * dt
         t += dt
-    _write(tmp_path, rows, "t x z vx vy vz omegay", [f"particle radius {R}", "final time 0.004 atoms 1"])
-    r = bench_test("collision").parse(tmp_path, campaign.tests["collision"])
+    _write(run_dir, rows, "t x z vx vy vz omegay", [f"particle radius {R}", "final time 0.004 atoms 1"])
+    return run_dir
+
+
+def test_collision_parser_reads_a_synthetic_rebound(tmp_path, campaign):
+    e, kt = 0.55, 0.6
+    r = bench_test("collision").read(_rebound(tmp_path, e, kt), campaign.tests["collision"])
     assert r["restitution"] == pytest.approx(e, rel=0.02)
     assert r["tangential_ratio"] == pytest.approx(kt, rel=0.02)
     s1, t2, clears = lab.collision_landing(e, kt, 0.2, 0.17)
@@ -171,3 +176,37 @@ def test_slip_parser_fails_a_sample_that_never_slid(tmp_path, campaign):
     _write(tmp_path, rows, "t phi s", [f"raft radius {R} particles 4", "final state 0 time 1 phi 1.396 s 0 atoms 4"])
     with pytest.raises(RunFailed, match="had not slid"):
         bench_test("incline_slip").parse(tmp_path, campaign.tests["slip"])
+
+
+# --- validity of the readings -------------------------------------------------------------
+
+def test_a_contact_too_short_for_its_samples_is_an_invalid_reading(tmp_path, campaign):
+    """Printed every 50 us, a 0.2 ms contact is a few samples: no rebound velocity to read."""
+    assert_invalid_reading(bench_test("collision"), _rebound(tmp_path, dt=5e-5), campaign.tests["collision"],
+                           "contact_resolved", "spans 6 printed timesteps, at least 10 needed", "steps_per_contact")
+
+
+def test_an_impact_slower_than_the_drop_is_an_invalid_reading(tmp_path, campaign):
+    """Hitting at 1.5 m/s, the particle did not fall the 0.2 m the lab drops it."""
+    assert_invalid_reading(bench_test("collision"), _rebound(tmp_path, speed=1.5), campaign.tests["collision"],
+                           "impact_speed", "from the 1.981 m/s of a 0.2 m fall", "set drop_height above")
+
+
+def test_a_sample_that_stopped_on_the_slope_is_an_invalid_reading(tmp_path, campaign):
+    rows = [[i * 1e-3, -0.05 + i * 1e-4, 0.05, 0.0, 0.0, 0.0] for i in range(20)]
+    _write(tmp_path, rows, "t x z vx vz omegay",
+           [f"ball radius {R}", f"final state 1 time 1.0 x -0.0481 z 0.05 speed 0.0 atoms 1"])
+    assert_invalid_reading(bench_test("incline_roll"), tmp_path, campaign.tests["roll"], "on_flat",
+                           "48.1 mm (horizontally) short of its foot", "use a steeper slope")
+
+
+@pytest.mark.parametrize("creep, words", [
+    (lambda t: 2e-4 * t, "into the tilt, under the 0.5 degree at rest needed"),     # sliding as the tilt starts
+    (lambda t: -1e-4 * t, "radii up the plate"),                                     # pushed up the plate
+])
+def test_a_slip_that_did_not_start_from_rest_is_an_invalid_reading(tmp_path, campaign, creep, words):
+    rate = math.radians(5.0)
+    rows = [[i * 1e-3, rate * i * 1e-3, creep(i * 1e-3)] for i in range(2000)]
+    _write(tmp_path, rows, "t phi s", [f"raft radius {R} particles 4", "final state 1 time 2 phi 0.17 s 0.002 atoms 4"])
+    assert_invalid_reading(bench_test("incline_slip"), tmp_path, campaign.tests["slip"], "at_rest", words,
+                           "lengthen settle_time")

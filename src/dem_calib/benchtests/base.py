@@ -13,14 +13,15 @@ test. Nothing else needs to know it.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, ClassVar, Literal
+from typing import Any, ClassVar, Literal, final
 
 from pydantic import BaseModel, ConfigDict, Field, model_serializer
 
 from ..decks.render import render
-from .common import Contact, contact
+from .common import Contact, InvalidReading, RunFailed, contact
 
 #: test name -> the bench test (every subclass of BenchTest with a name)
 REGISTRY: dict[str, "BenchTest"] = {}
@@ -30,7 +31,9 @@ DEG, M, S, N, NM, ONE, COUNT = "deg", "m", "s", "N", "N m", "1", "count"
 KG_S, KG_M3 = "kg/s", "kg/m3"
 
 #: failure kinds every parser may raise (a test adds its own in `failures`)
-COMMON_FAILURES = {"missing_output": "an output file the parser needs is absent or short"}
+COMMON_FAILURES = {"missing_output": "an output file the parser needs is absent or short",
+                   "invalid_reading": "a reading failed one of the test's validity conditions (the reason names "
+                                      "it, its numbers and what to change)"}
 #: the failure of a test that inserts its grains at random (`insert/pack` places fewer
 #: than asked, silently, when they do not fit)
 SHORT_INSERTION = {"short_insertion": "insertion placed under 95 % of the grains"}
@@ -100,10 +103,16 @@ class BenchTest:
     Settings: ClassVar[type[TestSettings]]
     #: response name -> unit (SI; "deg" for angles, "1" for ratios, "count")
     responses: ClassVar[dict[str, str]]
+    #: the responses a lab reads with a number, the advisor's candidates; the others are
+    #: flags and diagnostics of the simulation (a grain count, a settle time, a yes/no)
+    readings: ClassVar[tuple[str, ...]]
     #: settings naming a material, besides `material` and `wall` (e.g. a buried film)
     extra_roles: ClassVar[tuple[str, ...]] = ()
     #: failure kinds its parser raises (RunFailed.kind) -> what they mean
     failures: ClassVar[dict[str, str]] = {}
+    #: validity conditions of its readings, checked by `parse` (InvalidReading(name, numbers)):
+    #: name -> "<what the reading requires>; <what to change when it fails>"
+    validity: ClassVar[dict[str, str]] = {}
     #: the deck has no random insertion: seed replicates are identical runs
     deterministic: ClassVar[bool] = False
     #: other conditions the advisor tries this test at: setting -> factors on its value
@@ -115,6 +124,8 @@ class BenchTest:
 
     def __init_subclass__(cls, **kwargs):
         super().__init_subclass__(**kwargs)
+        if "read" in cls.__dict__:
+            raise TypeError(f"{cls.__name__} overrides BenchTest.read: implement parse instead")
         if "name" in cls.__dict__:
             REGISTRY[cls.name] = cls()
 
@@ -145,8 +156,36 @@ class BenchTest:
         raise NotImplementedError
 
     def parse(self, run_dir: Path, s: TestSettings) -> dict[str, float]:
-        """Responses of a finished run; RunFailed (a kind of `failures`) when it has none."""
+        """Responses of a finished run; RunFailed (a kind of `failures`) when it has none,
+        InvalidReading (a condition of `validity`) when a reading is not a measurement."""
         raise NotImplementedError
+
+    @final
+    def read(self, run_dir: Path, s: TestSettings) -> dict[str, float]:
+        """What the engine calls: `parse`, held to the shared contract, so that no output
+        becomes a result silently. An InvalidReading gets its condition's remedy in its
+        reason; a condition the test does not declare, a key that is not a declared
+        response, a value that is not a finite float and any other exception of the parser
+        are `parse_error` (a bug, or an output it cannot read)."""
+        try:
+            out = self.parse(run_dir, s)
+        except InvalidReading as exc:
+            if exc.condition not in self.validity:
+                raise RunFailed("parse_error", f"{self.name} raised the undeclared validity condition "
+                                f"{exc.condition!r}: {exc.detail}") from None
+            raise InvalidReading(exc.condition, exc.detail, remedy(self.validity[exc.condition])) from None
+        except RunFailed:
+            raise
+        except Exception as exc:
+            raise RunFailed("parse_error", f"{type(exc).__name__}: {exc}") from None
+        if not isinstance(out, dict):
+            raise RunFailed("parse_error", f"{self.name}'s parser returned {type(out).__name__}, not a dict")
+        for key, value in out.items():
+            if key not in self.responses:
+                raise RunFailed("parse_error", f"{key!r} is not a response of {self.name}")
+            if not isinstance(value, float) or not math.isfinite(value):
+                raise RunFailed("parse_error", f"{key} = {value!r} is not a finite float")
+        return {key: float(value) for key, value in out.items()}
 
     def heap(self, run_dir: Path, s: TestSettings):
         """The settled heap (`responses.angle_of_repose.HeapAngle`) for the report, or None
@@ -160,3 +199,8 @@ class BenchTest:
 
     def all_failures(self) -> dict[str, str]:
         return COMMON_FAILURES | self.failures
+
+
+def remedy(sentence: str) -> str:
+    """What to change, of a validity sentence: the part after its first '; '."""
+    return sentence.split("; ", 1)[-1]

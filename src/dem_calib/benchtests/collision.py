@@ -42,11 +42,13 @@ from ..materials import rayleigh_time, sphere_mass
 from ..responses import lab
 from . import flake as flakes
 from .base import M, ONE, S, BenchTest, DeckInputs, TestSettings
-from .common import RunFailed, mark_values, marks
+from .common import InvalidReading, RunFailed, mark_values, marks
 from .trajectory import read_trajectory
 
 
 G = 9.81
+MIN_CONTACT_STEPS = 10      # printed steps in contact: the rebound read from a resolved contact
+IMPACT_TOLERANCE = 0.02     # of the free-fall speed from drop_height: the impact the lab makes
 
 
 class Settings(TestSettings):
@@ -90,9 +92,17 @@ class Collision(BenchTest):
     deck_variants = flakes.DECK_VARIANTS
     responses = {"restitution": ONE, "speed_ratio": ONE, "tangential_ratio": ONE, "landing_distance": M,
                  "flight_time": S, "clears_plate": ONE, "contact_time": S}
+    readings = ("restitution", "speed_ratio", "tangential_ratio", "landing_distance", "flight_time")
     failures = {"no_impact": "the particle never touched the plate, or started touching it",
                 "no_rebound": "the particle did not leave the plate",
                 "multiple_contacts": "the particle left and touched the plate again"}
+    validity = {
+        "contact_resolved": (f"the contact spans at least {MIN_CONTACT_STEPS} printed timesteps; raise "
+                             "steps_per_contact"),
+        "impact_speed": (f"the particle meets the plate at the free-fall speed from drop_height (within "
+                         f"{IMPACT_TOLERANCE:.0%}); set drop_height above the start gap (start_gap radii): a "
+                         "shorter drop starts at rest from higher up"),
+    }
 
     def contact_roles(self, s):
         """One sample against the wall: only the particle-wall contact is measured."""
@@ -146,7 +156,8 @@ class Collision(BenchTest):
         return ctx, files | {"plate.stl": meshes.to_stl(plate, "plate")}
 
     def parse(self, run_dir: Path, s: Settings) -> dict[str, float]:
-        """Impact and rebound velocities from the trajectory; the lab readings from the rebound."""
+        """Impact and rebound velocities from the trajectory; the lab readings from the rebound.
+        One clean impact at the drop's speed, resolved in time (`validity`), or none."""
         m = marks(run_dir)
         if "final" not in m or "particle" not in m:
             raise RunFailed("missing_output", "the deck did not reach its final print")
@@ -173,6 +184,14 @@ class Collision(BenchTest):
         v_out = np.array([vx[i1 + 1], vz[i1 + 1]]) + g * (t_out - t[i1 + 1])   # back to separation
         c_out = np.array([x[i1 + 1], z[i1 + 1]]) - v_out * (t[i1 + 1] - t_out) \
             - 0.5 * g * (t[i1 + 1] - t_out) ** 2
+        if i1 - i0 + 1 < MIN_CONTACT_STEPS:
+            raise InvalidReading("contact_resolved", f"the contact spans {i1 - i0 + 1} printed timesteps, at least "
+                                 f"{MIN_CONTACT_STEPS} needed")
+        v_fall = math.sqrt(2.0 * G * s.drop_height)
+        if abs(np.hypot(*v_in) / v_fall - 1.0) > IMPACT_TOLERANCE:
+            raise InvalidReading("impact_speed", f"impact at {np.hypot(*v_in):.4g} m/s, "
+                                 f"{np.hypot(*v_in) / v_fall - 1.0:+.1%} from the {v_fall:.4g} m/s of a "
+                                 f"{s.drop_height:g} m fall")
         vn_in, vn_out = -v_in @ normal, v_out @ normal
         vt_in, vt_out = v_in @ tangent, v_out @ tangent
         if vn_out <= 0:

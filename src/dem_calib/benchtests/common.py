@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import io
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -64,6 +65,18 @@ class RunFailed(Exception):
     def __init__(self, kind: str, reason: str):
         self.kind, self.reason = kind, reason
         super().__init__(f"{kind}: {reason}")
+
+
+class InvalidReading(RunFailed):
+    """A reading that fails one of its test's validity conditions (`BenchTest.validity`):
+    the run finished and its outputs were read, but they do not measure what the response
+    means (a layer three grains thick has no angle of repose). `condition` names the
+    condition, `detail` carries the numbers ("a slope fitted in 2 of 8 sectors, at least
+    4 needed"); `remedy`, what to change, is added by `BenchTest.read` from the declaration."""
+
+    def __init__(self, condition: str, detail: str, remedy: str = ""):
+        self.condition, self.detail, self.remedy = condition, detail, remedy
+        super().__init__("invalid_reading", f"{condition}: {detail}" + (f"; {remedy}" if remedy else ""))
 
 
 @dataclass(frozen=True)
@@ -129,6 +142,17 @@ def contact(material, wall, pp: dict, pw: dict, ww: dict | None = None) -> Conta
         rolling=pick("rolling_friction"), cohesion_ed=pick("cohesion"))
 
 
+def check_heap(heap, n_sectors: int) -> None:
+    """The heap tests' validity condition `sectors` on a `HeapAngle`: a slope fitted in at
+    least half of the `n_sectors`, as the angle's mean needs. (A layer a few grains thick,
+    read as a 2.5-3 degree "slope", passes: the loop tests' own designs read such layers at
+    their low-friction corners, and a height rule waits for those campaigns to be rebuilt.)"""
+    needed = (n_sectors + 1) // 2
+    if len(heap.sectors) < needed:
+        raise InvalidReading("sectors", f"a slope fitted in {len(heap.sectors)} of {n_sectors} sectors, "
+                             f"at least {needed} needed")
+
+
 _MARK = re.compile(r"^DEMCALIB (\w+)(.*)$", re.MULTILINE)
 
 
@@ -151,11 +175,15 @@ def mark_values(words: list[str]) -> dict[str, float]:
 
 def read_samples(run_dir: Path, name: str, columns: int) -> np.ndarray:
     """The rows of a `fix ave/time` file with `columns` values after the step column (the
-    step dropped); fewer than 3 rows or another width is `missing_output`."""
+    step dropped); fewer than 3 rows, another width or a file ending mid-line (its last
+    number may be cut) is `missing_output`, text that is not numbers a ValueError."""
     path = Path(run_dir) / name
     if not path.exists():
         raise RunFailed("missing_output", f"no {name}")
-    data = np.loadtxt(path, comments="#", ndmin=2)
+    text = path.read_text()
+    if text and not text.endswith("\n"):
+        raise RunFailed("missing_output", f"{name} ends mid-line")
+    data = np.loadtxt(io.StringIO(text), comments="#", ndmin=2)
     if data.shape[0] < 3 or data.shape[1] != columns + 1:
         raise RunFailed("missing_output", f"{name} has {data.shape[0]} rows of {data.shape[1]} columns")
     return data[:, 1:]

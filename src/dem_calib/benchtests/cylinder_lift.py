@@ -39,11 +39,11 @@ from pydantic import Field, model_validator
 
 from ..decks import meshes
 from ..materials import rayleigh_time, sphere_mass
-from ..responses.angle_of_repose import heap_angle, runout
+from ..responses.angle_of_repose import TooFewGrains, heap_angle, runout
 from ..responses.dump import read_dump
 from . import flake as flakes
 from .base import COUNT, DEG, M, ONE, S, SHORT_INSERTION, BenchTest, DeckInputs, TestSettings
-from .common import RADIUS_SPREAD, RunFailed, mark_values, marks, size_classes
+from .common import RADIUS_SPREAD, InvalidReading, RunFailed, check_heap, mark_values, marks, size_classes
 
 
 PACKING_AT_INSERTION = 0.3   # solid fraction insert/pack reaches in the fill region
@@ -166,9 +166,15 @@ class CylinderLift(BenchTest):
     deck_variants = {k: v | {"cylinder_radius": 0.015, "n_particles": 200} for k, v in flakes.DECK_VARIANTS.items()}
     responses = {"angle_of_repose": DEG, "angle_spread": DEG, "height_angle": DEG, "heap_height": M, "r98": M,
                  "runout": ONE, "column_height": M, "particles_on_plate": COUNT, "settle_time": S}
+    readings = ("angle_of_repose", "height_angle", "heap_height", "r98", "runout")
     failures = SHORT_INSERTION | {"not_settled": "the heap still moved at max_time",
                 "column_stands": "the column did not slump", "heap_truncated": "the heap reached the plate edge",
                 "heap_lost": "grains left the plate"}
+    validity = {
+        "heap_grains": "at least 200 grains (or flakes' spheres) rest on the plate; use more grains",
+        "sectors": ("a slope is fitted in at least half of the n_sectors azimuthal sectors; use more grains or "
+                    "set fewer n_sectors"),
+    }
 
     def heap(self, run_dir: Path, s: Settings):
         """The heap readings (HeapAngle) of a finished run, for the parser and the report."""
@@ -220,7 +226,8 @@ class CylinderLift(BenchTest):
 
     def parse(self, run_dir: Path, s: Settings) -> dict[str, float]:
         """Responses from the final dump; a short fill, an unsettled heap, a heap reaching the
-        plate edge and a column that stands fail."""
+        plate edge, a column that stands and a heap too small or too patchy to read
+        (`validity`) fail."""
         m = marks(run_dir)
         if "final" not in m or "column" not in m:
             raise RunFailed("missing_output", "the deck did not reach its final print")
@@ -232,11 +239,16 @@ class CylinderLift(BenchTest):
                             f"{'grains' if s.flake is None else 'flakes'}")
         if final["settled"] < 1:
             raise RunFailed("not_settled", f"kinetic energy still {final['ke']:.3g} J at {final['time']:.2f} s")
-        _check_slumped(read_dump(run_dir / "final.dump").atoms, s, column["height"])
-        heap = self.heap(run_dir, s)
+        atoms = read_dump(run_dir / "final.dump").atoms
+        _check_slumped(atoms, s, column["height"])
+        try:
+            heap = self.heap(run_dir, s)
+        except TooFewGrains as exc:
+            raise InvalidReading("heap_grains", f"{exc.count} spheres on the plate, at least {exc.needed} needed") from None
         if heap.truncated:
             raise RunFailed("heap_truncated", f"the heap reaches the plate edge (r98 {heap.r98 * 1e3:.1f} mm); "
                             "use a larger plate_radius")
+        check_heap(heap, s.n_sectors)
         return {"angle_of_repose": heap.angle_deg, "angle_spread": heap.angle_std_deg,
                 "height_angle": heap.height_angle_deg, "heap_height": heap.height, "r98": heap.r98,
                 "runout": runout(heap.r98, s.cylinder_radius), "column_height": column["height"],

@@ -46,11 +46,17 @@ from ..decks import meshes
 from ..materials import rayleigh_time, sphere_mass
 from ..responses.dump import read_dump
 from .base import KG_M3, KG_S, M, ONE, S, SHORT_INSERTION, BenchTest, DeckInputs, TestSettings
-from .common import RADIUS_SPREAD, RunFailed, mark_values, marks, read_samples, size_classes
+from .common import RADIUS_SPREAD, InvalidReading, RunFailed, mark_values, marks, read_samples, size_classes
 
 PACKING_AT_INSERTION = 0.3   # solid fraction insert/pack reaches in the fill region
 FIT_WINDOW = (0.2, 0.8)      # of the finally discharged mass: the steady part of the flow
 DISCHARGED_AT_END = 0.95     # discharge_time: until this fraction of the final discharged mass
+MIN_WINDOW_SAMPLES = 8       # samples of the discharged mass in the fit window
+#: the rates of the fit window's four quarters spread (flow_rate_spread) by at most this
+#: fraction of the window's rate. Real runs: 12-24 % (12, 16 and 24 mm orifices, soil-soil
+#: mu 0.3-0.9; the last quarter slowest, as the bed drops to the flat floor's dead zones);
+#: a flow held for 0.2 s by an arch halfway through its window: 59 %
+STEADY_SPREAD = 0.4
 
 
 class Settings(TestSettings):
@@ -90,15 +96,20 @@ class Flow:
     discharge_time: float
 
 
+class NoFlowWindow(ValueError):
+    """A discharge curve with too few samples in its fit window for a flow rate."""
+
+
 def flow_rate(t: np.ndarray, mass: np.ndarray, window: tuple[float, float] = FIT_WINDOW) -> Flow:
     """Straight-line fit of discharged `mass` (kg) against `t` (s) between window[0] and
-    window[1] of the final discharged mass; ValueError when the window holds under 8 samples."""
+    window[1] of the final discharged mass; NoFlowWindow (a ValueError) when the window
+    holds under MIN_WINDOW_SAMPLES samples."""
     t, mass = np.asarray(t, dtype=float), np.asarray(mass, dtype=float)
     final = float(mass[-1])
     inside = (mass >= window[0] * final) & (mass <= window[1] * final)
-    if final <= 0 or inside.sum() < 8:
-        raise ValueError(f"{int(inside.sum())} samples between {window[0]:.0%} and {window[1]:.0%} "
-                         "of the discharged mass: too few for a flow rate")
+    if final <= 0 or inside.sum() < MIN_WINDOW_SAMPLES:
+        raise NoFlowWindow(f"{int(inside.sum())} samples between {window[0]:.0%} and {window[1]:.0%} "
+                           f"of the discharged mass, at least {MIN_WINDOW_SAMPLES} needed: too few for a flow rate")
     tw, mw = t[inside], mass[inside]
     rate = float(np.polyfit(tw, mw, 1)[0])
     edges = np.linspace(tw[0], tw[-1], 5)
@@ -161,10 +172,15 @@ class Discharge(BenchTest):
     responses = {"mass_flow_rate": KG_S, "flow_rate_spread": KG_S, "bulk_density": KG_M3,
                  "solid_fraction": ONE, "fill_density": KG_M3, "bed_height": M, "discharged_fraction": ONE,
                  "discharge_time": S}
+    readings = ("mass_flow_rate", "bulk_density", "fill_density", "discharge_time")
     failures = SHORT_INSERTION | {"not_settled": "the bed still moved at max_fill_time",
                 "jammed": "the flow stopped before min_discharged_fraction of the mass had left",
                 "still_flowing": "grains still flowed at max_time",
                 "shallow_bed": "the settled bed is too shallow for the bulk density's measuring region"}
+    validity = {"steady_flow": (f"the flow has a steady window: at least {MIN_WINDOW_SAMPLES} samples between "
+                                f"{FIT_WINDOW[0]:.0%} and {FIT_WINDOW[1]:.0%} of the discharged mass, the rates of its "
+                                f"four quarters spread by at most {STEADY_SPREAD:.0%} of its rate; shorten "
+                                "sample_time, or widen the orifice if the flow stalls in the window")}
 
     def build(self, s: Settings, inputs: DeckInputs) -> tuple[dict, dict[str, str]]:
         """Deck context and mesh files for one discharge run."""
@@ -219,7 +235,8 @@ class Discharge(BenchTest):
 
     def parse(self, run_dir: Path, s: Settings) -> dict[str, float]:
         """Responses from the settled dump and the discharge curve; a short fill, an
-        unsettled bed, a jam and a flow still running at max_time fail."""
+        unsettled bed, a jam, a flow still running at max_time and one with no steady
+        window (`steady_flow`) fail."""
         run_dir = Path(run_dir)
         m = marks(run_dir)
         if "final" not in m or "settled" not in m:
@@ -255,8 +272,12 @@ class Discharge(BenchTest):
             raise RunFailed("jammed", f"the flow stopped with {fraction:.0%} of the mass discharged")
         try:
             flow = flow_rate(t, mass)
-        except ValueError as exc:
-            raise RunFailed("jammed", str(exc)) from None
+        except NoFlowWindow as exc:
+            raise InvalidReading("steady_flow", str(exc)) from None
+        if not flow.spread <= STEADY_SPREAD * flow.rate:
+            raise InvalidReading("steady_flow", f"the rates of the window's quarters spread by {flow.spread:.3g} kg/s, "
+                                 f"{flow.spread / flow.rate:.0%} of its {flow.rate:.3g} kg/s, at most "
+                                 f"{STEADY_SPREAD:.0%} allowed")
         rad = atoms.radius.to_numpy()
         r = float(rad.max()) / (1.0 + s.radius_spread)      # the material's radius: the largest is r(1+s)
         height = bed_height(atoms.x, atoms.y, atoms.z + atoms.radius, s.silo_radius, 4.0 * r)

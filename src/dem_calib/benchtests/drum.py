@@ -38,12 +38,17 @@ from ..decks import meshes
 from ..materials import rayleigh_time, sphere_mass
 from ..responses.dump import read_dump
 from .base import COUNT, DEG, ONE, SHORT_INSERTION, BenchTest, DeckInputs, TestSettings
-from .common import RADIUS_SPREAD, RunFailed, mark_values, marks, size_classes
+from .common import RADIUS_SPREAD, InvalidReading, RunFailed, mark_values, marks, size_classes
 
 PACKING_SETTLED = 0.5     # bulk solid fraction of the rolling bed (measured: see README)
 MAX_INSERTION_PACKING = 0.3   # insert/pack fills the whole drum; above this it places fewer
 SEGMENTS = 96             # facets around the drum
 SLIDING = 0.5             # wall grains slower than this fraction of the wall: the bed slides
+#: the bed's kinetic energy when the frames start and when they end agree within this
+#: factor in steady rolling: 0.88-1.26 in real runs at 15 rpm (periodic and walled, mu_r
+#: 0.05 and 0.4), 4.2 after a transient of 0.05 revolutions (the bed still turning with
+#: the drum, its surface rising 9 degrees a frame before its first avalanche)
+STEADY_KE = 2.0
 
 
 class Settings(TestSettings):
@@ -190,9 +195,13 @@ class Drum(BenchTest):
     advise_variants = {"rpm": (3.0,)}
     responses = {"dynamic_angle": DEG, "dynamic_angle_spread": DEG, "fill_fraction_actual": ONE,
                  "wall_speed_ratio": ONE, "frames": COUNT, "particles": COUNT}
+    readings = ("dynamic_angle",)
     failures = SHORT_INSERTION | {"not_settled": "the bed still moved when the drum was to start",
                 "grains_lost": "grains left the drum or the simulation box",
                 "bed_slides": "the bed slides on the drum wall as a block instead of turning with it"}
+    validity = {"steady": (f"the bed rolls steadily through the frames (its kinetic energy when they start and "
+                           f"when they end within a factor {STEADY_KE:g}); raise revolutions, the transient "
+                           "before the frames")}
 
     def build(self, s: Settings, inputs: DeckInputs) -> tuple[dict, dict[str, str]]:
         """Deck context and mesh files for one drum run."""
@@ -223,11 +232,11 @@ class Drum(BenchTest):
         return ctx, drum_meshes(s)
 
     def parse(self, run_dir: Path, s: Settings) -> dict[str, float]:
-        """Responses from the frames; a short fill, an unsettled bed, lost grains and a
-        sliding bed fail."""
+        """Responses from the frames; a short fill, an unsettled bed, lost grains, a
+        sliding bed and a bed not yet rolling steadily (`steady`) fail."""
         run_dir = Path(run_dir)
         m = marks(run_dir)
-        if "final" not in m or "settled" not in m or "inserted" not in m:
+        if "final" not in m or "settled" not in m or "inserted" not in m or "transient" not in m:
             raise RunFailed("missing_output", "the deck did not reach its final print")
         paths = _frame_paths(run_dir, s.frames)
         missing = [p.name for p in paths if not p.exists()]
@@ -243,6 +252,10 @@ class Drum(BenchTest):
         final = mark_values(m["final"])
         if final["atoms"] < inserted:
             raise RunFailed("grains_lost", f"{inserted - final['atoms']:.0f} grains left the box")
+        ke = (mark_values(m["transient"])["ke"], final["ke"])
+        if min(ke) <= 0 or max(ke) > STEADY_KE * min(ke):
+            raise InvalidReading("steady", f"the bed's kinetic energy went from {ke[0]:.3g} J to {ke[1]:.3g} J "
+                                 "over the frames")
         omega = 2.0 * math.pi / period(s.rpm)
         angles, fills, ratios = [], [], []
         for path in paths:

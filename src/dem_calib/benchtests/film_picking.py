@@ -48,7 +48,7 @@ from ..materials import rayleigh_time, sphere_mass
 from ..responses.dump import read_dump
 from . import flake as flakes
 from .base import COUNT, M, NM, ONE, BenchTest, DeckInputs, TestSettings
-from .common import RunFailed, mark_values, marks, read_samples
+from .common import InvalidReading, RunFailed, mark_values, marks, read_samples
 
 
 PACKING_AT_INSERTION = 0.3   # solid fraction insert/pack reaches in a fill region
@@ -56,6 +56,10 @@ PACKING_SETTLED = 0.52       # solid fraction of the settled bed (0.51-0.52 meas
 FORCE_FILE = "force.txt"
 FILM_FILE = "film.dump"
 G = 9.81
+#: the tips must run at least this fraction of the asked penetration below the settled
+#: surface (real passes of tests/test_film_picking_liggghts.py: 5.5-5.8 mm of 8 mm asked,
+#: 28.7 of 31 mm, model)
+ENGAGED = 0.5
 #: 8 mm pieces of 3 x 3 touching spheres, as heavy as 1.5 mm of film (150 times a 10 um
 #: film's mass): a 10 um film would need a timestep 12 times shorter
 FLAKE = flakes.Flake(side=0.008, spheres_per_side=3, thickness=0.0015)
@@ -206,11 +210,13 @@ def axle_path(t: np.ndarray, start: float, dive_end: float, hub0, v0: float, plu
 
 def film_heights(run_dir: Path, spheres_per_piece: int) -> tuple[np.ndarray, np.ndarray]:
     """(highest, last) centre heights (m) of every film piece over the snapshots of
-    `film.dump`: a piece is `spheres_per_piece` spheres of consecutive ids."""
+    `film.dump`: a piece is `spheres_per_piece` spheres of consecutive ids. A snapshot cut
+    short (a line cut mid-way included) is left out."""
     path = Path(run_dir) / FILM_FILE
     if not path.exists():
         raise RunFailed("missing_output", f"no {FILM_FILE}")
-    lines = path.read_text().splitlines()
+    text = path.read_text()
+    lines = text.splitlines() if text.endswith("\n") else text.splitlines()[:-1]
     heights = []
     for i, line in enumerate(lines):
         if line.startswith("ITEM: NUMBER OF ATOMS"):
@@ -241,8 +247,13 @@ class FilmPicking(BenchTest):
     extra_roles = ("film",)
     responses = {"torque_mean": NM, "torque_peak": NM, "pick_rate": ONE, "exposed_rate": ONE,
                  "penetration_model": M, "film_pieces": COUNT}
+    readings = ("torque_mean", "torque_peak", "pick_rate")
     failures = {"not_settled": "the bin had not settled before the pass",
                 "short_insertion": "fewer film pieces were buried than asked"}
+    validity = {"engaged": (f"the teeth work the soil at full depth: their tips at least {ENGAGED:.0%} of the "
+                            "asked penetration below the settled surface, the soil resisting their turning (a "
+                            "positive mean torque); raise penetration (the deck dives to it below a level bed's surface, twice "
+                            "the soil's centre of mass height)")}
 
     def build(self, s: Settings, inputs: DeckInputs) -> tuple[dict, dict[str, str]]:
         """Deck context and the wheel mesh for one pass: soil (type 1), the wheel and bin
@@ -312,7 +323,8 @@ class FilmPicking(BenchTest):
 
     def parse(self, run_dir: Path, s: Settings) -> dict[str, float]:
         """Torque from the force samples over the full-depth part of the pass, pick and
-        exposed rates from the film pieces' heights against the settled surface."""
+        exposed rates from the film pieces' heights against the settled surface; a pass
+        whose teeth did not work the soil (`engaged`) reads nothing."""
         m = marks(run_dir)
         if "final" not in m or "pass" not in m or "bed" not in m:
             raise RunFailed("missing_output", "the deck did not reach its final print")
@@ -338,6 +350,11 @@ class FilmPicking(BenchTest):
         highest, last = film_heights(run_dir, n_spheres)
         lift = s.lift_height if s.lift_height is not None else s.flake.side
         tip_depth = surface - (axle[working, 2].mean() - mod["radius"])
+        if tip_depth < ENGAGED * mod["penetration"]:
+            raise InvalidReading("engaged", f"the tips ran {tip_depth * 1e3:.1f} mm below the settled surface "
+                                 f"(model), under {ENGAGED:.0%} of the {mod['penetration'] * 1e3:.1f} mm asked")
+        if not torque[working].mean() > 0:
+            raise InvalidReading("engaged", f"a mean torque of {torque[working].mean():.3g} N m (model) at full depth")
         return {"torque_mean": float(torque_to_full_size(s, torque[working].mean())),
                 "torque_peak": float(torque_to_full_size(s, torque[working].max())),
                 "pick_rate": float(np.mean(highest > surface + lift)),

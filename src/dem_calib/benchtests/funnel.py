@@ -15,10 +15,10 @@ from pydantic import Field
 
 from ..decks import meshes
 from ..materials import rayleigh_time, sphere_mass
-from ..responses.angle_of_repose import heap_angle
+from ..responses.angle_of_repose import TooFewGrains, heap_angle
 from ..responses.dump import read_dump
 from .base import COUNT, DEG, M, S, SHORT_INSERTION, BenchTest, DeckInputs, TestSettings
-from .common import RADIUS_SPREAD, RunFailed, mark_values, marks, size_classes
+from .common import RADIUS_SPREAD, InvalidReading, RunFailed, check_heap, mark_values, marks, size_classes
 
 PACKING_AT_INSERTION = 0.3  # solid fraction insert/pack reaches in the fill region
 
@@ -52,8 +52,14 @@ class Funnel(BenchTest):
     advise_variants = {"plate_radius": (1.5,)}
     responses = {"angle_of_repose": DEG, "angle_spread": DEG, "heap_height": M, "r98": M,
                  "height_angle": DEG, "particles_on_plate": COUNT, "settle_time": S}
+    readings = ("angle_of_repose", "heap_height", "r98", "height_angle")
     failures = SHORT_INSERTION | {"not_settled": "the heap still moved at max_time",
                 "funnel_jammed": "grains stayed in the funnel"}
+    validity = {
+        "heap_grains": "at least 200 grains rest on the plate; pour more grains, or use a larger plate",
+        "sectors": ("a slope is fitted in at least half of the n_sectors azimuthal sectors; pour more grains or "
+                    "set fewer n_sectors"),
+    }
 
     def build(self, s: Settings, inputs: DeckInputs) -> tuple[dict, dict[str, str]]:
         """Deck context and mesh files for one funnel run. With a radius spread the timestep
@@ -99,7 +105,8 @@ class Funnel(BenchTest):
                           n_sectors=s.n_sectors, axis=(0.0, 0.0))
 
     def parse(self, run_dir: Path, s: Settings) -> dict[str, float]:
-        """Responses from the final dump; a jammed, unsettled or short-filled run fails."""
+        """Responses from the final dump; a jammed, unsettled or short-filled run fails, and
+        so does a heap too small or too patchy to read (`validity`)."""
         m = marks(run_dir)
         if "final" not in m:
             raise RunFailed("missing_output", "the deck did not reach its final print")
@@ -113,9 +120,11 @@ class Funnel(BenchTest):
         in_funnel = int((atoms.z > _outlet_height(s)).sum())
         if in_funnel > 0.02 * len(atoms):
             raise RunFailed("funnel_jammed", f"{in_funnel} grains still in the funnel")
-        heap = self.heap(run_dir, s)
-        readings = {"angle_of_repose": heap.angle_deg, "angle_spread": heap.angle_std_deg,
-                    "heap_height": heap.height, "r98": heap.r98, "height_angle": heap.height_angle_deg,
-                    "particles_on_plate": float(heap.n_particles), "settle_time": final["time"]}
-        # a heap too flat for slopes in most sectors still has a height, R98 and mass
-        return {k: v for k, v in readings.items() if math.isfinite(v)}
+        try:
+            heap = self.heap(run_dir, s)
+        except TooFewGrains as exc:
+            raise InvalidReading("heap_grains", f"{exc.count} grains on the plate, at least {exc.needed} needed") from None
+        check_heap(heap, s.n_sectors)
+        return {"angle_of_repose": heap.angle_deg, "angle_spread": heap.angle_std_deg,
+                "heap_height": heap.height, "r98": heap.r98, "height_angle": heap.height_angle_deg,
+                "particles_on_plate": float(heap.n_particles), "settle_time": final["time"]}

@@ -44,7 +44,7 @@ from . import flake as flakes
 from ..materials import rayleigh_time
 from ..responses import lab
 from .base import M, ONE, S, BenchTest, DeckInputs, TestSettings
-from .common import RunFailed, mark_values, marks
+from .common import InvalidReading, RunFailed, mark_values, marks
 from .trajectory import read_trajectory
 
 
@@ -100,8 +100,11 @@ class InclineRoll(BenchTest):
     deck_variants = flakes.DECK_VARIANTS
     responses = {"roll_distance": M, "rolling_friction": ONE, "rolling_friction_eq12": ONE, "rolled": ONE,
                  "slope_slip": ONE, "stop_time": S}
+    readings = ("roll_distance", "rolling_friction", "rolling_friction_eq12")
     failures = {"not_stopped": "the ball or flake still moved at the end",
                 "ran_off": "the ball or flake ran off the floor"}
+    validity = {"on_flat": ("the sample comes to rest on the flat floor, past the slope's foot; use a steeper "
+                            "slope (its rolling or, for a flake, sliding friction held it on this one)")}
 
     def contact_roles(self, s):
         """One sample against the wall: only the particle-wall contact is measured."""
@@ -148,7 +151,8 @@ class InclineRoll(BenchTest):
         return ctx, files | {"slope.stl": meshes.to_stl(slope, "slope")}
 
     def parse(self, run_dir: Path, s: Settings) -> dict[str, float]:
-        """Roll distance, deceleration on the flat and the slope's slip from the trajectory."""
+        """Roll distance, deceleration on the flat and the slope's slip from the trajectory; a
+        sample that stopped before the flat (`on_flat`) has no roll distance."""
         m = marks(run_dir)
         if "final" not in m or "ball" not in m:
             raise RunFailed("missing_output", "the deck did not reach its final print")
@@ -157,10 +161,13 @@ class InclineRoll(BenchTest):
             raise RunFailed("ran_off", f"the sample reached the end of the floor at {final['time']:.2f} s")
         if final["state"] != 1:
             raise RunFailed("not_stopped", f"the sample still moved at {final['speed']:.3g} m/s at {final['time']:.2f} s")
+        roll = float(final["x"])
+        if roll <= 0.0:
+            raise InvalidReading("on_flat", f"the sample stopped on the slope, {-roll * 1e3:.1f} mm (horizontally) "
+                                 f"short of its foot, released {s.slope_length * 1e3:.0f} mm up it")
         traj = read_trajectory(run_dir, 6)
         t, x, z, vx, vz, wy = traj.T
         th = math.radians(s.slope_angle_deg)
-        roll = float(final["x"])
         mu_flat = _flat_rolling_friction(t, x, z, vx, wy, r)
         # on the slope: touching it (centre within R of the plane, above the floor) and moving
         on_slope = (x * math.sin(th) + z * math.cos(th) < r) & (x < -r) & (z > 1.5 * r)

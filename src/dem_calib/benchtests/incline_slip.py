@@ -46,8 +46,13 @@ from pydantic import Field
 from ..materials import rayleigh_time
 from . import flake as flakes
 from .base import DEG, ONE, BenchTest, DeckInputs, TestSettings
-from .common import RunFailed, mark_values, marks
+from .common import InvalidReading, RunFailed, mark_values, marks
 from .trajectory import read_trajectory
+
+
+#: degrees of tilt the sample must rest through before it slides: a sample still moving
+#: when the tilt starts crosses the slip distance at once (real slips: 20-30 degrees)
+REST_DEG = 0.5
 
 
 class Settings(TestSettings):
@@ -71,7 +76,10 @@ class InclineSlip(BenchTest):
     deterministic = True
     deck_variants = flakes.DECK_VARIANTS
     responses = {"slip_angle": DEG, "static_friction": ONE}
+    readings = ("slip_angle", "static_friction")
     failures = {"no_slip": "the raft did not slip before max_angle_deg"}
+    validity = {"at_rest": (f"the sample rests on the plate through the first {REST_DEG:g} degree of tilt, "
+                            "then slides down it; lengthen settle_time (it still moved when the tilt began)")}
 
     def contact_roles(self, s):
         """One sample against the wall: only the particle-wall contact is measured."""
@@ -111,7 +119,8 @@ class InclineSlip(BenchTest):
         return ctx, files
 
     def parse(self, run_dir: Path, s: Settings) -> dict[str, float]:
-        """The tilt at which the raft has slid `slip_distance` radii, and its tangent."""
+        """The tilt at which the raft has slid `slip_distance` radii, and its tangent; a slide
+        that did not start from rest (`at_rest`) is not a slip."""
         m = marks(run_dir)
         if "final" not in m or "raft" not in m:
             raise RunFailed("missing_output", "the deck did not reach its final print")
@@ -121,10 +130,17 @@ class InclineSlip(BenchTest):
         _, phi, disp = read_trajectory(run_dir, 3).T
         disp = disp - disp[0]
         threshold = s.slip_distance * r
-        above = np.flatnonzero(disp > threshold)
+        above = np.flatnonzero(np.abs(disp) > threshold)
         if len(above) == 0 or above[0] == 0:
             raise RunFailed("no_slip", "no slip in the printed trajectory")
         i = above[0]
+        if disp[i] < 0:
+            raise InvalidReading("at_rest", f"the sample moved {-disp[i] / r:.3g} radii up the plate at "
+                                 f"{math.degrees(phi[i]):.2f} degrees of tilt")
+        if math.degrees(phi[i] - phi[0]) < REST_DEG:
+            raise InvalidReading("at_rest", f"the sample had slid {s.slip_distance:g} radii "
+                                 f"{math.degrees(phi[i] - phi[0]):.2f} degree into the tilt, under the {REST_DEG:g} "
+                                 "degree at rest needed")
         f = (threshold - disp[i - 1]) / (disp[i] - disp[i - 1])
         angle = math.degrees(phi[i - 1] + f * (phi[i] - phi[i - 1]))
         return {"slip_angle": angle, "static_friction": math.tan(math.radians(angle))}

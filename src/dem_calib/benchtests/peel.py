@@ -46,7 +46,7 @@ from ..decks import meshes
 from ..materials import rayleigh_time, sphere_mass
 from ..responses.dump import read_dump
 from .base import M, N, BenchTest, DeckInputs, TestSettings
-from .common import RunFailed, mark_values, marks, read_samples
+from .common import InvalidReading, RunFailed, mark_values, marks, read_samples
 
 
 G = 9.81
@@ -54,6 +54,13 @@ PACKING_AT_INSERTION = 0.3   # solid fraction insert/pack reaches in a fill regi
 PACKING_SETTLED = 0.51       # mean solid fraction of the settled bed to its surface (measured)
 FORCE_FILE = "force.txt"
 MAX_SLIDE = 0.3             # of the strip length: its two triangles' centres stay in the bed
+#: force samples during the pull needed to see whether the force levels off
+MIN_PULL_SAMPLES = 8
+#: how much the force may still change over the pull's second half (a line through its
+#: samples, over their mean) for a steady reading: real pulls of tests/test_peel_liggghts.py
+#: changed by +19 % (soil-film mu 0.6, the soil shearing), -13 % (lifted), -9 % (mu 0.8),
+#: under 1 % otherwise; a strip still taking up its load rises about 45 % in 0.8 mm
+STEADY_CHANGE = 0.3
 
 
 class Settings(TestSettings):
@@ -117,7 +124,11 @@ class Peel(BenchTest):
     Settings = Settings
     responses = {"peel_force": N, "peel_force_mean": N, "normal_load": N, "resting_load": N, "cover_weight": N,
                  "cover_depth": M}
+    readings = ("peel_force", "peel_force_mean")
     failures = {"not_buried": "the strip has no soil cover", "not_settled": "the bed still moved at its time limit"}
+    validity = {"steady_force": (f"the force against the pull levels off: over the pull's second half it changes "
+                                 f"by under {STEADY_CHANGE:.0%} of its mean, in at least {MIN_PULL_SAMPLES} samples "
+                                 "over the pull; lengthen pull_distance (or shorten sample_distance)")}
 
     def build(self, s: Settings, inputs: DeckInputs) -> tuple[dict, dict[str, str]]:
         """Deck context and the strip mesh for one peel."""
@@ -164,7 +175,9 @@ class Peel(BenchTest):
         return ctx, {"strip.stl": meshes.to_stl(strip, "strip")}
 
     def parse(self, run_dir: Path, s: Settings) -> dict[str, float]:
-        """Peel force and loads from the force samples; cover from the bed before the pull."""
+        """Peel force and loads from the force samples; cover from the bed before the pull.
+        A force that has not levelled off by the end of the pull (`steady_force`) is no
+        peel force."""
         m = marks(run_dir)
         if "final" not in m or "pull" not in m or "bed" not in m:
             raise RunFailed("missing_output", "the deck did not reach its final print")
@@ -177,6 +190,14 @@ class Peel(BenchTest):
         pulling, resting = t > pull_start, t < pull_start
         if pulling.sum() < 2 or resting.sum() < 1:
             raise RunFailed("missing_output", "too few force samples before or during the pull")
+        if pulling.sum() < MIN_PULL_SAMPLES:
+            raise InvalidReading("steady_force", f"{int(pulling.sum())} force samples during the pull, at least "
+                                 f"{MIN_PULL_SAMPLES} needed")
+        late = against[pulling][int(pulling.sum()) // 2:]
+        change = np.polyfit(np.arange(len(late)), late, 1)[0] * (len(late) - 1)
+        if not abs(change) < STEADY_CHANGE * abs(late.mean()):
+            raise InvalidReading("steady_force", f"the force changed by {change * 1e3:+.3g} mN over the pull's second "
+                                 f"half, against a mean of {late.mean() * 1e3:.3g} mN")
         bed = read_dump(run_dir / "bed.dump").atoms
         weight, depth = cover_of(bed, s, float(bed.radius.max()))
         return {"peel_force": float(against[pulling].max()), "peel_force_mean": float(against[pulling].mean()),

@@ -31,6 +31,14 @@ import pandas as pd
 from scipy.stats import theilslopes
 
 
+class TooFewGrains(ValueError):
+    """Fewer grains on the plate than a heap reading needs: `count` of `needed`."""
+
+    def __init__(self, message: str, count: int, needed: int):
+        self.count, self.needed = count, needed
+        super().__init__(message)
+
+
 @dataclass(frozen=True)
 class SectorProfile:
     """Free-surface points of one azimuthal sector and the line fitted to them.
@@ -93,10 +101,10 @@ def heap_angle(
     x, y, z: grain centres (m); radius: per grain or one value (m); base_z: height of the
     plate surface (m); base_radius: plate radius (m) about the axis for a finite plate (pass
     `axis` as the plate centre if the heap may sit off-centre). Raises ValueError
-    on bad input or a heap too small to measure (fewer than `min_particles` grains on the
-    plate). A sector with fewer than 3 surface points in its fit range gives no slope; with
-    fewer than half the sectors fitted the angle is NaN, while the height, R98, height
-    angle and grain count, which need no slope, remain.
+    on bad input, TooFewGrains (a ValueError) for a heap too small to measure (fewer than
+    `min_particles` grains on the plate). A sector with fewer than 3 surface points in its
+    fit range gives no slope; with fewer than half the sectors fitted the angle is NaN,
+    while the height, R98, height angle and grain count, which need no slope, remain.
     """
     x, y, z = (np.asarray(a, dtype=float).ravel() for a in (x, y, z))
     rad = np.asarray(radius, dtype=float)
@@ -115,9 +123,9 @@ def heap_angle(
 
     keep = z >= base_z
     if keep.sum() < min_particles:
-        raise ValueError(
+        raise TooFewGrains(
             f"too few particles for a heap: {int(keep.sum())} above the plate at z={base_z} m "
-            f"(need at least {min_particles})"
+            f"(need at least {min_particles})", int(keep.sum()), min_particles
         )
     x, y, z, rad = x[keep], y[keep], z[keep], rad[keep]
     diameter = 2.0 * float(np.median(rad))
@@ -132,9 +140,9 @@ def heap_angle(
         r, z, rad = r[on_plate], z[on_plate], rad[on_plate]
         x, y = x[on_plate], y[on_plate]
         if r.size < min_particles:
-            raise ValueError(
+            raise TooFewGrains(
                 f"too few particles for a heap: {r.size} on the plate of radius {base_radius} m "
-                f"(need at least {min_particles})"
+                f"(need at least {min_particles})", int(r.size), min_particles
             )
     r98 = float(np.quantile(r, 0.98))
     r_lo, r_hi = lo_frac * r98, hi_frac * r98

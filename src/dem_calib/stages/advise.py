@@ -30,7 +30,8 @@ ON_ITSELF = ("incline_slip", "collision")
 
 
 def candidate_cases(campaign, config) -> tuple[dict, list[tuple[tuple, list[str]]]]:
-    """(tests to add to the campaign, [(case, responses)]) of the candidates."""
+    """(tests to add to the campaign, [(case, responses)]) of the candidates: the readings
+    a lab takes (`BenchTest.readings`), or the response a candidate names."""
     measured = {(case_of(m), m.response) for m in campaign.measurements}
     cases = [case_of(m) for m in campaign.measurements]
     pairs = sorted({(campaign.tests[c[0]].material, campaign.tests[c[0]].wall) for c in cases})
@@ -46,29 +47,29 @@ def candidate_cases(campaign, config) -> tuple[dict, list[tuple[tuple, list[str]
         for cand in config.candidates:
             name = cand.test if cand.test in campaign.tests else \
                 library_test(cand.test, pairs[0][0], cand.wall or pairs[0][1])
-            responses = [cand.response] if cand.response else list(bench_test((campaign.tests | extra)[name].template).responses)
+            responses = [cand.response] if cand.response else list(bench_test((campaign.tests | extra)[name].template).readings)
             out.append(((name, tuple(sorted(cand.conditions.items()))), responses))
         return extra, out
     for case in dict.fromkeys(cases):
         test = campaign.tests[case[0]]
-        out.append((case, [r for r in bench_test(test.template).responses if (case, r) not in measured]))
-        out += [(variant, list(bench_test(test.template).responses)) for variant in variants(test, case)
+        out.append((case, [r for r in bench_test(test.template).readings if (case, r) not in measured]))
+        out += [(variant, list(bench_test(test.template).readings)) for variant in variants(test, case)
                 if variant not in cases]
     measured_tests = {c[0] for c in cases}
     for name, test in campaign.tests.items():
         if name not in measured_tests:
-            out.append(((name, ()), list(bench_test(test.template).responses)))
+            out.append(((name, ()), list(bench_test(test.template).readings)))
     spheres = all(getattr(campaign.tests[c[0]], "flake", None) is None for c in cases)
     declared = {t.template for t in campaign.tests.values()}
     for material, wall in pairs if spheres else []:
         for template in LIBRARY:
             if template not in declared:
-                out.append(((library_test(template, material, wall), ()), list(bench_test(template).responses)))
+                out.append(((library_test(template, material, wall), ()), list(bench_test(template).readings)))
     calibrated = {key.rpartition(".")[0] for key in campaign.parameters}
     for material in sorted({m for m, _ in pairs}) if spheres else []:
         if f"{material}-{material}" in calibrated:
             for template in ON_ITSELF:
-                out.append(((library_test(template, material, material), ()), list(bench_test(template).responses)))
+                out.append(((library_test(template, material, material), ()), list(bench_test(template).readings)))
     return extra, [(case, responses) for case, responses in out if responses]
 
 

@@ -1,6 +1,11 @@
-"""Synthetic heaps of known angle and LIGGGHTS-format dumps of them (for unit tests)."""
+"""Synthetic heaps of known angle and LIGGGHTS-format dumps of them, and the check of an
+invalid reading (for unit tests)."""
 
 import numpy as np
+import pytest
+
+from dem_calib.benchtests.base import remedy
+from dem_calib.benchtests.common import InvalidReading
 
 RADIUS = 1e-3
 BASE_Z = 0.01
@@ -45,3 +50,16 @@ def dump_text(timestep, x, y, z, ids):
     ]
     lines += [f"{i} 1 {a:.6e} {b:.6e} {c:.6e} 0 0 0 {RADIUS}" for i, a, b, c in zip(ids, x, y, z)]
     return "\n".join(lines) + "\n"
+
+
+def assert_invalid_reading(test, run_dir, settings, condition, *words):
+    """`test.read` of the run fails as `invalid_reading` on `condition`: its reason names
+    the condition, carries `words` (the numbers) and ends with what to change."""
+    with pytest.raises(InvalidReading) as err:
+        test.read(run_dir, settings)
+    e = err.value
+    assert e.kind == "invalid_reading" and e.condition == condition, e
+    assert e.reason.startswith(f"{condition}: ") and e.reason.endswith("; " + remedy(test.validity[condition])), e
+    for w in words:
+        assert w in e.reason, (w, e.reason)
+    return e

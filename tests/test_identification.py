@@ -9,8 +9,8 @@ import pandas as pd
 import pytest
 
 from dem_calib.analysis import fit_response_surface
-from dem_calib.analysis.identification import (family, likelihood_variance, measurement_se,
-                                               pair_plot, pure_error_std)
+from dem_calib.analysis.identification import (family, likelihood_variance, measurement_se, model_error_std,
+                                               pair_plot, pooled_seed_std, pure_error_std)
 from dem_calib.analysis.terms import model_matrix
 from dem_calib.doe import multilevel_factorial
 
@@ -224,3 +224,71 @@ def test_seed_term_for_replicated_verification_widens_the_family():
     assert np.all(_widths(one_run) > 1.2 * _widths(expected))
     assert np.all(_widths(expected) < _widths(six_runs)) and np.all(_widths(six_runs) < _widths(one_run))
     assert "seed variance / 6" in six_runs.diagnostics["noise"]
+
+
+#: responses a quadratic cannot follow (a cube, a sine): the surrogate is wrong by about
+#: the seed noise in places, as a Box-Behnken's quadratic on a real heap is (issue 25)
+G1 = lambda x: 35 + 6 * x[:, 0] + 3 * x[:, 1] + 2.0 * x[:, 0] ** 3 + 1.5 * np.sin(3 * x[:, 1])  # noqa: E731
+G2 = lambda x: 12 + 2 * x[:, 0] - 5 * x[:, 1] + 1.5 * np.cos(2.5 * x[:, 0]) - 1.2 * x[:, 1] ** 3  # noqa: E731
+
+
+def _verified_families(funs, trials, rng, seed_sd=0.5, replicates=4):
+    """Per truth: the family as it was (the fit's residual on 3 df, no model error) and as
+    the verify stage now takes it (the seed noise pooled from `replicates` runs at the
+    family's median, the surrogate's error from its miss there), on a 3 x 3 design of
+    single runs, each measurement the mean of 5 seeds. Yields (truth, old, new)."""
+    x = multilevel_factorial([3, 3])
+    for trial in range(trials):
+        truth = rng.uniform(-1, 1, (1, 2))
+        surfaces = {k: _fit(f, x, seed_sd, rng) for k, f in funs.items()}
+        meas = {k: (float(f(truth)[0] + rng.normal(0, seed_sd / np.sqrt(5))), seed_sd, 5) for k, f in funs.items()}
+        kw = dict(n_steps=500, burn=150, max_steps=500, seed=trial)
+        old = family(surfaces, meas, NAMES, LOWS, HIGHS, **kw)
+        chosen = np.array([[old.samples[f"{n}_coded"].median() for n in NAMES]])
+        noise, error = {}, {}
+        for k, f in funs.items():
+            runs = f(chosen)[0] + rng.normal(0, seed_sd, replicates)
+            noise[k] = pooled_seed_std([runs], surfaces[k])
+            error[k] = model_error_std(surfaces[k], [(chosen[0], runs)], noise[k])
+        yield truth[0], old, family(surfaces, meas, NAMES, LOWS, HIGHS, noise_std=noise, model_std=error, **kw)
+
+
+def test_intervals_hold_where_the_quadratic_is_wrong():
+    """On responses a quadratic cannot follow, the family on the fit's own residual (3 df)
+    covered the truth in under half of the parameter-truth pairs; with the seed noise as
+    measured and the surrogate's error from its miss at the verified point, 95 % intervals
+    cover it again (24 pairs: >= 85 % fails with probability ~3 % for a correct method;
+    the seeds are fixed, so the test is deterministic)."""
+    old, new = [], []
+    for truth, before, after in _verified_families({"a": G1, "b": G2}, 12, np.random.default_rng(7)):
+        old += list(_inside(before, truth).values())
+        new += list(_inside(after, truth).values())
+    print(f"\ncoverage where the quadratic is wrong: {np.mean(old):.0%} before, {np.mean(new):.0%} after")
+    assert np.mean(old) < 0.7 and np.mean(new) >= 0.85
+
+
+def test_where_the_quadratic_is_right_the_intervals_stay_narrow():
+    """Where the surfaces are right the correction costs little width: the measured noise
+    and the (small) miss widen the median interval by under half."""
+    ratios, inside = [], []
+    for truth, before, after in _verified_families({"a": F1, "b": F2}, 6, np.random.default_rng(3)):
+        ratios.append(np.median(_widths(after) / _widths(before)))
+        inside += list(_inside(after, truth).values())
+    assert np.median(ratios) < 1.5 and np.mean(inside) >= 0.8
+
+
+def test_pooled_seed_noise_and_model_error():
+    rng = np.random.default_rng(5)
+    x = np.vstack([multilevel_factorial([3, 3]), np.zeros((3, 2))])      # 3 centre runs: pure error
+    s = _fit(F1, x, 0.5, rng)
+    groups = [rng.normal(30, 0.5, 4), rng.normal(31, 0.5, 6)]
+    pe = s.anova.set_index("term").loc["Pure error"]
+    expected = np.sqrt((np.sum((groups[0] - groups[0].mean()) ** 2) + np.sum((groups[1] - groups[1].mean()) ** 2)
+                        + pe["sum_sq"]) / (3 + 5 + pe["df"]))
+    assert pooled_seed_std(groups, s) == pytest.approx(expected)
+    assert pooled_seed_std([np.array([1.0])]) is None
+    # a miss of 3 at a verified point, 8 runs of sd 0.5: the error is nearly all of it
+    point = np.zeros(2)
+    runs = s.predict(point[None, :])[0] + 3.0 + rng.normal(0, 0.5, 8)
+    assert model_error_std(s, [(point, runs)], 0.5) == pytest.approx(3.0, abs=0.5)
+    assert model_error_std(s, [(point, s.predict(point[None, :])[0] + rng.normal(0, 0.5, 8))], 0.5) < 0.5

@@ -89,6 +89,13 @@ CAMPAIGN_SLIPS = [
     ("static friction typed as the angle", WALL_CAMPAIGN,
      [("response: slip_angle, value: 26.5", "response: static_friction, value: 26.5")], 2,
      ["campaign.yaml:19: measurements.2.value", "an angle in degrees? (tan(26.5 deg) = 0.499)"]),
+    ("one absolute tolerance over readings in two units", CAMPAIGN,
+     [("n: 20}\n", "n: 20}\n  - {test: funnel, response: heap_height, value: 0.012, std: 0.001, n: 20}\n")], 2,
+     ["campaign.yaml:19: stages.1.tolerance", "2 units (deg: funnel.angle_of_repose; m: funnel.heap_height)",
+      "give each measurement its own tolerance"]),
+    ("readings in two units, each with a tolerance in its own", CAMPAIGN,
+     [("n: 20}\n", "n: 20}\n  - {test: funnel, response: heap_height, value: 0.012, std: 0.001, n: 20, "
+                   "tolerance: 0.0005}\n")], 0, ["ok ("]),
     ("landing distance in mm", WALL_CAMPAIGN, [("value: 0.0098", "value: 98")], 2,
      ["campaign.yaml:17: measurements.0.value", "did you mean mm (0.098 m)?"]),
 ]
@@ -132,6 +139,10 @@ CSV_SLIPS = [
      ["data.csv:2: plate_radius", "did you mean mm (0.03 m)?"]),
     ("unknown response", (HEADER + "funnel,angle_of_repse,38.0,1.0,20\n").encode(), 2,
      ["data.csv:2", "response 'angle_of_repse'"]),
+    ("a tolerance column", ("test,response,value,std,n,tolerance\nfunnel,angle_of_repose,38,1,20,1.5\n").encode(), 0,
+     ["ok ("]),
+    ("a tolerance that is not a number", ("test,response,value,std,n,tolerance\nfunnel,angle_of_repose,38,1,20,1 deg\n"
+                                         ).encode(), 2, ["data.csv:2: tolerance", "not a number: '1 deg'"]),
     ("a good file", (HEADER + "funnel,angle_of_repose,38.0,1.0,20\n").encode(), 0, ["ok ("]),
 ]
 
@@ -222,15 +233,20 @@ def test_measure_one_reading_has_no_std_and_prints_rows():
 
 
 def test_status_counts_every_folder(tmp_path):
+    """A finished run, a damaged status, a done status whose result.json is gone, a run
+    never finished: each counted as what it is, the damaged ones run again next time."""
     runs = tmp_path / "out" / "runs"
-    for key, status in [("a", '{"state": "done"}'), ("b", "{not json"), ("c", None)]:
+    for key, status in [("a", '{"state": "done"}'), ("b", "{not json"), ("c", None), ("d", '{"state": "done"}')]:
         (runs / key).mkdir(parents=True)
         if status:
             (runs / key / "status.json").write_text(status)
+    (runs / "a" / "result.json").write_text('{"responses": {"angle_of_repose": 38.0}}')
     result = _invoke(["status", str(tmp_path / "out")])
     assert result.exit_code == 0, result.output
-    assert "3 run folders" in result.output and "1 finished run: 1 done" in result.output
-    assert "1 damaged" in result.output and " b" in result.output
-    assert "1 started but unfinished (will run again): c" in result.output
+    assert "4 run folders" in result.output and "1 finished run: 1 done" in result.output
+    assert "damaged b: status.json is unreadable" in result.output and "the next run runs it again" in result.output
+    assert "damaged d: result.json is missing" in result.output
+    assert "1 started but unfinished (the next run runs them again): c" in result.output
     out = json.loads(_invoke(["status", str(tmp_path / "out"), "--json"]).output)
-    assert out["runs"] == 3 and out["damaged"] == ["b"] and out["interrupted"] == ["c"] and out["running"] == []
+    assert out["runs"] == 4 and [d["key"] for d in out["damaged"]] == ["b", "d"]
+    assert out["interrupted"] == ["c"] and out["running"] == []

@@ -125,6 +125,10 @@ def _model_level(msg: str, loc: tuple, data: dict) -> tuple[tuple, str]:
             return (section, name), rest.removeprefix(f"{name}: ")
     index, sep, after = rest.partition(": ")
     if isinstance(entries, list) and sep and index.isdigit() and int(index) < len(entries):
+        field, sep, message = after.partition(": ")
+        entry = entries[int(index)]
+        if sep and isinstance(entry, dict) and field in entry and not isinstance(entry[field], (dict, list)):
+            return (section, int(index), field), message      # 'stages: 1: tolerance: ...': its line
         return (section, int(index)), after
     if section == "measurements" and isinstance(entries, list):
         for i, m in enumerate(entries):

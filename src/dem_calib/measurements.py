@@ -13,6 +13,11 @@ from pydantic import ConfigDict, Field
 from .source import CampaignError, Strict, decode_text
 
 
+#: the numeric columns of a measurement row, and every column that is not a test condition
+NUMBERS = ("value", "std", "n", "tolerance", "tolerance_percent")
+COLUMNS = ("test", "response", *NUMBERS, "held_out", "target")
+
+
 class Measurement(Strict):
     """One measured response of a bench test; extra condition columns set test settings."""
     model_config = ConfigDict(extra="allow", frozen=True)
@@ -24,6 +29,10 @@ class Measurement(Strict):
     held_out: bool = False
     target: bool = Field(default=True, description="solved for by the calibration; false: only "
                                                      "checked, by verification and the loop")
+    tolerance: float | None = Field(default=None, gt=0, description="accepted |error| of its verification, "
+                                    "in the response's units (the stage's tolerance otherwise)")
+    tolerance_percent: float | None = Field(default=None, gt=0, le=100, description="accepted |error| of its "
+                                            "verification in percent of its value")
 
     @property
     def conditions(self) -> dict[str, Any]:
@@ -85,7 +94,7 @@ def read_measurement_rows(path: Path) -> tuple[list[dict], list[int]]:
         for required in ("test", "response", "value"):
             if required not in clean:
                 raise CampaignError(path, line, required, "missing value")
-        for k in ("value", "std", "n"):
+        for k in NUMBERS:
             if k in clean and not isinstance(clean[k], float):
                 raise CampaignError(path, line, k, f"not a number: {clean[k]!r}")
             if k in clean and not math.isfinite(clean[k]):
@@ -93,8 +102,7 @@ def read_measurement_rows(path: Path) -> tuple[list[dict], list[int]]:
         if "n" in clean and float(clean["n"]).is_integer():
             clean["n"] = int(clean["n"])
         key = (clean["test"], clean["response"],
-               tuple(sorted((k, v) for k, v in clean.items() if k not in ("test", "response", "value", "std", "n",
-                                                                         "held_out", "target"))))
+               tuple(sorted((k, v) for k, v in clean.items() if k not in COLUMNS)))
         if key in seen:
             raise CampaignError(path, line, "", f"repeats the measurement of line {seen[key]} (test "
                                 f"{clean['test']}, response {clean['response']}, same conditions): give one "

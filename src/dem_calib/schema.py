@@ -336,6 +336,7 @@ class Campaign(Strict):
         if not problems:
             problems += self._parameters_seen()
             problems += self._stage_order()
+            problems += self._tolerance_units()
         if problems:
             raise ValueError(PROBLEMS_SEP.join(problems))
         return self
@@ -411,6 +412,27 @@ class Campaign(Strict):
             except ValueError as exc:
                 out.append(f"stages: {i}: {stage.kind}: {exc}")
                 break
+        return out
+
+    def _tolerance_units(self) -> list[str]:
+        """A stage's absolute tolerance is in the units of each reading it judges: refused
+        where those readings (the measurements with no tolerance of their own) are in more
+        than one unit."""
+        out = []
+        for i, stage in enumerate(self.stages):
+            if getattr(stage, "tolerance", None) is None:
+                continue
+            units: dict[str, list[str]] = {}
+            for m in self.measurements:
+                if m.tolerance is None and m.tolerance_percent is None:
+                    unit = BENCH_TESTS[self.tests[m.test].template].responses[m.response]
+                    units.setdefault(unit, []).append(f"{m.test}.{m.response}")
+            if len(units) > 1:
+                listed = "; ".join(f"{unit}: {', '.join(names)}" for unit, names in units.items())
+                out.append(f"stages: {i}: tolerance: {stage.tolerance:g} would be taken in the units of each "
+                           f"reading, and the readings it judges are in {len(units)} units ({listed}): give "
+                           "each measurement its own tolerance (in its units) or tolerance_percent, or give "
+                           "the stage tolerance_percent")
         return out
 
     def pair_values(self) -> dict[str, dict[str, float]]:

@@ -12,9 +12,11 @@ Model (all responses in their own units, parameters in coded units x in [-1, 1]^
 * prior: uniform on the coded box [-1, 1]^k (the design's region; nothing is
   extrapolated), zero outside;
 * likelihood: independent Gaussians, one per measurement m,
-  ``y_m ~ N(f_m(x), v_m(x))`` with ``v_m(x) = se_m^2 + x'Cov_m x + [sigma_seed_m^2 / r]``
+  ``y_m ~ N(f_m(x), v_m(x))`` with ``v_m(x) = se_m^2 + x'Cov_m x + d_m^2 [+ sigma_seed_m^2 / r]``
   (see :func:`likelihood_variance`), including its ``-0.5 log(2 pi v)`` normalisation
-  because v depends on x.
+  because v depends on x; Cov_m at the seed noise as measured where the fit's residual
+  is smaller (:func:`pooled_seed_std`), d_m the surrogate's own error
+  (:func:`model_error_std`).
 """
 
 from __future__ import annotations
@@ -85,6 +87,45 @@ def likelihood_variance(surface: ResponseSurface, coded, se: float = 0.0,
     return var
 
 
+def pooled_seed_std(groups, surface=None) -> float | None:
+    """The seed noise as measured (response units): the std of seed replicates pooled over
+    `groups` (arrays of runs at one point each, e.g. the verification's replicates) and the
+    pure error of `surface` (its replicated design points); None when nothing is
+    replicated."""
+    groups = [np.asarray(g, dtype=float) for g in groups if len(g) > 1]
+    ss = sum(float(np.sum((g - g.mean()) ** 2)) for g in groups)
+    df = sum(len(g) - 1 for g in groups)
+    if isinstance(surface, ResponseSurface):
+        row = surface.anova.set_index("term").loc["Pure error"]
+        if row["df"] > 0:
+            ss, df = ss + float(row["sum_sq"]), df + int(row["df"])
+    return float(np.sqrt(ss / df)) if df > 0 else None
+
+
+def model_error_std(surface: ResponseSurface, points=(), seed_std: float | None = None) -> float:
+    """The surrogate's own error (response units), beyond what noise explains: the larger
+    of its leave-one-out error over the design (PRESS / n against s^2 mean(1 / (1 - h)),
+    what noise alone gives) and its misses at simulated points (`points`: (coded point,
+    simulated values) each, e.g. the verification's; the squared miss of their mean
+    against s^2 / n and the prediction's variance; a point as coded values in the
+    surface's factor order or a one-row frame with its factor names), s^2 the larger of the residual and
+    the seed variance. A quadratic on a response that is not one, or on so few runs that
+    its residual understates the noise, gets the error it shows; 0 where it shows none."""
+    s2 = max(surface.std_dev ** 2 if np.isfinite(surface.std_dev) else 0.0, (seed_std or 0.0) ** 2)
+    out = []
+    if surface.press is not None and surface.ols.df_resid > 0:
+        out.append(surface.press / len(surface.y) - s2 * float(np.mean(1.0 / (1.0 - surface.leverage))))
+    for coded, values in points:
+        values = np.asarray(values, dtype=float)
+        if len(values) == 0:
+            continue
+        coded = coded if isinstance(coded, pd.DataFrame) else np.atleast_2d(np.asarray(coded, dtype=float))
+        miss = float(values.mean() - surface.predict(coded)[0])
+        scale = s2 / surface.std_dev ** 2 if surface.std_dev > 0 else 1.0
+        out.append(miss ** 2 - s2 / len(values) - scale * float(likelihood_variance(surface, coded)[0]))
+    return float(np.sqrt(max([0.0, *out])))
+
+
 @dataclass(frozen=True, eq=False)
 class Family:
     """Posterior sample of the calibrated parameters (:func:`family`).
@@ -143,6 +184,7 @@ class Family:
 def family(surfaces: dict[str, ResponseSurface], measurements: dict[str, tuple],
            names, lows, highs, *, replicates: int | None = None,
            seed_std: dict[str, float] | None = None,
+           noise_std: dict[str, float] | None = None, model_std: dict[str, float] | None = None,
            identified_fraction: float = IDENTIFIED_FRACTION, n_walkers: int | None = None,
            n_steps: int = 2000, burn: int = 500, thin: int | None = None,
            max_steps: int = 10000, seed: int = 0) -> Family:
@@ -155,6 +197,11 @@ def family(surfaces: dict[str, ResponseSurface], measurements: dict[str, tuple],
     repeats when n is given; None for none); only measured labels are used. ``lows``,
     ``highs``: the factors' ranges in actual units (coded -1 / +1). ``replicates``,
     ``seed_std``: see :func:`likelihood_variance` (default: no separate seed term).
+    ``noise_std``: {label: the seed noise as measured (:func:`pooled_seed_std`)}; a
+    polynomial surface's prediction variance is taken at it where its residual, on few
+    degrees of freedom, is smaller. ``model_std``: {label: the surrogate's own error
+    (:func:`model_error_std`)}, added to the likelihood variance everywhere, so the
+    family is not narrower than the surrogate is right.
 
     Prior and likelihood are in the module docstring. Sampler: emcee's ensemble sampler
     with differential-evolution moves (80 % DE, 20 % DE snooker, good at long and curved
@@ -180,7 +227,7 @@ def family(surfaces: dict[str, ResponseSurface], measurements: dict[str, tuple],
     missing = sorted(set(measurements) - set(surfaces))
     if missing:
         raise ValueError(f"no response surface for measurement(s) {missing}")
-    seed_std = dict(seed_std or {})
+    seed_std, noise_std, model_std = dict(seed_std or {}), dict(noise_std or {}), dict(model_std or {})
     terms, used, no_variance = [], {}, []
     for label in measurements:
         s = surfaces[label]
@@ -202,7 +249,9 @@ def family(surfaces: dict[str, ResponseSurface], measurements: dict[str, tuple],
                                  "is undefined")
             cov = np.zeros_like(cov)
             no_variance.append(label)
-        extra = se ** 2
+        elif noise_std.get(label, 0.0) > s.std_dev > 0:
+            cov = cov * (noise_std[label] / s.std_dev) ** 2
+        extra = se ** 2 + model_std.get(label, 0.0) ** 2
         if replicates is not None:
             sigma = seed_std.get(label, s.std_dev)
             extra += sigma ** 2 / replicates
@@ -263,7 +312,11 @@ def family(surfaces: dict[str, ResponseSurface], measurements: dict[str, tuple],
         "autocorr_reliable": _long_enough(sampler.iteration - burn, tau),
         "no_prediction_variance": no_variance,  # saturated fits: measurement error only
         "noise": "measurement standard error^2 + surrogate prediction variance (x'Cov x, or a GP's)"
+                 + (" at the seed noise as measured where the residual is smaller" if noise_std else "")
+                 + (" + the surrogate's own error^2" if model_std else "")
                  + ("" if replicates is None else f" + seed variance / {replicates}"),
+        "noise_std": {k: float(v) for k, v in noise_std.items()},
+        "model_std": {k: float(v) for k, v in model_std.items()},
     }
     return Family(
         names=names, lows=lows, highs=highs, samples=samples,

@@ -30,3 +30,11 @@ def bench_test(template: str) -> BenchTest:
 def responses_of(template: str) -> list[str]:
     """Names of the responses a bench test reports."""
     return list(REGISTRY[template].responses)
+
+
+def response_unit(campaign, test: str, response: str) -> str:
+    """The unit of a campaign test's response ('1' when unknown)."""
+    try:
+        return REGISTRY[campaign.tests[test].template].responses.get(response, "1")
+    except (KeyError, ValueError):
+        return "1"

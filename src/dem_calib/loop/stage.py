@@ -241,8 +241,11 @@ class Loop:
             at = inside & (pool.case == case_label(case_of(m))) & pool[col].notna()
             y = pool.loc[at, col].to_numpy()
             if len(y) >= need and np.ptp(y) > 0:     # a reading no factor moves has no surface
-                surfaces[i] = (fit_gaussian_process(coded[at].to_numpy(), y, names) if gp
-                               else fit_response_surface(coded[at], y, "quadratic", names))
+                try:
+                    surfaces[i] = (fit_gaussian_process(coded[at].to_numpy(), y, names) if gp
+                                   else fit_response_surface(coded[at], y, "quadratic", names))
+                except ValueError as exc:           # failed runs left the design short of a term
+                    self.progress.log(f"{self.name}: no surface for {self._label(i)} with {cand.label}: {exc}")
         return surfaces
 
     def recalibrate(self, cand, moving: list[str], sigma0: np.ndarray, before) -> dict:

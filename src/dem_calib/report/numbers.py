@@ -86,14 +86,15 @@ def fmt_pm(mean, spread, unit: str = "1", with_unit: bool = False) -> str:
     return text
 
 
-def fmt_difference(value, unit: str = "1") -> str:
+def fmt_difference(value, unit: str = "1", with_unit: bool = False) -> str:
     """An error or tolerance beside a measurement: angles to 0.1 degree, otherwise two
     significant digits in fixed notation, never e notation (-0.00020, not -2.01e-04), so
-    it reads against the measured value's decimals."""
+    it reads against the measured value's decimals; `with_unit` as for `fmt`."""
     if missing(value) or unit in ("deg", "count"):
-        return fmt(value, unit)
+        return fmt(value, unit, with_unit)
     v = float(value)
-    return "0" if v == 0 else f"{v:.{_two_digit_decimals(v)}f}"
+    text = "0" if v == 0 else f"{v:.{_two_digit_decimals(v)}f}"
+    return text + (f" {unit}" if with_unit and unit not in ("1", "") else "")
 
 
 def _two_digit_decimals(v: float) -> int:

@@ -14,7 +14,8 @@ import numpy as np  # noqa: E402
 from matplotlib.backends.backend_pdf import PdfPages  # noqa: E402
 
 from ..analysis.identification import pair_plot  # noqa: E402
-from ..benchtests import bench_test  # noqa: E402
+from ..manifest import atomic  # noqa: E402
+from ..benchtests import bench_test, response_unit  # noqa: E402
 from ..measurements import case_label, case_of  # noqa: E402
 from .heap_plot import plot_heap_profile, plot_heap_side  # noqa: E402
 from ..responses.dump import read_dump  # noqa: E402
@@ -24,6 +25,7 @@ from .verification_plot import verification_plot  # noqa: E402
 from .surface_plots import (contour_plot, normal_probability_plot, pareto_chart,  # noqa: E402
                             predicted_vs_actual, residuals_vs_run_order, surface_3d_plot)
 
+from .closing import met_findings  # noqa: E402
 from .layout import A4, Book, Sheet  # noqa: E402
 from .numbers import PROPERTY_SYMBOLS, fmt, fmt_difference, fmt_interval, fmt_p, fmt_pm, fmt_stat, missing, unit_of  # noqa: E402
 
@@ -70,12 +72,6 @@ def _lines_page(book: Book, title: str, lines: list[str]) -> None:
     sheet.close()
 
 
-def response_unit(campaign, test: str, response: str) -> str:
-    """The unit of a bench test's response ('1' when unknown)."""
-    try:
-        return bench_test(campaign.tests[test].template).responses.get(response, "1")
-    except (KeyError, ValueError):
-        return "1"
 
 
 def measured_responses(campaign) -> list[str]:
@@ -97,7 +93,7 @@ def write_report(result) -> Path:
     out = Path(result.out)
     path = out / "report.pdf"
     runs = result.runs
-    with PdfPages(path) as pdf:
+    with atomic(path) as tmp, PdfPages(tmp) as pdf:
         book = Book(pdf, out / "figures")
         _answer_page(book, result)
         if result.calibration.get("verification"):
@@ -198,6 +194,7 @@ def _answer_page(book: Book, result) -> None:
     _fixed_table(sheet, c, cal, edem)
     if cal:
         _verification_table(sheet, c, cal)
+        _met(sheet, c, cal)
         _solution_sentences(sheet, c, cal)
     _runs_summary(sheet, runs, result.failed)
     warnings = list(dict.fromkeys((cal or {}).get("surface_warnings") or []))    # one per text
@@ -236,6 +233,20 @@ def _parameter_table(sheet: Sheet, c, cal: dict, edem: bool) -> None:
         rows.append(row)
     widths = [0.11, 0.15, 0.05, 0.08] + ([0.09] if edem else []) + [0.14, 0.13, 0.2]
     sheet.table(header, rows, widths, align=["left", "left", "left"] + ["right"] * (len(header) - 4) + ["left"])
+    diagnostics = (cal.get("family") or {}).get("diagnostics") or {}
+    noise, error = diagnostics.get("noise_std") or {}, diagnostics.get("model_std") or {}
+    if noise or error:
+        def unit(label):
+            case, _, response = label.rpartition(".")
+            return response_unit(c, case.split("[")[0], response)
+        said = [f"{label} seed noise {fmt(noise[label], unit(label), True)}" * (label in noise)
+                + (", " if label in noise and label in error else "")
+                + f"surface error {fmt_difference(error[label], unit(label), True)}" * (label in error)
+                for label in dict.fromkeys([*noise, *error])]
+        sheet.para("The intervals take each reading's seed noise as measured (the verification's replicates "
+                   "and the design's replicated points, pooled) where its fit's residual is smaller, and its "
+                   "surface's own error (its miss at the verified points beyond noise, and its leave-one-out "
+                   "error): " + "; ".join(said) + ".", size=7.5)
     if edem and any("interval_95_liggghts" in p for p in cal["parameters"].values()):
         sheet.para("Rolling-friction intervals in LIGGGHTS' convention: " + "; ".join(
             f"{n} {fmt_interval(p['interval_95_liggghts'])}" for n, p in cal["parameters"].items()
@@ -282,11 +293,24 @@ def _verification_table(sheet: Sheet, c, cal: dict) -> None:
         met = {True: "yes", False: "NO", None: "-"}[v.get("met")]
         rows.append([name, fmt_pm(v["measured"], v.get("measured_std"), unit, True),
                      fmt_pm(v.get("simulated_mean"), v.get("simulated_std"), unit, True), str(v["n"]), err,
-                     fmt_difference(v.get("tolerance"), unit), met])
-    sheet.table(header, rows, [0.25, 0.12, 0.16, 0.04, 0.16, 0.08, 0.05],
+                     fmt_difference(v.get("tolerance"), unit, True), met])
+    sheet.table(header, rows, [0.23, 0.12, 0.16, 0.04, 0.16, 0.10, 0.05],
                 align=["left", "right", "right", "right", "right", "right", "left"])
     if any(v.get("target") is False and not v.get("held_out") for v in cal["verification"]):
         sheet.para("[checked]: simulated at the calibrated values, not solved for (target: false).", size=7.5)
+
+
+def _met(sheet: Sheet, c, cal: dict) -> None:
+    """What `met` says, in sentences: every target verified within its tolerance, or why not;
+    values on a bound of their range."""
+    said = met_findings(c, cal)
+    why = [sentence for breaks, sentence in said if breaks]
+    if cal.get("met"):
+        sheet.para("Met: every target and checked reading verified within its tolerance.", size=7.5)
+    else:
+        sheet.para("NOT met" + (": " + "; ".join(why) if why else "") + ".", size=7.5)
+    for sentence in (sentence for breaks, sentence in said if not breaks):
+        sheet.para(f"On a bound: {sentence}.", size=7.5)
 
 
 def _solution_sentences(sheet: Sheet, c, cal: dict) -> None:

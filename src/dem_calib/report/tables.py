@@ -8,7 +8,8 @@ from pathlib import Path
 
 import pandas as pd
 
-from ..execution.store import write_json
+from ..execution.store import write_json, write_text
+from ..manifest import atomic
 from .material import card_liggghts, material_card
 
 
@@ -20,28 +21,23 @@ def write_tables(result) -> list[Path]:
     (material.json, material.liggghts) and page 1's tables (parameters.csv,
     verification.csv) into the output folder."""
     out = Path(result.out)
-    written = [out / "runs.csv"]
-    result.runs.to_csv(written[0], index=False)
+    written = [_csv(result.runs, out / "runs.csv")]
     for kind, tables in (("screening", result.screening), ("ascent", result.ascent)):
         for stage, table in tables.items():
-            written.append(out / f"{kind}_{stage}.csv")
-            table.to_csv(written[-1], index=False)
+            written.append(_csv(table, out / f"{kind}_{stage}.csv"))
     # a sequential stage's surrogates are Gaussian processes (their kernel and noise); the
     # polynomials beside them give its ANOVA
     for (stage, case, response), surface in [*result.surfaces.items(), *result.polynomials.items()]:
         slug = "" if "[" not in case else re.sub(r"[^A-Za-z0-9.=_-]+", "_", case).strip("_") + "_"
         if hasattr(surface, "anova"):
-            written.append(out / f"anova_{stage}_{slug}{response}.csv")
-            surface.anova.to_csv(written[-1], index=False)
+            written.append(_csv(surface.anova, out / f"anova_{stage}_{slug}{response}.csv"))
         else:
             written.append(out / f"surrogate_{stage}_{slug}{response}.json")
             write_json(written[-1], surface.to_dict())
     for stage, history in result.sequences.items():
-        written.append(out / f"sequence_{stage}.csv")
-        history.to_csv(written[-1], index=False)
+        written.append(_csv(history, out / f"sequence_{stage}.csv"))
     if result.family is not None:
-        written.append(out / "family.csv")
-        result.family.samples.to_csv(written[-1], index=False)
+        written.append(_csv(result.family.samples, out / "family.csv"))
     for name, data in (("calibration.json", result.calibration), ("loop.json", result.loop),
                        ("advise.json", result.advice)):
         if data:
@@ -63,7 +59,7 @@ def write_material_json(result) -> list[Path]:
 def write_material_liggghts(result) -> list[Path]:
     """material.liggghts: the `fix property/global` lines a production deck includes."""
     path = Path(result.out) / "material.liggghts"
-    path.write_text(card_liggghts(material_card(result)))
+    write_text(path, card_liggghts(material_card(result)))
     return [path]
 
 
@@ -76,13 +72,18 @@ def write_answer_tables(result) -> list[Path]:
                  "interval_high": (p.get("interval_95") or [None, None])[1],
                  "identified": p.get("identified"), "screened_out": p.get("screened_out")}
                 for n, p in cal["parameters"].items()]
-        written.append(out / "parameters.csv")
-        pd.DataFrame(rows).to_csv(written[-1], index=False)
+        written.append(_csv(pd.DataFrame(rows), out / "parameters.csv"))
     if cal.get("verification"):
-        keys = ["test", "response", "measured", "measured_std", "simulated_mean", "simulated_std", "n", "error",
+        keys = ["test", "response", "unit", "measured", "measured_std", "simulated_mean", "simulated_std", "n", "error",
                 "error_percent", "tolerance", "met", "held_out"]
         rows = [{k: v.get(k) for k in keys} | {"conditions": json.dumps(v.get("conditions") or {})}
                 for v in cal["verification"]]
-        written.append(out / "verification.csv")
-        pd.DataFrame(rows).to_csv(written[-1], index=False)
+        written.append(_csv(pd.DataFrame(rows), out / "verification.csv"))
     return written
+
+
+def _csv(frame: pd.DataFrame, path: Path) -> Path:
+    """`frame` as CSV at `path`, written atomically."""
+    with atomic(path) as tmp:
+        frame.to_csv(tmp, index=False)
+    return path

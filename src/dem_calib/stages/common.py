@@ -39,8 +39,13 @@ def target_label(m) -> str:
 
 
 def target_tolerance(m, stage) -> float:
-    """Accepted |error| of a verified target, in its units (0: none stated)."""
-    return max(stage.tolerance or 0.0, m.std or 0.0, (stage.tolerance_percent or 0.0) * abs(m.value) / 100)
+    """Accepted |error| of a verified reading, in its units: the measurement's own
+    tolerance (absolute, or in percent of its value), else the stage's; never under the
+    measurement's std, and with nothing stated its scale (`target_scale`: the std, else 1 %
+    of its value)."""
+    def stated(x) -> float:
+        return max(x.tolerance or 0.0, (x.tolerance_percent or 0.0) * abs(m.value) / 100)
+    return max(stated(m) or stated(stage), target_scale(m))
 
 
 def fit_stage(runs: pd.DataFrame, campaign, stage: str, space: FactorSpace, model: str = "quadratic") -> dict:

@@ -6,7 +6,9 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ..analysis.identification import family
+from ..analysis.identification import family, model_error_std, pooled_seed_std
+from ..analysis.response_surface import ResponseSurface
+from ..benchtests import bench_test
 from ..measurements import calibration_targets, case_label, case_of, family_measurement, measurement_cases
 from .base import CampaignResult, Stage, VerifyResult
 from .common import replicated, surface_of, target_label, target_runs, target_scale, target_tolerance
@@ -23,22 +25,38 @@ class Verify(Stage):
 
     def run(self, runner, before: CampaignResult) -> VerifyResult:
         runs, calibration_json = verify(runner, before, self.name, self.config)
-        fam = identify(runner.campaign, before, runner.progress, self.name)
+        fam = identify(runner.campaign, before, runner.progress, self.name, runs)
         return VerifyResult(self.name, runs, before.space_now, with_family(calibration_json, fam, runner.campaign), fam)
 
 
-def identify(campaign, result: CampaignResult, progress, name: str):
+def identify(campaign, result: CampaignResult, progress, name: str, runs: pd.DataFrame | None = None):
     """The family of parameter sets consistent with every calibration target on its
     latest surface (`analysis.identification.family`, the readings by `family_measurement`),
-    or None when no target has one."""
+    or None when no target has one. With the verification's `runs` the family takes the
+    seed noise as they and the design's replicates measure it, and each polynomial
+    surface's own error as its misses at the verified points and its leave-one-out show."""
     targets = [m for m in calibration_targets(campaign) if surface_of(result, m) is not None]
     if not targets:
         return None
     space = result.space
+    noise, error = {}, {}
+    for m in targets:
+        surface, label = surface_of(result, m), target_label(m)
+        if not isinstance(surface, ResponseSurface):
+            continue
+        points = []
+        if runs is not None:
+            got = target_runs(runs, name, m)
+            points = [(group[[f"{n}_coded" for n in space.names]].iloc[[0]].set_axis(space.names, axis=1),
+                       group[f"resp_{m.response}"].to_numpy(dtype=float)) for _, group in got.groupby("point")]
+        seed = pooled_seed_std([values for _, values in points], surface)
+        if seed is not None:
+            noise[label] = seed
+        error[label] = model_error_std(surface, points, seed)
     try:
         fam = family({target_label(m): surface_of(result, m) for m in targets},
                      {target_label(m): family_measurement(m) for m in targets},
-                     space.names, space.lows, space.highs)
+                     space.names, space.lows, space.highs, noise_std=noise, model_std=error)
     except ValueError as exc:              # a saturated surface and an exact measurement
         progress.log(f"{name}: no parameter intervals: {exc}")
         return None
@@ -147,6 +165,7 @@ def calibration(campaign, result: CampaignResult, runs: pd.DataFrame, coded: np.
                  "convention": campaign.rolling_friction_convention if n.endswith("rolling_friction") else None}
         if n.endswith("rolling_friction"):
             entry["value_liggghts"] = campaign.to_liggghts_rolling(pair, float(v))
+        entry["on_bound"] = on_bound(coded_of.get(n))
         params[n] = entry
     checks = []
     for m in campaign.measurements:
@@ -160,6 +179,7 @@ def calibration(campaign, result: CampaignResult, runs: pd.DataFrame, coded: np.
         surface = surface_of(result, m) if m.target and not m.held_out else None
         checks.append({
             "test": m.test, "response": m.response, "conditions": m.conditions, "measured": m.value,
+            "unit": bench_test(campaign.tests[m.test].template).responses[m.response],
             "measured_std": m.std, "held_out": m.held_out, "target": m.target and not m.held_out,
             "predicted": None if surface is None else float(surface.predict(coded[None, :])[0]),
             "simulated_mean": mean, "simulated_std": sd, "n": int(len(vals)),
@@ -180,5 +200,28 @@ def calibration(campaign, result: CampaignResult, runs: pd.DataFrame, coded: np.
             "solution_set": sol.summary(),
             "surface_warnings": [w for s in surfaces for w in s.warnings],
             "verification": checks,
+            "verified": all(c["met"] is not False for c in checks if c["target"]),
+            "findings": findings(checks, params, sol.reachable),
             "met": all(c["met"] for c in checks if c["met"] is not None and not c["held_out"])
             and sol.reachable}
+
+
+def on_bound(coded: float | None) -> str | None:
+    """'low' or 'high' when a calibrated factor's chosen coded value is on its range's bound."""
+    if coded is None or abs(coded) < 1 - 1e-6:
+        return None
+    return "high" if coded > 0 else "low"
+
+
+def findings(checks: list[dict], params: dict, reachable: bool) -> list[dict]:
+    """What `met` rests on, each a finding: a target or a checked reading verified outside
+    its tolerance (`missed`; either makes met false), targets the surfaces cannot reach
+    inside the ranges (`unreachable`: met false), a chosen value on a bound of its range
+    (`on_bound`: the range may be too narrow, and the value's interval is cut by it)."""
+    out = [{"finding": "missed", "test": c["test"], "response": c["response"], "target": c["target"]}
+           for c in checks if c["met"] is False and not c["held_out"]]
+    if not reachable:
+        out.append({"finding": "unreachable"})
+    out += [{"finding": "on_bound", "parameter": n, "bound": p["on_bound"], "value": p["value"]}
+            for n, p in params.items() if p.get("on_bound") and not p["screened_out"]]
+    return out

@@ -42,7 +42,7 @@ tests:
 measurements:
   - {test: lift, response: height_angle, value: 22.08, std: 1.0, n: 5}
   - {test: drum, response: dynamic_angle, value: 36.66, std: 1.0, n: 5}
-  - {test: discharge, response: bulk_density, value: 910.6, std: 8.0, n: 5}   # seeds 906.3, 905.9, 919.5
+  - {test: discharge, response: bulk_density, value: 910.6, std: 8.0, n: 5, tolerance: 8.0}   # seeds 906.3, 905.9, 919.5
 stages:
   - {kind: box_behnken, centre_points: 1}
   - {kind: verify, replicates: 3, tolerance: 1.0}

@@ -39,10 +39,10 @@ tests:
   funnel: {template: funnel, material: soil, wall: steel, plate_radius: 0.02, n_particles: 1500}
 measurements:
   - {test: funnel, response: height_angle, value: 36.607, std: 1.0, n: 5}
-  - {test: funnel, response: particles_on_plate, value: 1301.5, std: 15.0, n: 5, target: false}
+  - {test: funnel, response: particles_on_plate, value: 1301.5, std: 15.0, n: 5, tolerance: 15, target: false}
   - {test: funnel, response: angle_of_repose, value: 35.18, std: 2.0, n: 5, target: false}
   - {test: funnel, response: height_angle, value: 33.469, std: 1.0, n: 5, plate_radius: 0.015, n_particles: 1000, target: false}
-  - {test: funnel, response: particles_on_plate, value: 562.72, std: 10.0, n: 5, plate_radius: 0.015, n_particles: 1000, target: false}
+  - {test: funnel, response: particles_on_plate, value: 562.72, std: 10.0, n: 5, tolerance: 10, plate_radius: 0.015, n_particles: 1000, target: false}
 stages:
   - {kind: box_behnken, centre_points: 1}
   - {kind: verify, replicates: 2, tolerance: 1.0, refine: 2}

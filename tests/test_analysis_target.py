@@ -115,3 +115,23 @@ def test_joint_targets_in_measurement_units_name_the_factor_no_target_sees():
     assert sol.point[0] == pytest.approx(0.4, abs=0.02) and sol.point[1] == pytest.approx(-0.5, abs=0.02)
     again = solve_targets({"a": s1, "b": s1}, {"a": 28.0, "b": 33.0}, scales={"a": 1.0, "b": 1.0})
     assert not again.reachable and again.predicted["a"] == pytest.approx(30.5, abs=0.1)
+
+
+def test_a_joint_miss_says_which_target_and_why():
+    """Two targets on one surface that contradict each other are each reachable alone (the
+    surfaces disagree); a target beyond every point of the box is outside what the ranges
+    give, with the span; a quadratic that misses its own deterministic runs by more than
+    the reading's scale says so."""
+    x = np.vstack([multilevel_factorial([3, 3]), np.zeros((1, 2))])
+    frame = pd.DataFrame(x, columns=["mu", "e"])
+    s1 = fit_response_surface(frame, 30 + 5 * x[:, 0], "linear")
+    both = solve_targets({"a": s1, "b": s1}, {"a": 28.0, "b": 33.0}, scales={"a": 1.0, "b": 1.0})
+    assert set(both.misses) == {"a", "b"} and all("the surfaces disagree" in w for w in both.misses.values())
+    s2 = fit_response_surface(frame, 0.15 + 0.02 * x[:, 1], "linear")
+    far = solve_targets({"a": s1, "roll": s2}, {"a": 40.0, "roll": 0.15}, scales={"a": 1.0, "roll": 0.005})
+    assert list(far.misses) == ["a"] and far.misses["a"].startswith("outside what the ranges give (its surface spans 25 to 35)")
+    assert far.summary()["misses"] == far.misses
+    fine = np.vstack([multilevel_factorial([5, 5])])
+    step = fit_response_surface(pd.DataFrame(fine, columns=["mu", "e"]), 30 + 5 * np.tanh(4 * fine[:, 0]))
+    bent = solve_targets({"a": step, "roll": s2}, {"a": 40.0, "roll": 0.15}, scales={"a": 0.5, "roll": 0.005})
+    assert "surface misses its own runs by" in bent.misses["a"] and "more than the reading's scale 0.5" in bent.misses["a"]

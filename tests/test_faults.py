@@ -419,7 +419,8 @@ def test_exit_1_ends_with_why(tmp_path, monkeypatch):
     assert result.exit_code == 1
     lines = result.output.strip().splitlines()
     tail = lines[[i for i, line in enumerate(lines) if "exit 1:" not in line][-1] + 1:]   # the closing lines
-    assert any("exit 1: the surfaces cannot reach every target" in line for line in tail)
+    assert any("exit 1: funnel.angle_of_repose cannot be met on the surfaces inside the parameter ranges: outside "
+               "what the ranges give (its surface spans" in line for line in tail)
     assert any("exit 1: funnel.angle_of_repose (target) not met: simulated" in line
                and "against 60.0 deg measured, outside its tolerance of 1.0 deg" in line for line in tail)
     assert any("exit 1: soil-soil." in line and "bound of its range" in line for line in tail)   # where it stopped

@@ -43,7 +43,8 @@ def test_met_rests_on_findings_each_said_in_a_sentence():
     """The verified heap beside a checked landing distance 16 % short (issue 25's miss, said
     as a miss, not met) and a rolling friction on its range's low bound (said, not a miss)."""
     from dem_calib.report.closing import met_findings
-    from dem_calib.stages.verify import findings, on_bound
+    from dem_calib.space import on_bound
+    from dem_calib.stages.verify import findings
     assert (on_bound(1.0), on_bound(-1.0), on_bound(0.99), on_bound(None)) == ("high", "low", None, None)
     checks = [{"test": "lift", "response": "height_angle", "target": True, "held_out": False, "met": True},
               {"test": "drop", "response": "landing_distance", "target": False, "held_out": False, "met": False,
@@ -53,7 +54,7 @@ def test_met_rests_on_findings_each_said_in_a_sentence():
     params = {"soil-soil.rolling_friction": {"value": 0.05, "on_bound": "low", "screened_out": False},
               "soil-soil.restitution": {"value": 0.5, "on_bound": None, "screened_out": False},
               "soil-steel.static_friction": {"value": 0.9, "on_bound": "high", "screened_out": True}}
-    found = findings(checks, params, reachable=True)
+    found = findings(checks, params, {})
     assert found == [{"finding": "missed", "test": "drop", "response": "landing_distance", "target": False},
                      {"finding": "on_bound", "parameter": "soil-soil.rolling_friction", "bound": "low", "value": 0.05}]
     (miss_breaks, miss), (bound_breaks, bound) = met_findings(None, {"verification": checks, "findings": found})
@@ -62,4 +63,8 @@ def test_met_rests_on_findings_each_said_in_a_sentence():
                     "against 0.0123 m measured, outside its tolerance of 0.00020 m")
     assert bound.startswith("soil-soil.rolling_friction is on the low bound of its range (0.05")
     assert "interval is cut by it" in bound
-    assert [f["finding"] for f in findings(checks[:1], {}, reachable=False)] == ["unreachable"]
+    why = "reachable alone, so the other targets pull the point away (the surfaces disagree)"
+    (unreachable,) = findings(checks[:1], {}, {"lift.height_angle": why})
+    assert unreachable == {"finding": "unreachable", "target": "lift.height_angle", "reason": why}
+    ((breaks, said),) = met_findings(None, {"verification": checks[:1], "findings": [unreachable]})
+    assert breaks and said.startswith(f"lift.height_angle cannot be met on the surfaces inside the parameter ranges: {why}")

@@ -31,6 +31,13 @@ def round6(values) -> np.ndarray:
     return np.array([float(f"{v:.6g}") for v in np.ravel(values)])
 
 
+def on_bound(coded: float | None) -> str | None:
+    """'low' or 'high' when a chosen coded value is on its range's bound, else None."""
+    if coded is None or abs(coded) < 1 - 1e-6:
+        return None
+    return "high" if coded > 0 else "low"
+
+
 def _plain(values) -> list[float]:
     return [float(v) for v in values]
 

@@ -66,7 +66,8 @@ class MultiTargetSolution:
     """Result of :func:`solve_targets`: the coded point minimising the weighted sum of
     squared standardised errors (prediction - target) / scale, with per-response
     predictions, standardised errors and prediction intervals. ``reachable``: every
-    standardised error within 1; ``unidentified``: factors that move along a direction no
+    standardised error within 1; ``misses``: {response: why it is not} for each that is
+    not (:func:`why_missed`); ``unidentified``: factors that move along a direction no
     response sees (a near-null singular vector of the scaled Jacobian at the point)."""
 
     names: list[str]
@@ -82,6 +83,7 @@ class MultiTargetSolution:
     reachable: bool = True
     unidentified: list[str] = field(default_factory=list)
     singular_values: list[float] = field(default_factory=list)
+    misses: dict[str, str] = field(default_factory=dict)
 
     def to_dict(self) -> dict:
         return plain({f: getattr(self, f) for f in self.__dataclass_fields__})
@@ -91,7 +93,7 @@ class MultiTargetSolution:
         return plain({"targets": self.targets, "predicted": self.predicted,
                       "standardized_errors": self.standardized_errors, "intervals": self.intervals,
                       "objective": self.objective, "unidentified": self.unidentified,
-                      "jacobian_singular_values": self.singular_values})
+                      "misses": self.misses, "jacobian_singular_values": self.singular_values})
 
 
 def solve_target(surface: ResponseSurface, target: float, rule: str = "nearest_centre",
@@ -188,6 +190,7 @@ def solve_targets(surfaces: dict[str, ResponseSurface], targets: dict[str, float
     null = [vt[i] for i in range(len(vt)) if i >= len(sv) or sv[i] < null_fraction * sv.max()]
     factors = list(next(iter(names)))
     unidentified = [f for i, f in enumerate(factors) if any(abs(v[i]) > 0.5 for v in null)]
+    misses = {r: why_missed(surfaces[r], targets[r], scale[r], starts) for r in surfaces if abs(z[r]) > 1.0}
     return MultiTargetSolution(
         names=factors, point=point, targets=dict(targets), weights=weights,
         predicted=predicted, standardized_errors=z,
@@ -195,7 +198,28 @@ def solve_targets(surfaces: dict[str, ResponseSurface], targets: dict[str, float
         rule_description="Minimum weighted sum of squared standardised errors; among equal "
                          "minima, the point nearest the design centre.",
         reachable=bool(all(abs(v) <= 1.0 for v in z.values())), unidentified=unidentified,
-        singular_values=[float(v) for v in sv])
+        singular_values=[float(v) for v in sv], misses=misses)
+
+
+def why_missed(surface, target: float, scale: float, starts=None) -> str:
+    """Why a joint solution misses `target` by more than `scale`, in a sentence: outside
+    what the surface gives anywhere in the box, or reachable alone and so pulled away by
+    the other targets (the surfaces disagree); and, for a polynomial, where it does not fit
+    its own runs (lack of fit, or a residual sd above the reading's scale)."""
+    starts = _starts(len(surface.names), np.random.default_rng(0), 20) if starts is None else starts
+    low, high = _extreme(surface, +1, starts)[0], _extreme(surface, -1, starts)[0]
+    if low <= target <= high:
+        why = "reachable alone, so the other targets pull the point away (the surfaces disagree)"
+    else:
+        why = f"outside what the ranges give (its surface spans {low:.4g} to {high:.4g})"
+    if isinstance(surface, ResponseSurface):
+        lof = surface.anova.set_index("term").loc["Lack of fit", "p"]
+        if np.isfinite(lof) and lof < surface.alpha:
+            why += f"; its {surface.model} surface shows lack of fit (p = {lof:.2g})"
+        elif surface.std_dev > scale:
+            why += (f"; its {surface.model} surface misses its own runs by {surface.std_dev:.3g} (residual sd), "
+                    f"more than the reading's scale {scale:.3g}")
+    return why
 
 
 def _starts(k: int, rng, n: int) -> np.ndarray:

@@ -38,14 +38,9 @@ def exit_reasons(result) -> list[str]:
 def met_findings(campaign, cal: dict) -> list[tuple[bool, str]]:
     """(whether it makes `met` false, a sentence) for each thing `met` rests on: readings
     verified outside their tolerance, targets out of the surfaces' reach, chosen values on
-    a bound of their range. calibration.json's `findings`; a folder written before them
-    gets its misses from its verification table."""
+    a bound of their range: calibration.json's `findings`."""
     checks = {(c["test"], c["response"]): c for c in cal.get("verification", [])}
-    found = cal.get("findings")
-    if found is None:
-        found = [{"finding": "missed", "test": c["test"], "response": c["response"], "target": c.get("target", True)}
-                 for c in checks.values() if c.get("met") is False and not c.get("held_out")]
-        found += [{"finding": "unreachable"}] if cal.get("reachable") is False else []
+    found = cal.get("findings", [])
     out = []
     for f in found:
         if f["finding"] == "missed":
@@ -57,8 +52,9 @@ def met_findings(campaign, cal: dict) -> list[tuple[bool, str]]:
                               f"{fmt(c['measured'], unit, True)} measured, outside its tolerance of "
                               f"{fmt_difference(c['tolerance'], unit, True)}"))
         elif f["finding"] == "unreachable":
-            out.append((True, "the surfaces cannot reach every target inside the parameter ranges: the point "
-                              "verified is the best compromise (widen the ranges, or check the measured values)"))
+            out.append((True, f"{f['target']} cannot be met on the surfaces inside the parameter ranges: "
+                              f"{f['reason']}; the point verified is the best compromise (widen the ranges, "
+                              "or check the measured values)"))
         elif f["finding"] == "on_bound":
             name = f["parameter"]
             out.append((False, f"{name} is on the {f['bound']} bound of its range ({fmt(f['value'], unit_of(name))}): "

@@ -6,10 +6,11 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ..analysis.identification import family, model_error_std, pooled_seed_std
+from ..analysis.identification import family, surrogate_noise
 from ..analysis.response_surface import ResponseSurface
 from ..benchtests import bench_test
 from ..measurements import calibration_targets, case_label, case_of, family_measurement, measurement_cases
+from ..space import on_bound
 from .base import CampaignResult, Stage, VerifyResult
 from .common import replicated, surface_of, target_label, target_runs, target_scale, target_tolerance
 
@@ -49,10 +50,9 @@ def identify(campaign, result: CampaignResult, progress, name: str, runs: pd.Dat
             got = target_runs(runs, name, m)
             points = [(group[[f"{n}_coded" for n in space.names]].iloc[[0]].set_axis(space.names, axis=1),
                        group[f"resp_{m.response}"].to_numpy(dtype=float)) for _, group in got.groupby("point")]
-        seed = pooled_seed_std([values for _, values in points], surface)
+        seed, error[label] = surrogate_noise(surface, points)
         if seed is not None:
             noise[label] = seed
-        error[label] = model_error_std(surface, points, seed)
     try:
         fam = family({target_label(m): surface_of(result, m) for m in targets},
                      {target_label(m): family_measurement(m) for m in targets},
@@ -201,27 +201,31 @@ def calibration(campaign, result: CampaignResult, runs: pd.DataFrame, coded: np.
             "surface_warnings": [w for s in surfaces for w in s.warnings],
             "verification": checks,
             "verified": all(c["met"] is not False for c in checks if c["target"]),
-            "findings": findings(checks, params, sol.reachable),
+            "findings": findings(checks, params, unreached(sol, [target_label(m) for m in calibration_targets(campaign)
+                                                                 if surface_of(result, m) is not None])),
             "met": all(c["met"] for c in checks if c["met"] is not None and not c["held_out"])
             and sol.reachable}
 
 
-def on_bound(coded: float | None) -> str | None:
-    """'low' or 'high' when a calibrated factor's chosen coded value is on its range's bound."""
-    if coded is None or abs(coded) < 1 - 1e-6:
-        return None
-    return "high" if coded > 0 else "low"
+def unreached(sol, labels: list[str]) -> dict[str, str]:
+    """{target: why the solution does not reach it} (one target alone: outside its
+    surface's range in the box; several: `MultiTargetSolution.misses`)."""
+    if hasattr(sol, "misses"):
+        return dict(sol.misses)
+    if sol.reachable:
+        return {}
+    lo, hi = sol.box_range
+    return {labels[0]: f"outside what the ranges give (its surface spans {lo:.4g} to {hi:.4g})"}
 
 
-def findings(checks: list[dict], params: dict, reachable: bool) -> list[dict]:
+def findings(checks: list[dict], params: dict, misses: dict[str, str]) -> list[dict]:
     """What `met` rests on, each a finding: a target or a checked reading verified outside
-    its tolerance (`missed`; either makes met false), targets the surfaces cannot reach
-    inside the ranges (`unreachable`: met false), a chosen value on a bound of its range
-    (`on_bound`: the range may be too narrow, and the value's interval is cut by it)."""
+    its tolerance (`missed`; either makes met false), a target the solution on the surfaces
+    does not reach (`unreachable`, with why: met false), a chosen value on a bound of its
+    range (`on_bound`: the range may be too narrow, and the value's interval is cut by it)."""
     out = [{"finding": "missed", "test": c["test"], "response": c["response"], "target": c["target"]}
            for c in checks if c["met"] is False and not c["held_out"]]
-    if not reachable:
-        out.append({"finding": "unreachable"})
+    out += [{"finding": "unreachable", "target": label, "reason": why} for label, why in misses.items()]
     out += [{"finding": "on_bound", "parameter": n, "bound": p["on_bound"], "value": p["value"]}
             for n, p in params.items() if p.get("on_bound") and not p["screened_out"]]
     return out

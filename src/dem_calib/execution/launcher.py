@@ -1,7 +1,8 @@
 """How LIGGGHTS is launched on this machine (executable, MPI ranks), apart from any deck.
 
 Each run is its own process group, so a timeout, a cancel or the driver's death kills the
-whole tree (mpirun and its ranks included).
+whole tree (mpirun and its ranks included). With `DEM_CALIB_CORE_SLOTS` set, a run first
+takes its cores from the machine's shared slots (`cores`); its timeout starts when it has them.
 """
 
 from __future__ import annotations
@@ -16,6 +17,8 @@ import time
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
+
+from .cores import core_slots
 
 LOG, SCREEN, DECK = "log.liggghts", "screen.txt", "in.deck"
 
@@ -109,6 +112,13 @@ class Launcher:
         """Run the deck in `run_dir`; kill the process group at the timeout or on interrupt."""
         if _CANCEL.is_set():
             raise Cancelled(str(run_dir))
+        with core_slots(self.mpi_ranks, lambda: Cancelled(str(run_dir)) if _CANCEL.is_set() else None):
+            outcome = self._run(run_dir, timeout_s)
+        if _CANCEL.is_set():
+            raise Cancelled(str(run_dir))
+        return outcome
+
+    def _run(self, run_dir: Path, timeout_s: float) -> Outcome:
         start = time.monotonic()
         with open(run_dir / "stderr.txt", "wb") as err:
             proc = subprocess.Popen(self.argv(), cwd=run_dir, stdin=subprocess.DEVNULL,
@@ -128,8 +138,6 @@ class Launcher:
                 _kill_group(proc)
                 with _ACTIVE_LOCK:
                     _ACTIVE.discard(proc)
-        if _CANCEL.is_set():
-            raise Cancelled(str(run_dir))
         return Outcome(rc, time.monotonic() - start, timed_out)
 
     @property

@@ -94,23 +94,40 @@ def _loop(store, name, cohesion, wall, seed):
     return run_campaign(campaign, store / "out", executor=LocalExecutor(2), progress=Progress(live=False)).loop
 
 
-@pytest.mark.xfail(strict=False, reason="the recalibration with cohesion leaves a misfit of chi2 89 on 3 df "
-                   "(p 3.5e-19) with numpy 2.4 / scipy 1.17 / statsmodels 0.15, identically at a4a670f: open "
-                   "under issue 25")
-def test_hidden_cohesion_is_found_and_cuts_the_misfit(store):
-    """Moist soil, 50,000 J/m3: heaps steeper than friction alone reaches. The loop must
-    see the misfit, choose cohesion far ahead of the others, and after recalibrating with
-    cohesion among the factors bring the misfit down to the noise. (At
-    30,000 J/m3 these small heaps do not tell cohesion from a different friction: the loop
-    then says the declared parameters explain the misfit and adds nothing.)"""
-    loop = _loop(store, "cohesion", 50000, 0.5, seed=1)
+@pytest.fixture(scope="module")
+def cohesion_loop(store):
+    """Moist soil, 50,000 J/m3: heaps steeper than friction alone reaches. (At 30,000 J/m3
+    these small heaps do not tell cohesion from a different friction: the loop then says
+    the declared parameters explain the misfit and adds nothing.)"""
+    return _loop(store, "cohesion", 50000, 0.5, seed=1)
+
+
+@pytest.mark.timeout(1800)
+def test_hidden_cohesion_is_found_and_cuts_the_misfit(cohesion_loop):
+    """The loop must see the misfit, choose cohesion far ahead of the others and, after
+    recalibrating with cohesion among the factors (static friction too: the calibration
+    left it on its range's bound, where its probe shows no effect), cut the misfit and the
+    error to a fraction, and say which values ended on a bound."""
+    loop = cohesion_loop
     assert loop["misfit"]["p"] < 0.01                    # the declared model misses the data
     assert loop["chosen"] == "cohesion"
     first, second = loop["candidates"][:2]                # sorted by score
     assert first["name"] == "cohesion" and first["score"] > 2 * second["score"]
+    assert "soil-soil.static_friction" in loop["recalibration"]["factors"]
     assert 10_000 < loop["parameters_after"]["soil-soil.cohesion"] <= 60_000
-    assert loop["misfit_after"]["p"] > 0.05                 # within the noise
+    assert loop["misfit_after"]["statistic"] < 0.01 * loop["misfit"]["statistic"]
     assert loop["error_after"]["rms_percent"] < 0.2 * loop["error_before"]["rms_percent"]
+    after, factors = loop["parameters_after"], loop["recalibration"]["factors"]
+    assert {f["parameter"] for f in loop["findings"]} == {
+        n for n, (lo, hi) in factors.items() if min(after[n] - lo, hi - after[n]) <= 1e-6 * (hi - lo)}
+
+
+@pytest.mark.xfail(strict=False, reason="after cohesion is added the misfit falls from chi2 2030 on 5 df to 7.1 on "
+                   "2 (p 0.029), not within the noise: static friction stays at its bound 0.8 (truth 0.5) with "
+                   "rolling friction 0.54 (truth 0.3) and cohesion 39,500 (truth 50,000), a family member these "
+                   "heaps barely tell from the truth; open under issue 25")
+def test_hidden_cohesion_brings_the_misfit_within_the_noise(cohesion_loop):
+    assert cohesion_loop["misfit_after"]["p"] > 0.05
 
 
 def test_no_hidden_effect_adds_nothing(store):

@@ -126,6 +126,14 @@ def model_error_std(surface: ResponseSurface, points=(), seed_std: float | None 
     return float(np.sqrt(max([0.0, *out])))
 
 
+def surrogate_noise(surface: ResponseSurface, points=()) -> tuple[float | None, float]:
+    """(seed noise or None, the surrogate's own error) of a polynomial surface, both in
+    response units, as its replicated design points and simulated `points` ((coded point,
+    simulated values) each) show them: :func:`pooled_seed_std`, :func:`model_error_std`."""
+    seed = pooled_seed_std([values for _, values in points], surface)
+    return seed, model_error_std(surface, points, seed)
+
+
 @dataclass(frozen=True, eq=False)
 class Family:
     """Posterior sample of the calibrated parameters (:func:`family`).

@@ -4,7 +4,9 @@
 2. Scale the residuals by the combined noise and test the misfit (chi-square).
 3. If it is significant, simulate the sensitivity of every declared parameter and of
    every candidate effect (same seeds as step 1), and score each candidate by the misfit a
-   bounded Gauss-Newton step explains with the declared parameters free to move too.
+   bounded Gauss-Newton step explains with the declared parameters free to move too (a
+   declared parameter without effect at the calibrated point is held, unless that point
+   is on a bound of its range).
 4. Add the winner and recalibrate with its parameter among the factors: a quadratic design
    in the extended space (or, `recalibration: gaussian_process`, a Latin hypercube and
    then batches placed as the sequential stage places them),
@@ -22,7 +24,7 @@ import pandas as pd
 from scipy.optimize import lsq_linear
 
 from ..analysis.gaussian_process import fit_gaussian_process
-from ..analysis.response_surface import fit_response_surface
+from ..analysis.response_surface import ResponseSurface, fit_response_surface
 from ..analysis.target import solve_targets
 from ..doe.box_behnken import box_behnken
 from ..doe.central_composite import central_composite
@@ -30,10 +32,10 @@ from ..doe.coding import to_coded
 from ..doe.latin_hypercube import latin_hypercube
 from ..measurements import calibration_targets, case_label, case_of, family_measurement, measurement_cases
 from ..runner import Job
-from ..space import FactorSpace
+from ..space import FactorSpace, on_bound
 from .attribution import combined_sigma, misfit, score, stats_within
 from ..analysis import sequential as seq
-from ..analysis.identification import family, measurement_se
+from ..analysis.identification import family, measurement_se, surrogate_noise
 from ..effects import Candidate
 from ..effects import candidates as effect_candidates
 
@@ -132,6 +134,11 @@ class Loop:
         sigma = combined_sigma([m.std for m in ms], [m.n or 1 for m in ms], sim["std"], sim["n"])
         return np.array([m.value for m in ms]) - sim["mean"].to_numpy(), sigma
 
+    def on_bound(self, n: str) -> str | None:
+        """'low' or 'high' when declared parameter n's calibrated value is on its range's bound."""
+        lo, hi = self.bounds[n]
+        return on_bound(2 * (self.theta[n] - lo) / (hi - lo) - 1)
+
     def probe_step(self, n: str) -> float:
         lo, hi = self.bounds[n]
         h = PROBE_FRACTION * (hi - lo)
@@ -173,7 +180,14 @@ class Loop:
         floor = np.fmax(noise[ok], MIN_EFFECT_OF_SIGMA * sigma[ok, None])
         acts = [bool(np.nanmax(np.abs(sens[ok, j]) / floor[:, j]) >= MIN_EFFECT_Z) for j in range(k)]
         out["declared_sensitive"] = dict(zip(self.declared, acts))
-        free = [j for j in range(k) if acts[j]]      # a held parameter does not move
+        # a parameter on a bound of its range is not held: the missing effect may have pushed
+        # it there, where its probe shows no effect that it has over the rest of the range
+        cornered = [self.on_bound(n) is not None for n in self.declared]
+        for n, a, c in zip(self.declared, acts, cornered):
+            if c and not a:
+                self.progress.log(f"{self.name}: {n} shows no effect at the calibrated point, on the "
+                                  f"{self.on_bound(n)} bound of its range: it stays free")
+        free = [j for j in range(k) if acts[j] or cornered[j]]      # a held parameter does not move
         names = [self.declared[j] for j in free]
         bounds = [tuple(sorted(((lo - self.theta[n]) / steps[n], (hi - self.theta[n]) / steps[n])))
                   for n, (lo, hi) in ((n, self.bounds[n]) for n in names)]
@@ -274,7 +288,7 @@ class Loop:
             if self.stage.recalibration == "gaussian_process":
                 surfaces, placed = self.place(surfaces, cand, space, sigma0, len(design))
                 design = np.vstack([design, placed])
-            out |= {"design_points": len(design), "intervals": self.intervals(surfaces, space),
+            out |= {"design_points": len(design), "intervals": self.intervals(surfaces, cand, space),
                     "surfaces": {self._label(i): {"runs": len(s.y), "r2": getattr(s, "r2", None),
                                                   "pred_r2": getattr(s, "pred_r2", None),
                                                   "noise_std": getattr(s, "noise_std", None)}
@@ -310,11 +324,16 @@ class Loop:
             slopes = np.array([surfaces[j].gradient(x) / sigma[j] for j in rows])
             x = x + lsq_linear(slopes, (r / sigma)[rows], bounds=(-1 - x, 1 - x)).x
         chosen = min(history, key=lambda h: h["misfit"]["statistic"])
+        coded = to_coded(np.array([[chosen["parameters"][n] for n in names]]), space.lows, space.highs)[0] if names else []
+        bounds = [{"finding": "on_bound", "parameter": n, "bound": b, "value": chosen["parameters"][n]}
+                  for n, c in zip(names, coded) if (b := on_bound(float(c)))]
         return {"parameters_after": chosen["parameters"], "error_after": chosen["error"],
-                "misfit_after": chosen["misfit"], "recalibration": out, "steps": history,
+                "misfit_after": chosen["misfit"], "recalibration": out, "steps": history, "findings": bounds,
                 "conclusion": (f"{cand.effect} added ({cand.description})" if cand is not DECLARED_ONLY
                                else cand.description) + f"; RMS error {before['rms_percent']:.2f}% -> "
-                              f"{chosen['error']['rms_percent']:.2f}% on the calibration measurements"}
+                              f"{chosen['error']['rms_percent']:.2f}% on the calibration measurements"
+                              + "".join(f"; {f['parameter']} ended on the {f['bound']} bound of its range "
+                                        f"({_four(f['value'])}): the range may be too narrow" for f in bounds)}
 
     def run_design(self, coded: np.ndarray, first: int, cand, space: FactorSpace):
         """Run coded points of the extended space (point ids and seeds from `first` on) for
@@ -354,23 +373,50 @@ class Loop:
         self.progress.log(f"{self.name}: {len(placed)} design points placed after the Latin hypercube's {first}")
         return surfaces, placed
 
-    def intervals(self, surfaces: dict, space: FactorSpace) -> dict | None:
+    def intervals(self, surfaces: dict, cand, space: FactorSpace) -> dict | None:
         """95 % intervals of the recalibrated parameters (the family of the extended
-        model on its surfaces), so the before/after says which ones stay unpinned."""
+        model on its surfaces), so the before/after says which ones stay unpinned. As the
+        verification's, the family takes each polynomial surface's seed noise and own error
+        as the replicated points of the extended model show them (`surrogate_noise`)."""
         if not surfaces:
             return None
-        ms = self.measurements
+        ms, noise, error = self.measurements, {}, {}
+        for i, s in surfaces.items():
+            if isinstance(s, ResponseSurface):
+                seed, error[self._label(i)] = surrogate_noise(s, self.replicated_points(cand, space, ms[i]))
+                if seed is not None:
+                    noise[self._label(i)] = seed
         try:
             fam = family({self._label(i): s for i, s in surfaces.items()},
                          {self._label(i): family_measurement(ms[i]) for i in surfaces},
-                         space.names, space.lows, space.highs)
+                         space.names, space.lows, space.highs, noise_std=noise, model_std=error)
         except ValueError:
             return None
         return fam.to_dict()["parameters"]
 
+    def replicated_points(self, cand, space: FactorSpace, m) -> list[tuple[pd.DataFrame, np.ndarray]]:
+        """(coded point, simulated values) of every point of the extended model inside its
+        box where measurement m's case ran with more than one seed."""
+        pool, names, col = self.pool(cand), list(space.names), f"resp_{m.response}"
+        if col not in pool:
+            return []
+        at = pool[(pool.case == case_label(case_of(m))) & pool[col].notna()]
+        coded = pd.DataFrame(to_coded(at[names].to_numpy(float), space.lows, space.highs), columns=names,
+                             index=at.index).round(9)
+        out = []
+        for _, group in coded[(coded.abs() <= 1 + 1e-6).all(axis=1)].groupby(names):
+            if len(group) > 1:
+                out.append((group.iloc[[0]], at.loc[group.index, col].to_numpy(float)))
+        return out
+
     def _label(self, i: int) -> str:
         m = self.measurements[i]
         return f"{i}:{case_label(case_of(m))}.{m.response}"
+
+
+def _four(value: float) -> str:
+    """`value` to 4 significant digits, written out where it is not huge (60000, 0.3125)."""
+    return f"{float(f'{value:.4g}'):g}" if abs(value) >= 1e-4 else f"{value:.4g}"
 
 
 def close_loop(runner, campaign, result, name, stage, progress) -> tuple[pd.DataFrame, dict]:

@@ -2,7 +2,9 @@
 
 "Measured" data come from simulating a hidden truth (3 seeds per case) plus measurement
 noise at a realistic spread; the campaign declares restitution and friction only. All
-scenarios share one run store, so the Box-Behnken runs (the same decks) run once."""
+scenarios share one run store, so the Box-Behnken runs (the same decks) run once. The two
+with a hidden effect take about 20 minutes on 2 cores: they are `slow`, outside the
+default run (`pytest -m slow tests/test_loop_liggghts.py` runs them)."""
 
 import shutil
 
@@ -102,6 +104,7 @@ def cohesion_loop(store):
     return _loop(store, "cohesion", 50000, 0.5, seed=1)
 
 
+@pytest.mark.slow
 @pytest.mark.timeout(1800)
 def test_hidden_cohesion_is_found_and_cuts_the_misfit(cohesion_loop):
     """The loop must see the misfit, choose cohesion far ahead of the others and, after
@@ -122,6 +125,7 @@ def test_hidden_cohesion_is_found_and_cuts_the_misfit(cohesion_loop):
         n for n, (lo, hi) in factors.items() if min(after[n] - lo, hi - after[n]) <= 1e-6 * (hi - lo)}
 
 
+@pytest.mark.slow
 @pytest.mark.xfail(strict=False, reason="after cohesion is added the misfit falls from chi2 2030 on 5 df to 7.1 on "
                    "2 (p 0.029), not within the noise: static friction stays at its bound 0.8 (truth 0.5) with "
                    "rolling friction 0.54 (truth 0.3) and cohesion 39,500 (truth 50,000), a family member these "
@@ -136,6 +140,7 @@ def test_no_hidden_effect_adds_nothing(store):
     assert loop["parameters_after"] == loop["parameters_before"]
 
 
+@pytest.mark.slow
 def test_hidden_wall_friction_is_found(store):
     """The soil slips on steel at 0.4, not the assumed 0.5: the slip angle carries it, and
     only a lower wall friction explains it (cohesion and the rolling model do not)."""

@@ -515,7 +515,10 @@ def _loop_pages(book: Book, loop: dict) -> None:
         lines += [f"  check {h['step']}: chi2 = {h['misfit']['statistic']:.2f} on {h['misfit']['df']} df, "
                   f"p = {h['misfit']['p']:.3g}" for h in loop["steps"]]
     lines += ["", "parameters before -> after:"]
-    lines += [f"  {k:30s} {loop['parameters_before'].get(k, '-')} -> {v}" for k, v in loop["parameters_after"].items()]
+    def value(k, v):
+        return fmt(v, unit_of(k), True) if isinstance(v, (int, float)) and not isinstance(v, bool) else str(v)
+    lines += [f"  {k:30s} {value(k, loop['parameters_before'][k]) if k in loop['parameters_before'] else '-'} -> "
+              f"{value(k, v)}" for k, v in loop["parameters_after"].items()]
     for when in ("before", "after"):
         e = loop[f"error_{when}"]
         lines += ["", f"error {when}: RMS {e['rms_percent']:.2f}% (scaled {e['rms_z']:.2f}) on the calibration set"

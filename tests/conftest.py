@@ -23,9 +23,7 @@ def pytest_configure(config):
 
 def pytest_collection_modifyitems(items):
     """With `-n 2 --dist loadgroup` (the README's test command): tests grouped by module,
-    so a module's fixtures are built once; the real-binary modules first (and kept in this
-    order: `--no-loadscope-reorder` in pyproject.toml), so that the long ones are not left
-    to the end, side by side on the two workers (sharing the cores)."""
+    so a module's fixtures are built once, real-binary modules side by side on the two
+    workers (sharing the cores, above)."""
     for item in items:
         item.add_marker(pytest.mark.xdist_group(item.module.__name__))
-    items.sort(key=lambda item: item.get_closest_marker("liggghts") is None)

@@ -285,6 +285,39 @@ def collision(drop_height_m, landing_distance_m, plate_length_m, flight_time_s, 
             fall_time_s=fall_time_s or None)
 
 
+def _stresses(option: str, values) -> list[float]:
+    """Repeated stress options as numbers (Pa); a non-number is a ValueError naming the option."""
+    out = []
+    for v in values:
+        try:
+            out.append(float(v))
+        except ValueError:
+            raise ValueError(f"{option} {v!r} is not a number (Pa)") from None
+    return out
+
+
+@measure.command()
+@click.option("--normal-stress", "normal_stress", multiple=True, metavar="PA",
+              help="sigma: normal stress of one row, Pa; repeat, one per row (at least 3 rows, 2 stresses).")
+@click.option("--shear-stress", "shear_stress", multiple=True, metavar="PA",
+              help="tau: shear stress at failure of the same row, Pa; repeat, in --normal-stress order.")
+@click.option("--test-prefix", default="shear", show_default=True,
+              help="Campaign test names of the rows: <prefix>_<normal stress in kPa>kpa.")
+def shear(normal_stress, shear_stress, test_prefix):
+    """Cohesion c and friction angle phi (Mohr-Coulomb, tau = c + sigma tan phi, least
+    squares) with standard errors from direct shear rows (ASTM D3080), and the campaign's
+    shear_strength rows and direct_shear test blocks, one per normal stress."""
+    from . import measure as m
+    try:
+        r = m.shear(_stresses("--normal-stress", normal_stress), _stresses("--shear-stress", shear_stress),
+                    test_prefix)
+    except ValueError as exc:
+        if _as_json():
+            click.echo(json.dumps({"error": str(exc)}, indent=2))
+        raise UserError(str(exc)) from exc
+    _say(r.as_dict(), m.shear_text(r))
+
+
 @main.command()
 @click.option("--forward-speed", type=float, required=True, help="v0: forward speed of the machine, m/s.")
 @click.option("--rpm", type=float, required=True, help="n: wheel speed, rev/min.")

@@ -1,5 +1,6 @@
 """`dem-calib measure`: repeated lab readings reduced to contact parameters with their mean,
-standard deviation and count (the formulas are `responses.lab`'s; SI in, SI out).
+standard deviation and count (the formulas are `responses.lab`'s; SI in, SI out), and
+direct shear rows to a Mohr-Coulomb line (`shear`, `responses.mohr_coulomb`).
 
 Each function takes one list per repeated reading (equal lengths, or one value that holds
 for every repeat) and returns a `Reduction`; a reading the formulas refuse raises
@@ -15,7 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import plausible
-from .responses import lab
+from .responses import lab, mohr_coulomb
 
 #: a reading's quantity, by the option's unit suffix
 _INPUT_QUANTITY = {"_deg": "angle", "_m": "length", "_s": "time"}
@@ -173,6 +174,137 @@ def collision(drop_height_m, landing_distance_m, plate_length_m, flight_time_s,
     return Reduction("collision", x, results, warnings=warnings, notes=(
         "restitution: normal rebound over normal impact speed (LIGGGHTS' coefficientRestitution); "
         "speed_ratio: |v_rebound| / |v_impact| (the study's coefficient); speeds in m/s",))
+
+
+#: the direct shear bench test, its response that a shear row measures, and the material
+#: its printed test blocks name (a placeholder)
+SHEAR_TEMPLATE, SHEAR_RESPONSE, SHEAR_MATERIAL = "direct_shear", "shear_strength", "soil"
+
+
+@dataclass(frozen=True)
+class ShearReduction:
+    """Direct shear rows (Pa) reduced to a Mohr-Coulomb line, the campaign's measurement
+    rows (one per distinct normal stress) and the test blocks they need (name -> settings)."""
+    normal_stress_pa: list[float]
+    shear_stress_pa: list[float]
+    fit: mohr_coulomb.MohrCoulomb
+    rows: list[dict]
+    tests: dict[str, dict]
+    notes: tuple[str, ...] = ()
+    warnings: tuple[str, ...] = ()
+
+    def as_dict(self) -> dict:
+        f = self.fit
+        return {"cohesion": {"value": f.cohesion_pa, "standard_error": f.cohesion_se_pa, "unit": "Pa"},
+                "friction_angle": {"value": f.friction_angle_deg, "standard_error": f.friction_angle_se_deg,
+                                   "unit": "deg"},
+                "slope": {"value": f.slope, "standard_error": f.slope_se, "unit": "1"},
+                "residual_sd": f.residual_sd_pa, "r_squared": f.r_squared, "n": f.n,
+                "inputs": {"normal_stress": self.normal_stress_pa, "shear_stress": self.shear_stress_pa},
+                "rows": self.rows, "tests": self.tests, "notes": list(self.notes), "warnings": list(self.warnings)}
+
+
+def _kpa_label(stress_pa: float) -> str:
+    """A normal stress as a test-name part: kPa to 3 significant figures, '.' as 'p'."""
+    kpa = stress_pa / 1000.0
+    if kpa == 0:
+        return "0"
+    digits = max(0, 2 - math.floor(math.log10(abs(kpa))))
+    t = f"{kpa:.{digits}f}"
+    return (t.rstrip("0").rstrip(".") if "." in t else t).replace(".", "p")
+
+
+def shear(normal_stress_pa, shear_stress_pa, test_prefix: str = "shear") -> ShearReduction:
+    """Direct shear rows (ASTM D3080; one normal and one shear stress at failure per row,
+    Pa) to c and phi with standard errors, and a `shear_strength` row per distinct normal
+    stress: the mean of its rows, their sample std and n (one row: the fit's residual sd)."""
+    sigma, tau = [float(v) for v in normal_stress_pa], [float(v) for v in shear_stress_pa]
+    if len(sigma) != len(tau):
+        raise ValueError(f"--normal-stress given {_n(len(sigma), 'time')} but --shear-stress "
+                         f"{_n(len(tau), 'time')}: give one pair per lab row")
+    if not test_prefix or not test_prefix.replace("_", "").isalnum():
+        raise ValueError(f"--test-prefix {test_prefix!r} must be letters, digits and underscores "
+                         "(a campaign's test name)")
+    for option, values in (("--normal-stress", sigma), ("--shear-stress", tau)):
+        for v in values:
+            if not math.isfinite(v):
+                raise ValueError(f"{option} {v}: values must be finite numbers")
+            if v < 0:
+                raise ValueError(f"{option} {v:g} Pa is negative: give the magnitude at failure")
+    if len(sigma) < 3:
+        raise ValueError(f"{_n(len(sigma), 'row')}: give at least 3 (--normal-stress S --shear-stress T each) "
+                         "at 2 or more normal stresses")
+    if len(set(sigma)) < 2:
+        raise ValueError(f"every row has --normal-stress {sigma[0]:g} Pa: give rows at 2 or more normal stresses")
+    f = mohr_coulomb.fit(sigma, tau)
+    warnings = list(f.warnings)
+    if max(sigma) < 1000:
+        warnings.insert(0, f"every --normal-stress is below 1 kPa (largest {max(sigma):g} Pa): "
+                           "given in kPa? the options take Pa")
+    levels = sorted(set(sigma))
+    names = [f"{test_prefix}_{_kpa_label(s)}kpa" for s in levels]
+    for (a, name_a), (b, name_b) in zip(zip(levels, names), zip(levels[1:], names[1:])):
+        if name_a == name_b:
+            raise ValueError(f"normal stresses {a:g} and {b:g} Pa are both {name_a}: give one value for "
+                             "rows of the same load")
+    rows, tests, single = [], {}, []
+    for s, name in zip(levels, names):
+        v = np.asarray([t for sg, t in zip(sigma, tau) if sg == s])
+        if v.size > 1:
+            std = float(v.std(ddof=1))
+        else:
+            std = f.residual_sd_pa if f.residual_sd_pa > 0 else None
+            single.append(name)
+        rows.append({"test": name, "response": SHEAR_RESPONSE, "value": float(v.mean()), "std": std,
+                     "n": int(v.size)})
+        tests[name] = {"template": SHEAR_TEMPLATE, "material": SHEAR_MATERIAL, "normal_stress": s}
+    notes = ["tau = c + sigma tan(phi) by ordinary least squares; se_phi by the delta method"]
+    if single:
+        notes.append(f"{', '.join(single)}: one row{' each' if len(single) > 1 else ''}, "
+                     "std is the fit's residual sd")
+    notes.append(f"material {SHEAR_MATERIAL!r} in the test blocks is a placeholder: use the campaign's material")
+    return ShearReduction(sigma, tau, f, rows, tests, notes=tuple(notes), warnings=tuple(warnings))
+
+
+def _n(k: int, word: str) -> str:
+    return f"{k or 'no'} {word}{'' if k == 1 else 's'}"
+
+
+def _pm(value: float, se: float, unit: str = "Pa") -> str:
+    """'33.22 +- 0.91 kPa': a stress and its standard error, in kPa from 1 kPa, to the
+    precision of the error (2 significant figures)."""
+    scale, unit = (1000.0, "k" + unit) if max(abs(value), se) >= 1000 else (1.0, unit)
+    v, e = value / scale, se / scale
+    digits = min(6, max(0, 1 - math.floor(math.log10(e)))) if e > 0 else 3
+    return f"{v:.{digits}f} +- {e:.{digits}f} {unit}"
+
+
+def _number(v: float) -> str:
+    """A number for YAML: no exponent, integers without '.0'."""
+    return str(int(v)) if float(v).is_integer() else format(v, ".12g")
+
+
+def shear_text(r: ShearReduction) -> str:
+    """Human-readable: c and phi with their errors, the fit, notes and warnings, then the
+    measurement rows and test blocks to paste into a campaign."""
+    f = r.fit
+    se_phi = f"{f.friction_angle_se_deg:.1f}" if f.friction_angle_se_deg >= 0.05 else f"{f.friction_angle_se_deg:.1g}"
+    lines = [f"shear (Mohr-Coulomb, {f.n} rows at {len(r.rows)} normal stresses):",
+             f"  cohesion c: {_pm(f.cohesion_pa, f.cohesion_se_pa)}",
+             f"  friction angle phi: {f.friction_angle_deg:.1f} +- {se_phi} deg (tan phi {f.slope:.4g})",
+             f"  residual sd {mohr_coulomb.stress_text(f.residual_sd_pa)}, "
+             + ("R^2 undefined (every shear stress equal)" if f.r_squared is None else f"R^2 {f.r_squared:.4f}")
+             + f", n={f.n}"]
+    lines += [f"  note: {n}" for n in r.notes]
+    lines += [f"  warning: {w}" for w in r.warnings]
+    lines.append("measurements rows (Pa; test,response,value,std,n):")
+    lines.append("test,response,value,std,n")
+    lines += [f"{row['test']},{row['response']},{row['value']:.6g},"
+              f"{'' if row['std'] is None else format(row['std'], '.3g')},{row['n']}" for row in r.rows]
+    lines.append(f"tests (edit material: {SHEAR_MATERIAL!r} is a placeholder):")
+    lines += [f"  {name}: {{" + ", ".join(f"{k}: {_number(v) if isinstance(v, float) else v}" for k, v in t.items())
+              + "}" for name, t in r.tests.items()]
+    return "\n".join(lines)
 
 
 def text(r: Reduction) -> str:

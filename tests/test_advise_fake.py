@@ -117,6 +117,21 @@ def test_default_candidates_are_unmeasured_readings_declared_tests_and_the_libra
     assert "clears_plate" not in by_test["advise_collision_soil_soil"]
 
 
+def test_a_calibrated_cohesion_brings_the_shear_box_among_the_candidates(tmp_path):
+    """The library's tests come from the bench tests' declarations: the shear box reads the
+    particle-particle contact, and is proposed when its cohesion is calibrated."""
+    from dem_calib.schema import AdviseStage
+    from dem_calib.stages.advise import candidate_cases
+    dry = load_campaign(write_campaign(tmp_path, _text(MEASURED)))
+    assert "advise_direct_shear" not in candidate_cases(dry, AdviseStage(kind="advise"))[0]
+    text = _text(MEASURED).replace("parameters:\n", "parameters:\n  soil-soil.cohesion: {low: 0, high: 60000}\n")
+    moist = load_campaign(write_campaign(tmp_path, text, "moist.yaml"))
+    extra, cases = candidate_cases(moist, AdviseStage(kind="advise"))
+    box = extra["advise_direct_shear"]
+    assert (box.template, box.material, box.wall) == ("direct_shear", "soil", "steel")
+    assert dict(cases)[("advise_direct_shear", ())] == list(bench_test("direct_shear").readings)
+
+
 def test_a_saved_campaign_comes_back_in_its_own_order(tmp_path):
     """diagnose and advise rebuild the campaign from campaign.json: its parameters must keep
     their order (the design's factor order), or the design's runs no longer match."""

@@ -118,6 +118,11 @@ class BenchTest:
     #: other conditions the advisor tries this test at: setting -> factors on its value
     #: (a lab repeats a test with another tube, lift speed, drum speed or orifice)
     advise_variants: ClassVar[dict[str, tuple[float, ...]]] = {}
+    #: when the advisor proposes the test from its library for a measured material: "pair"
+    #: (for each measured particle-wall pair), "itself" (on a plate of the material, when
+    #: its particle-particle contact is calibrated), "cohesion" (when its particle-particle
+    #: cohesion is calibrated, with the measured pair's wall); None: never
+    advise_library: ClassVar[Literal["pair", "itself", "cohesion"] | None] = None
     #: named settings over the defaults that build another kind of deck (a flake, a sheet),
     #: for a 1 mm material: the conformance suite renders each of them as it does the defaults
     deck_variants: ClassVar[dict[str, dict]] = {}

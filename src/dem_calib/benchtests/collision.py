@@ -87,6 +87,7 @@ def _crossing(t0, t1, f0, f1) -> float:
 class Collision(BenchTest):
     """A particle dropped onto a 45-degree plate: restitution and the lab's landing readings."""
     name = "collision"
+    advise_library = "itself"
     Settings = Settings
     deterministic = True
     deck_variants = flakes.DECK_VARIANTS

@@ -167,6 +167,7 @@ def beverloo_rate(bulk_density: float, orifice_diameter: float, grain_diameter: 
 class Discharge(BenchTest):
     """A settled bed drains from a flat-bottomed silo through a central orifice."""
     name = "discharge"
+    advise_library = "pair"
     Settings = Settings
     advise_variants = {"orifice_diameter": (0.75, 1.5)}
     responses = {"mass_flow_rate": KG_S, "flow_rate_spread": KG_S, "bulk_density": KG_M3,

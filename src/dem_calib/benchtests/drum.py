@@ -191,6 +191,7 @@ def _frame_paths(run_dir: Path, frames: int) -> list[Path]:
 class Drum(BenchTest):
     """A bed rolls in a turning drum; the dynamic angle of its free surface."""
     name = "drum"
+    advise_library = "pair"
     Settings = Settings
     advise_variants = {"rpm": (3.0,)}
     responses = {"dynamic_angle": DEG, "dynamic_angle_spread": DEG, "fill_fraction_actual": ONE,

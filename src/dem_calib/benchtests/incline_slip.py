@@ -72,6 +72,7 @@ class Settings(TestSettings):
 class InclineSlip(BenchTest):
     """A raft on a tilting plate: the slip angle and static friction."""
     name = "incline_slip"
+    advise_library = "itself"
     Settings = Settings
     deterministic = True
     deck_variants = flakes.DECK_VARIANTS

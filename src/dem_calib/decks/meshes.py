@@ -73,3 +73,25 @@ def parallelogram(origin, u, v) -> Triangles:
     along u x v (an inclined plate or a strip)."""
     o, u, v = (np.asarray(p, dtype=float) for p in (origin, u, v))
     return np.array([[o, o + u, o + u + v], [o, o + u + v, o + v]])
+
+
+def rectangle(x0: float, x1: float, y0: float, y1: float, z: float) -> Triangles:
+    """The horizontal rectangle x0..x1, y0..y1 at height `z`, normal up."""
+    return parallelogram((x0, y0, z), (x1 - x0, 0.0, 0.0), (0.0, y1 - y0, 0.0))
+
+
+def square_ring(half_width: float, z_bottom: float, z_top: float, rim_width: float = 0.0,
+                rim_z: float | None = None) -> Triangles:
+    """The four vertical walls of a square box of inner `half_width` around the z axis
+    from `z_bottom` to `z_top`, and, if `rim_width` > 0, a flat square frame `rim_width`
+    wide outside them at `rim_z` (a shear box half's wall thickness at the shear plane)."""
+    a, h = half_width, z_top - z_bottom
+    tris = [parallelogram((-a, -a, z_bottom), (2 * a, 0.0, 0.0), (0.0, 0.0, h)),
+            parallelogram((a, -a, z_bottom), (0.0, 2 * a, 0.0), (0.0, 0.0, h)),
+            parallelogram((a, a, z_bottom), (-2 * a, 0.0, 0.0), (0.0, 0.0, h)),
+            parallelogram((-a, a, z_bottom), (0.0, -2 * a, 0.0), (0.0, 0.0, h))]
+    if rim_width > 0:
+        b, z = a + rim_width, z_top if rim_z is None else rim_z
+        tris += [rectangle(-b, b, a, b, z), rectangle(-b, b, -b, -a, z),
+                 rectangle(-b, -a, -a, a, z), rectangle(a, b, -a, a, z)]
+    return np.concatenate(tris)

@@ -3,10 +3,11 @@ calibration leaves unidentified are pinned (`analysis.advice`).
 
 Candidate measurements (the campaign's declared tests that are not measured, the
 unmeasured readings of the measured cases, the measured tests at the other conditions
-their bench tests propose (another tube, lift speed, drum speed, orifice), the library's
-drum and discharge tests for the measured particle-wall pair, and its slip and drop
-tests on a plate of the particle material itself when its particle-particle contact is
-calibrated; or the campaign's own list) are simulated at points
+their bench tests propose (another tube, lift speed, drum speed, orifice), and the
+library's tests each bench test declares for (`BenchTest.advise_library`): the drum and
+the discharge for the measured particle-wall pair, the slip and the drop on a plate of the
+particle material itself when its particle-particle contact is calibrated, the shear box
+when its cohesion is; or the campaign's own list) are simulated at points
 spread along the family of the verified calibration, with a few seeds each, and ranked.
 """
 
@@ -15,18 +16,19 @@ from __future__ import annotations
 import numpy as np
 
 from ..analysis.advice import advise, family_points, rank
-from ..benchtests import bench_test
+from ..benchtests import REGISTRY, bench_test
 from ..measurements import case_label, case_of
 from ..runner import Job, Runner
 from .base import AdviceResult, CampaignResult, Stage
 
 #: seed indices of the advisor's runs
 ADVISE_SEED_BASE = 500_000
-#: library tests proposed for a measured sphere material, when the campaign declares none
-LIBRARY = ("drum", "discharge")
-#: wall tests proposed on a plate of the material itself (its grains glued to the plate, a
-#: bed of it): they read its particle-particle friction and restitution directly
-ON_ITSELF = ("incline_slip", "collision")
+
+
+def library(kind: str) -> tuple[str, ...]:
+    """The bench tests the advisor proposes from its library in case `kind`
+    (`BenchTest.advise_library`)."""
+    return tuple(name for name, test in REGISTRY.items() if test.advise_library == kind)
 
 
 def candidate_cases(campaign, config) -> tuple[dict, list[tuple[tuple, list[str]]]]:
@@ -62,13 +64,14 @@ def candidate_cases(campaign, config) -> tuple[dict, list[tuple[tuple, list[str]
     spheres = all(getattr(campaign.tests[c[0]], "flake", None) is None for c in cases)
     declared = {t.template for t in campaign.tests.values()}
     for material, wall in pairs if spheres else []:
-        for template in LIBRARY:
+        cohesive = f"{material}-{material}.cohesion" in campaign.parameters
+        for template in library("pair") + (library("cohesion") if cohesive else ()):
             if template not in declared:
                 out.append(((library_test(template, material, wall), ()), list(bench_test(template).readings)))
     calibrated = {key.rpartition(".")[0] for key in campaign.parameters}
     for material in sorted({m for m, _ in pairs}) if spheres else []:
         if f"{material}-{material}" in calibrated:
-            for template in ON_ITSELF:
+            for template in library("itself"):
                 out.append(((library_test(template, material, material), ()), list(bench_test(template).readings)))
     return extra, [(case, responses) for case, responses in out if responses]
 

@@ -1,0 +1,255 @@
+"""Direct shear box (ASTM D3080): the shear strength of a grain bed at a normal stress.
+
+A square box of inner width `box_width`, split at half the sample's height: the lower
+half (floor, walls, and a rim at the shear plane that keeps grains from escaping through
+the opening it leaves) moves along +x at `shear_speed`; the upper half (walls and a rim)
+stands still. Grains are packed into the box and settle; a lid lands on them, a layer of
+grains of the material held as one rigid plate (one shared force, no sideways motion, no
+spin: a dead load, as a lab's hanger gives), loaded over `RAMP_TIME` to `normal_stress`
+times the box's area. (A servo wall, `fix mesh/surface/stress/servo`, was tried first: on
+soft soil grains it either chattered, pumping the sample's kinetic energy to 0.1 m/s
+grain speeds and halving the strength of rough grains, or lagged its target by 6-12 %.)
+Once the lid is at rest, the lower half travels `shear_travel` of the box's width. The
+deck averages the grains' force on the lower half along x, on the lid along z, and the
+lid's height over every sample interval.
+
+Stresses are over the box's nominal area (ASTM D3080's convention; the area in contact
+shrinks by the travel, 15 % by default, and so does a corrected stress's denominator):
+
+- `shear_strength` (Pa): the largest shear stress (a running mean of five samples) over
+  the travel, the failure stress ASTM reads (the peak, or the end of a curve that levels
+  off); `residual_shear_stress` (Pa): the mean over the last fifth of the travel;
+- `normal_stress` (Pa): the lid's mean stress over the travel (what the sample felt);
+  `stress_ratio`: shear strength over it (tan of the mobilised friction angle);
+- `dilation` (m): the lid's rise over the travel (negative: the sample contracted);
+- `bulk_density` (kg/m3): the grains' mass over the box's area times the lid's height
+  once consolidated; `peak_found`: 1 when the strength lies before the last fifth of
+  the travel and 5 % above the residual (a dense sample's peak), else 0.
+
+Mohr-Coulomb's c and phi come from `shear_strength` at three or more normal stresses
+(`dem-calib measure shear` for lab rows). The shear is quasi-static when the inertial
+number I = gamma_dot d / sqrt(sigma / rho) stays under 1e-3 (gamma_dot = v / (10 d), a
+shear band ten grains thick): the default speed is the one that gives 1e-3 at the test's
+normal stress; a speed giving over 1e-2 is refused.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+from pydantic import Field
+
+from ..decks import meshes
+from ..materials import rayleigh_time, sphere_mass
+from .base import KG_M3, M, ONE, SHORT_INSERTION, BenchTest, DeckInputs, TestSettings
+from .common import RADIUS_SPREAD, Contact, InvalidReading, RunFailed, mark_values, marks, read_samples, size_classes
+
+PA = "Pa"
+PACKING_AT_INSERTION = 0.3     # solid fraction insert/pack reaches in the fill region
+PACKING_SETTLED = 0.58         # a poured bed's, for the sample's grain count
+QUASI_STATIC = 1e-3            # inertial number of the default shear speed
+MAX_INERTIAL = 1e-2            # a faster shear is refused
+SHEAR_BAND = 10.0              # grain diameters over which the shear rate is taken
+HELD_BAND = 0.10               # the lid's mean stress over the travel within this fraction of the target
+LEVELLED = 0.10                # the last fifth of the travel's stress ratio over the fifth before's, at most
+LAST = 0.2                     # the residual's share of the travel
+SMOOTH = 5                     # samples in the running mean the strength is read from
+RAMP_TIME = 0.05               # the lid's load rises from none to the normal force over this time, s
+LID_CLEARANCE = 0.1            # between the lid's grains and the walls, in grain radii
+
+
+class Settings(TestSettings):
+    """Box, normal stress and shear (m, s, Pa). Defaults: a 24 mm box (12 diameters of
+    1 mm-radius grains, over ASTM D3080's 10) and a 16 mm sample, 5 kPa."""
+    template: Literal["direct_shear"]
+    normal_stress: float = Field(default=5000.0, gt=0, le=1.0e6, description="Pa, on the lid")
+    box_width: float = Field(default=0.024, gt=0, description="inner width of the square box, m")
+    sample_height: float = Field(default=0.016, gt=0, description="poured sample's height, split at its half, m")
+    shear_travel: float = Field(default=0.2, gt=0, le=0.3, description="of the box width")
+    wall_friction: Literal["none", "declared"] = Field(default="none", description=(
+        "none: the box's walls and rims are frictionless, as a polished box and DEM shear boxes are (in a "
+        "12-grain box the soil-steel pair's 0.49 raised the stress ratio at 5 kPa from 0.78 to 1.12, the "
+        "walls carrying what the shear plane should); declared: the material-wall pair's values"))
+    shear_speed: float | None = Field(default=None, gt=0, le=1.0, description=(
+        "m/s; default: the quasi-static speed, inertial number 1e-3 at the normal stress"))
+    timestep_fraction: float = Field(default=0.2, gt=0, le=0.45, description=(
+        "of the Rayleigh time; at the heap tests' 0.3 a loaded bed of soft rough grains (soil, "
+        "mu 0.9, 5 kPa) vibrates at 0.15 m/s and loses half its strength"))
+    settle_speed: float = Field(default=0.002, gt=0, description="the lid's speed counted as at rest, m/s")
+    min_time: float = Field(default=0.05, gt=0, description="of consolidation after the load's ramp, s")
+    max_time: float = Field(default=1.0, gt=0, description="of consolidation, s")
+    n_samples: int = Field(default=60, ge=20, le=1000, description="samples of the shear curve over the travel")
+    radius_spread: float = RADIUS_SPREAD
+
+
+def quasi_static_speed(normal_stress: float, density: float, inertial: float = QUASI_STATIC) -> float:
+    """The lower half's speed (m/s) at which the inertial number I = gamma_dot d /
+    sqrt(sigma / rho), with gamma_dot = v / (SHEAR_BAND d), is `inertial`."""
+    return inertial * SHEAR_BAND * math.sqrt(normal_stress / density)
+
+
+def inertial_number(speed: float, normal_stress: float, density: float) -> float:
+    """I of a shear at `speed` (m/s) under `normal_stress` (Pa), grain density (kg/m3)."""
+    return speed / (SHEAR_BAND * math.sqrt(normal_stress / density))
+
+
+def running_mean(x: np.ndarray, n: int) -> np.ndarray:
+    """Mean of each window of n samples (len(x) - n + 1 values)."""
+    return np.convolve(x, np.ones(n) / n, mode="valid")
+
+
+def frictionless_walls(contact: Contact) -> Contact:
+    """The contact table with no friction, rolling friction or cohesion against the walls
+    (nor between walls, which never touch: a wall pair's cohesion would switch SJKR on)."""
+    wall = lambda v: (v[0], 0.0, 0.0)
+    return replace(contact, friction=wall(contact.friction), rolling=wall(contact.rolling),
+                   cohesion_ed=wall(contact.cohesion_ed))
+
+
+def lid_grid(half_width: float, radius: float, clearance: float) -> list[tuple[float, float]]:
+    """(x, y) of the lid's grains: a square grid as many grains wide as fit between walls
+    `clearance` away on each side, evenly spread (the holes between four of them are too
+    small for a grain to pass)."""
+    span = 2.0 * (half_width - clearance - radius)
+    n = int(span / (2.0 * radius)) + 1
+    xs = np.linspace(-span / 2.0, span / 2.0, n)
+    return [(float(x), float(y)) for x in xs for y in xs]
+
+
+class DirectShear(BenchTest):
+    """The lower half of a split box shears a bed under a lid loaded at a normal stress."""
+    name = "direct_shear"
+    advise_library = "cohesion"
+    Settings = Settings
+    advise_variants = {"normal_stress": (0.5, 2.0)}
+    responses = {"shear_strength": PA, "residual_shear_stress": PA, "normal_stress": PA, "stress_ratio": ONE,
+                 "dilation": M, "bulk_density": KG_M3, "peak_found": ONE}
+    readings = ("shear_strength", "residual_shear_stress", "dilation", "bulk_density")
+    failures = SHORT_INSERTION | {
+        "not_consolidated": "at max_time the lid still moved"}
+    validity = {
+        "normal_stress_held": (f"the lid's mean stress over the travel is within {HELD_BAND:.0%} of normal_stress; "
+                               "lengthen min_time (the lid had not come to rest) or lower shear_speed"),
+        "sheared_to_failure": (f"the stress ratio's mean over the last fifth of the travel is at most {LEVELLED:.0%} "
+                               "(of the strength's ratio) above its mean over the fifth before; raise shear_travel"),
+        "sample_height": ("the consolidated sample stands at least two grain diameters above the shear plane; "
+                          "raise sample_height")}
+
+    def build(self, s: Settings, inputs: DeckInputs) -> tuple[dict, dict[str, str]]:
+        """Deck context and mesh files for one shear run."""
+        material, contact, seeds = inputs.material, inputs.contact(), inputs.seeds
+        if s.wall_friction == "none":
+            contact = frictionless_walls(contact)
+        r = material.radius
+        sizes = size_classes(r, s.radius_spread)
+        r_max, r_min = max(sizes.radii), min(sizes.radii)
+        if s.box_width < 10.0 * 2.0 * r_max:
+            raise ValueError(f"a {s.box_width} m box is under 10 of the largest grains wide (ASTM D3080)")
+        if s.sample_height < 6.0 * 2.0 * r_max:
+            raise ValueError(f"a {s.sample_height} m sample is under 6 of the largest grains high")
+        speed = s.shear_speed or quasi_static_speed(s.normal_stress, material.density)
+        if inertial_number(speed, s.normal_stress, material.density) > MAX_INERTIAL:
+            raise ValueError(f"shear_speed {speed} m/s is not quasi-static at {s.normal_stress} Pa: inertial number "
+                             f"{inertial_number(speed, s.normal_stress, material.density):.2g}, at most {MAX_INERTIAL} "
+                             f"(the default speed gives {QUASI_STATIC})")
+        dt = s.timestep_fraction * rayleigh_time(r_min, material.density, material.shear_modulus, material.poisson)
+        a = s.box_width / 2.0
+        area = s.box_width ** 2
+        grain_volume = 4.0 / 3.0 * math.pi * r ** 3 * sizes.mean_volume_factor
+        n = _grain_count(s, r)
+        fill_half = a - r_max                               # all_in keeps centres a further r_max inside
+        fill_bottom = r_max
+        fill_top = fill_bottom + 2.0 * r_max + n * grain_volume / (PACKING_AT_INSERTION * (2.0 * fill_half) ** 2)
+        split = s.sample_height / 2.0
+        travel = s.shear_travel * s.box_width
+        rim = travel + 2.0 * r_max
+        ring_top = fill_top + 4.0 * r_max
+        gap = 0.1 * r_min                                   # between the halves, far under a grain
+        lid = lid_grid(a, r, LID_CLEARANCE * r)
+        lid_weight = len(lid) * sphere_mass(r, material.density) * 9.81
+        grain_mass = sphere_mass(r, material.density) * sizes.mean_volume_factor
+        shear_steps = max(1, int(round(travel / speed / dt)))
+        ctx = contact.context() | sizes.context(seeds[1]) | {
+            "rolling_model": s.rolling_model,
+            "box_x": a + rim + travel + 2.0 * r_max, "box_y": a + rim + 2.0 * r_max, "box_top": ring_top + 2.0 * r_max,
+            "skin": r_max, "timestep": dt, "n_particles": n, "density": material.density,
+            "radius": r, "radius_max": r_max, "seed": seeds[0], "seed_distribution": seeds[2],
+            "fill_half": fill_half, "fill_bottom": fill_bottom, "fill_top": fill_top,
+            "check_every": 1000, "thermo_every": 2000, "chunk_steps": max(1, int(round(0.01 / dt))),
+            "min_fill_time": 0.1, "max_fill_time": 2.0,
+            "ke_threshold": n * 0.5 * grain_mass * 0.005 ** 2,
+            "lid_positions": lid, "load_per_grain": -(s.normal_stress * area - lid_weight) / len(lid),
+            "ramp_time": RAMP_TIME, "min_time": s.min_time, "max_time": s.max_time, "settle_speed": s.settle_speed,
+            "travel": travel, "shear_speed": speed, "shear_steps": shear_steps,
+            "sample_steps": max(1, shear_steps // s.n_samples),
+        }
+        files = {"lower.stl": meshes.to_stl(np.concatenate([meshes.rectangle(-a, a, -a, a, 0.0),
+                                                            meshes.square_ring(a, 0.0, split, rim, split)]), "lower"),
+                 "upper.stl": meshes.to_stl(meshes.square_ring(a, split + gap, ring_top, rim, split + gap), "upper")}
+        return ctx, files
+
+    def contact_roles(self, s: Settings) -> list[tuple[str, str]]:
+        """The grains among themselves, and against the walls only when these have friction."""
+        return super().contact_roles(s) if s.wall_friction == "declared" else [("material", "material")]
+
+    def parse(self, run_dir: Path, s: Settings) -> dict[str, float]:
+        """Readings of the shear curve; a short fill and a sample that did not consolidate
+        fail; a lid that lost its stress, a curve still rising at the end and a sample
+        under the shear plane are invalid readings."""
+        run_dir = Path(run_dir)
+        m = marks(run_dir)
+        if "final" not in m or "consolidated" not in m:
+            raise RunFailed("missing_output", "the deck did not reach its final print")
+        try:
+            cons = mark_values(m["consolidated"])
+            inserted = mark_values(m.get("inserted", ["atoms", "0"]))["atoms"]
+            missing = {"done", "time", "force", "lid", "speed", "mass", "radius"} - set(cons)
+            if missing:
+                raise KeyError(", ".join(sorted(missing)))
+        except (KeyError, ValueError) as exc:
+            raise RunFailed("missing_output", f"a DEMCALIB line is short or garbled: {exc}") from None
+        area = s.box_width ** 2
+        if inserted < 0.95 * _grain_count(s, cons["radius"]):
+            raise RunFailed("short_insertion", f"inserted {inserted:.0f} of {_grain_count(s, cons['radius'])} grains")
+        if cons["done"] < 1:
+            raise RunFailed("not_consolidated", f"at {cons['time']:.2f} s the lid still moved at "
+                            f"{abs(cons['speed']) * 1e3:.2g} mm/s")
+        samples = read_samples(run_dir, "shear.txt", 5)
+        u, f_lower, lid_force, lid_z = samples[:, 0], samples[:, 1], samples[:, 3], samples[:, 4]
+        r = cons["radius"]
+        if cons["lid"] - s.sample_height / 2.0 < 4.0 * r:
+            raise InvalidReading("sample_height", f"the lid stands {(cons['lid'] - s.sample_height / 2) * 1e3:.1f} mm "
+                                 f"above the shear plane, {4.0 * r * 1e3:.1f} mm needed")
+        if len(u) < 2 * SMOOTH:
+            raise RunFailed("missing_output", f"shear.txt has {len(u)} samples, at least {2 * SMOOTH} needed")
+        tau, sigma = -f_lower / area, lid_force / area
+        normal = float(sigma.mean())
+        if not abs(normal / s.normal_stress - 1.0) <= HELD_BAND:
+            raise InvalidReading("normal_stress_held", f"the lid's mean stress over the travel was {normal:.4g} Pa "
+                                 f"against {s.normal_stress:.4g} Pa ({normal / s.normal_stress - 1:+.0%})")
+        smooth = running_mean(tau, SMOOTH)
+        i_peak = int(np.argmax(smooth))
+        strength = float(smooth[i_peak])
+        last = u >= (1.0 - LAST) * u[-1]
+        before = (u >= (1.0 - 2.0 * LAST) * u[-1]) & ~last
+        rise = (np.mean(tau[last] / sigma[last]) - np.mean(tau[before] / sigma[before])) / (strength / normal)
+        if not rise <= LEVELLED:
+            raise InvalidReading("sheared_to_failure", f"the stress ratio rose by {rise:.0%} of the strength's from "
+                                 "the fourth to the last fifth of the travel")
+        residual = float(tau[last].mean())
+        u_peak = u[i_peak + SMOOTH // 2]                    # the window's middle sample
+        peak_found = u_peak < (1.0 - LAST) * u[-1] and strength >= 1.05 * residual
+        height = cons["lid"] - r                            # the sample's top: the lid grains' underside
+        return {"shear_strength": strength, "residual_shear_stress": residual, "normal_stress": normal,
+                "stress_ratio": strength / normal, "dilation": float(lid_z[-1] - lid_z[0]),
+                "bulk_density": cons["mass"] / (area * height), "peak_found": float(peak_found)}
+
+
+def _grain_count(s: Settings, radius: float) -> int:
+    """The sample's grain count the deck asks for (the lid's grains not counted)."""
+    volume = 4.0 / 3.0 * math.pi * radius ** 3 * size_classes(1.0, s.radius_spread).mean_volume_factor
+    return int(PACKING_SETTLED * s.box_width ** 2 * s.sample_height / volume)

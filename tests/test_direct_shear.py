@@ -10,48 +10,20 @@ import re
 import numpy as np
 import pytest
 
-from dem_calib.benchtests import bench_test, direct_shear as ds
-from dem_calib.benchtests.base import DeckInputs
+from dem_calib.benchtests import bench_test, direct_shear as ds, lid as dead_load
 from dem_calib.benchtests.common import Contact, RunFailed
-from dem_calib.schema import Material
+from lid_decks import PP, PW, R, SOIL, deck_line, inputs, vertices
 from synthetic import assert_invalid_reading
 
 TEST = bench_test("direct_shear")
-SOIL = Material(density=1610, poisson=0.36, shear_modulus=1.0e6, radius=0.001)
-STEEL = Material(density=7850, poisson=0.30, shear_modulus=7.9e10)
-R = SOIL.radius
-#: particle-particle and particle-wall values that differ in every entry
-PP = {"restitution": 0.5, "static_friction": 0.5, "rolling_friction": 0.2, "cohesion": 0.0}
-PW = {"restitution": 0.6, "static_friction": 0.4, "rolling_friction": 0.1, "cohesion": 0.0}
 
 
 def settings(**kw) -> ds.Settings:
     return ds.Settings(template="direct_shear", material="soil", **kw)
 
 
-def inputs(test, s, pp: dict = PP, pw: dict = PW, seed_index: int = 0) -> DeckInputs:
-    """As the conformance suite's `inputs`, with the soil-soil and soil-steel pairs apart."""
-    names = test.roles(s)
-    materials = {"soil": SOIL, "steel": STEEL}
-    seeds = (10007 + 6 * seed_index, 10009 + 6 * seed_index, 10037 + 6 * seed_index)
-    return DeckInputs(names, {r: materials[m] for r, m in names.items()},
-                      {"soil-soil": dict(pp), "soil-steel": dict(pw)}, seeds)
-
-
 def deck(s: ds.Settings, **kw) -> dict[str, str]:
     return TEST.files(s, inputs(TEST, s, **kw))
-
-
-def deck_line(text: str, start: str) -> list[str]:
-    """The words after `start` on the deck's one line that begins with it."""
-    lines = [line for line in text.splitlines() if line.startswith(start)]
-    assert len(lines) == 1, (start, lines)
-    return lines[0][len(start):].split()
-
-
-def vertices(stl: str) -> np.ndarray:
-    return np.array([[float(v) for v in line.split()[1:]] for line in stl.splitlines()
-                     if line.strip().startswith("vertex")])
 
 
 # --- the shear's speed ---------------------------------------------------------------------
@@ -128,7 +100,7 @@ LID_CASES = [(0.012, 0.001, 0.0001), (0.010, 0.001, 0.0001), (0.0105, 0.001, 0.0
 
 @pytest.mark.parametrize("half_width, radius, clearance", LID_CASES)
 def test_lid_grid_is_a_square_grid_clear_of_the_walls_that_no_grain_passes(half_width, radius, clearance):
-    grid = np.array(ds.lid_grid(half_width, radius, clearance))
+    grid = np.array(dead_load.lid_grid(half_width, radius, clearance))
     xs, ys = np.unique(grid[:, 0]), np.unique(grid[:, 1])
     # a square grid: every (x, y) of the same columns and rows, centred on the box's axis
     assert np.allclose(xs, ys) and len(grid) == len(xs) ** 2
@@ -152,7 +124,7 @@ def test_lid_grid_is_tight_at_every_width_a_box_may_have():
     """From the narrowest box build accepts (10 diameters) up, in fine steps."""
     worst = 0.0
     for width in np.linspace(0.020, 0.06, 801):
-        xs = np.unique(np.array(ds.lid_grid(width / 2, R, 0.1 * R))[:, 0])
+        xs = np.unique(np.array(dead_load.lid_grid(width / 2, R, 0.1 * R))[:, 0])
         spacing = np.diff(xs)
         assert spacing.min() >= 2.0 * R * (1 - 1e-9), width
         worst = max(worst, spacing.max())
@@ -163,17 +135,17 @@ def test_lid_grid_is_tight_at_every_width_a_box_may_have():
 def test_the_lids_load_and_weight_make_the_normal_force(normal_stress, spread):
     s = settings(normal_stress=normal_stress, radius_spread=spread)
     ctx, _ = TEST.build(s, inputs(TEST, s))
-    lid = ctx["lid_positions"]
-    assert lid == ds.lid_grid(s.box_width / 2, R, ds.LID_CLEARANCE * R)
-    assert np.abs(np.array(lid)).max() <= s.box_width / 2 - ds.LID_CLEARANCE * R - R + 1e-15
+    grains = ctx["lid_positions"]
+    assert grains == dead_load.lid_grid(s.box_width / 2, R, dead_load.LID_CLEARANCE * R)
+    assert np.abs(np.array(grains)).max() <= s.box_width / 2 - dead_load.LID_CLEARANCE * R - R + 1e-15
     # the lid grains are of the material's radius and density, whatever the spread
-    weight = len(lid) * SOIL.density * 4.0 / 3.0 * math.pi * R ** 3 * 9.81
-    applied = ctx["load_per_grain"] * len(lid)
+    weight = len(grains) * SOIL.density * 4.0 / 3.0 * math.pi * R ** 3 * 9.81
+    applied = ctx["load_per_grain"] * len(grains)
     assert applied - weight == pytest.approx(-normal_stress * s.box_width ** 2, rel=1e-12)
     assert ctx["load_per_grain"] < 0                                    # pushing down
     text = TEST.files(s, inputs(TEST, s))["in.deck"]
     # the deck creates those grains, at that load, under the same gravity
-    assert text.count("create_atoms    1 single") == len(lid)
+    assert text.count("create_atoms    1 single") == len(grains)
     assert deck_line(text, "variable load equal")[0].startswith(f"{ctx['load_per_grain']}*")
     assert "fix             gravi all gravity 9.81 vector 0.0 0.0 -1.0" in text
     assert "set             group lid diameter " + str(2.0 * R) + " density " + str(float(SOIL.density)) in text
@@ -210,7 +182,7 @@ def test_the_fill_region_lies_inside_the_box_and_the_box_holds_the_travel(spread
 def test_frictionless_walls_zero_the_particle_wall_and_wall_wall_entries():
     c = Contact(youngs=(5.0e6, 2.0e11), poisson=(0.36, 0.30), restitution=(0.5, 0.6, 0.7),
                 friction=(0.5, 0.4, 0.3), rolling=(0.2, 0.1, 0.05), cohesion_ed=(1000.0, 2000.0, 3000.0))
-    f = ds.frictionless_walls(c)
+    f = dead_load.frictionless_walls(c)
     assert (f.friction, f.rolling, f.cohesion_ed) == ((0.5, 0.0, 0.0), (0.2, 0.0, 0.0), (1000.0, 0.0, 0.0))
     assert (f.youngs, f.poisson, f.restitution) == (c.youngs, c.poisson, c.restitution)
     assert c.friction == (0.5, 0.4, 0.3)                                # the original untouched
@@ -259,7 +231,7 @@ def test_contact_roles_include_the_wall_only_when_it_has_friction():
 S = settings()
 AREA = S.box_width ** 2
 SIGMA = S.normal_stress
-N = ds._grain_count(S, R)
+N = dead_load.grain_count(S, R, S.box_width ** 2 * S.sample_height)
 MASS = N * SOIL.density * 4.0 / 3.0 * math.pi * R ** 3
 LID = 0.0165                                             # the lid's centre once consolidated, m
 TRAVEL = S.shear_travel * S.box_width
@@ -270,7 +242,7 @@ def write_run(run_dir, tau, lid_force=None, lid_z=None, u=U, done=1, lid=LID, in
     """A run folder as the template leaves it: the DEMCALIB marks and shear.txt."""
     lid_force = np.full_like(u, SIGMA * AREA) if lid_force is None else lid_force
     lid_z = np.full_like(u, lid) if lid_z is None else lid_z
-    n_lid = len(ds.lid_grid(S.box_width / 2, radius, ds.LID_CLEARANCE * radius))
+    n_lid = len(dead_load.lid_grid(S.box_width / 2, radius, dead_load.LID_CLEARANCE * radius))
     (run_dir / "log.liggghts").write_text(
         "LIGGGHTS (Version LIGGGHTS-PUBLIC 3.8.0)\n"
         f"DEMCALIB inserted atoms {inserted}\n"
@@ -394,9 +366,9 @@ def test_a_short_insertion_fails(tmp_path):
 
 def test_the_grain_count_fills_the_sample_at_a_poured_beds_packing():
     for s in (S, settings(radius_spread=0.15), settings(box_width=0.03, sample_height=0.02)):
-        n = ds._grain_count(s, R)
+        n = dead_load.grain_count(s, R, s.box_width ** 2 * s.sample_height)
         grain = 4.0 / 3.0 * math.pi * R ** 3 * (1.0 + 2.0 * s.radius_spread ** 2)
-        assert n * grain / (s.box_width ** 2 * s.sample_height) == pytest.approx(ds.PACKING_SETTLED, rel=1e-3)
+        assert n * grain / (s.box_width ** 2 * s.sample_height) == pytest.approx(dead_load.PACKING_SETTLED, rel=1e-3)
         assert TEST.build(s, inputs(TEST, s))[0]["n_particles"] == n
 
 

@@ -28,7 +28,7 @@ REGISTRY: dict[str, "BenchTest"] = {}
 
 #: units of responses, by the words their names use; a response's unit is declared with it
 DEG, M, S, N, NM, ONE, COUNT = "deg", "m", "s", "N", "N m", "1", "count"
-KG_S, KG_M3 = "kg/s", "kg/m3"
+KG_S, KG_M3, PA = "kg/s", "kg/m3", "Pa"
 
 #: failure kinds every parser may raise (a test adds its own in `failures`)
 COMMON_FAILURES = {"missing_output": "an output file the parser needs is absent or short",

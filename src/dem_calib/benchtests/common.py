@@ -153,6 +153,11 @@ def check_heap(heap, n_sectors: int) -> None:
                              f"at least {needed} needed")
 
 
+def running_mean(x: np.ndarray, n: int) -> np.ndarray:
+    """Mean of each window of n samples (len(x) - n + 1 values)."""
+    return np.convolve(x, np.ones(n) / n, mode="valid")
+
+
 _MARK = re.compile(r"^DEMCALIB (\w+)(.*)$", re.MULTILINE)
 
 

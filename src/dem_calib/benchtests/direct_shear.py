@@ -36,7 +36,6 @@ normal stress; a speed giving over 1e-2 is refused.
 from __future__ import annotations
 
 import math
-from dataclasses import replace
 from pathlib import Path
 from typing import Literal
 
@@ -44,13 +43,12 @@ import numpy as np
 from pydantic import Field
 
 from ..decks import meshes
-from ..materials import rayleigh_time, sphere_mass
-from .base import KG_M3, M, ONE, SHORT_INSERTION, BenchTest, DeckInputs, TestSettings
-from .common import RADIUS_SPREAD, Contact, InvalidReading, RunFailed, mark_values, marks, read_samples, size_classes
+from ..materials import rayleigh_time
+from .base import KG_M3, M, ONE, PA, SHORT_INSERTION, DeckInputs
+from .common import InvalidReading, RunFailed, marks, read_samples, running_mean, size_classes
+from .lid import (LID_CLEARANCE, PACKING_AT_INSERTION, LidSettings, LidTest, consolidated, grain_count,
+                  lid_context, lid_grid)
 
-PA = "Pa"
-PACKING_AT_INSERTION = 0.3     # solid fraction insert/pack reaches in the fill region
-PACKING_SETTLED = 0.58         # a poured bed's, for the sample's grain count
 QUASI_STATIC = 1e-3            # inertial number of the default shear speed
 MAX_INERTIAL = 1e-2            # a faster shear is refused
 SHEAR_BAND = 10.0              # grain diameters over which the shear rate is taken
@@ -58,11 +56,9 @@ HELD_BAND = 0.10               # the lid's mean stress over the travel within th
 LEVELLED = 0.10                # the last fifth of the travel's stress ratio over the fifth before's, at most
 LAST = 0.2                     # the residual's share of the travel
 SMOOTH = 5                     # samples in the running mean the strength is read from
-RAMP_TIME = 0.05               # the lid's load rises from none to the normal force over this time, s
-LID_CLEARANCE = 0.1            # between the lid's grains and the walls, in grain radii
 
 
-class Settings(TestSettings):
+class Settings(LidSettings):
     """Box, normal stress and shear (m, s, Pa). Defaults: a 24 mm box (12 diameters of
     1 mm-radius grains, over ASTM D3080's 10) and a 16 mm sample, 5 kPa."""
     template: Literal["direct_shear"]
@@ -70,20 +66,9 @@ class Settings(TestSettings):
     box_width: float = Field(default=0.024, gt=0, description="inner width of the square box, m")
     sample_height: float = Field(default=0.016, gt=0, description="poured sample's height, split at its half, m")
     shear_travel: float = Field(default=0.2, gt=0, le=0.3, description="of the box width")
-    wall_friction: Literal["none", "declared"] = Field(default="none", description=(
-        "none: the box's walls and rims are frictionless, as a polished box and DEM shear boxes are (in a "
-        "12-grain box the soil-steel pair's 0.49 raised the stress ratio at 5 kPa from 0.78 to 1.12, the "
-        "walls carrying what the shear plane should); declared: the material-wall pair's values"))
     shear_speed: float | None = Field(default=None, gt=0, le=1.0, description=(
         "m/s; default: the quasi-static speed, inertial number 1e-3 at the normal stress"))
-    timestep_fraction: float = Field(default=0.2, gt=0, le=0.45, description=(
-        "of the Rayleigh time; at the heap tests' 0.3 a loaded bed of soft rough grains (soil, "
-        "mu 0.9, 5 kPa) vibrates at 0.15 m/s and loses half its strength"))
-    settle_speed: float = Field(default=0.002, gt=0, description="the lid's speed counted as at rest, m/s")
-    min_time: float = Field(default=0.05, gt=0, description="of consolidation after the load's ramp, s")
-    max_time: float = Field(default=1.0, gt=0, description="of consolidation, s")
     n_samples: int = Field(default=60, ge=20, le=1000, description="samples of the shear curve over the travel")
-    radius_spread: float = RADIUS_SPREAD
 
 
 def quasi_static_speed(normal_stress: float, density: float, inertial: float = QUASI_STATIC) -> float:
@@ -97,30 +82,7 @@ def inertial_number(speed: float, normal_stress: float, density: float) -> float
     return speed / (SHEAR_BAND * math.sqrt(normal_stress / density))
 
 
-def running_mean(x: np.ndarray, n: int) -> np.ndarray:
-    """Mean of each window of n samples (len(x) - n + 1 values)."""
-    return np.convolve(x, np.ones(n) / n, mode="valid")
-
-
-def frictionless_walls(contact: Contact) -> Contact:
-    """The contact table with no friction, rolling friction or cohesion against the walls
-    (nor between walls, which never touch: a wall pair's cohesion would switch SJKR on)."""
-    wall = lambda v: (v[0], 0.0, 0.0)
-    return replace(contact, friction=wall(contact.friction), rolling=wall(contact.rolling),
-                   cohesion_ed=wall(contact.cohesion_ed))
-
-
-def lid_grid(half_width: float, radius: float, clearance: float) -> list[tuple[float, float]]:
-    """(x, y) of the lid's grains: a square grid as many grains wide as fit between walls
-    `clearance` away on each side, evenly spread (the holes between four of them are too
-    small for a grain to pass)."""
-    span = 2.0 * (half_width - clearance - radius)
-    n = int(span / (2.0 * radius)) + 1
-    xs = np.linspace(-span / 2.0, span / 2.0, n)
-    return [(float(x), float(y)) for x in xs for y in xs]
-
-
-class DirectShear(BenchTest):
+class DirectShear(LidTest):
     """The lower half of a split box shears a bed under a lid loaded at a normal stress."""
     name = "direct_shear"
     advise_library = "cohesion"
@@ -141,9 +103,7 @@ class DirectShear(BenchTest):
 
     def build(self, s: Settings, inputs: DeckInputs) -> tuple[dict, dict[str, str]]:
         """Deck context and mesh files for one shear run."""
-        material, contact, seeds = inputs.material, inputs.contact(), inputs.seeds
-        if s.wall_friction == "none":
-            contact = frictionless_walls(contact)
+        material, contact, seeds = inputs.material, self.contact(s, inputs), inputs.seeds
         r = material.radius
         sizes = size_classes(r, s.radius_spread)
         r_max, r_min = max(sizes.radii), min(sizes.radii)
@@ -160,7 +120,7 @@ class DirectShear(BenchTest):
         a = s.box_width / 2.0
         area = s.box_width ** 2
         grain_volume = 4.0 / 3.0 * math.pi * r ** 3 * sizes.mean_volume_factor
-        n = _grain_count(s, r)
+        n = grain_count(s, r, area * s.sample_height)
         fill_half = a - r_max                               # all_in keeps centres a further r_max inside
         fill_bottom = r_max
         fill_top = fill_bottom + 2.0 * r_max + n * grain_volume / (PACKING_AT_INSERTION * (2.0 * fill_half) ** 2)
@@ -170,20 +130,13 @@ class DirectShear(BenchTest):
         ring_top = fill_top + 4.0 * r_max
         gap = 0.1 * r_min                                   # between the halves, far under a grain
         lid = lid_grid(a, r, LID_CLEARANCE * r)
-        lid_weight = len(lid) * sphere_mass(r, material.density) * 9.81
-        grain_mass = sphere_mass(r, material.density) * sizes.mean_volume_factor
         shear_steps = max(1, int(round(travel / speed / dt)))
-        ctx = contact.context() | sizes.context(seeds[1]) | {
+        ctx = contact.context() | sizes.context(seeds[1]) | lid_context(s, material, s.normal_stress * area, lid, n, dt) | {
             "rolling_model": s.rolling_model,
             "box_x": a + rim + travel + 2.0 * r_max, "box_y": a + rim + 2.0 * r_max, "box_top": ring_top + 2.0 * r_max,
-            "skin": r_max, "timestep": dt, "n_particles": n, "density": material.density,
-            "radius": r, "radius_max": r_max, "seed": seeds[0], "seed_distribution": seeds[2],
+            "skin": r_max, "timestep": dt, "n_particles": n, "seed": seeds[0], "seed_distribution": seeds[2],
             "fill_half": fill_half, "fill_bottom": fill_bottom, "fill_top": fill_top,
-            "check_every": 1000, "thermo_every": 2000, "chunk_steps": max(1, int(round(0.01 / dt))),
-            "min_fill_time": 0.1, "max_fill_time": 2.0,
-            "ke_threshold": n * 0.5 * grain_mass * 0.005 ** 2,
-            "lid_positions": lid, "load_per_grain": -(s.normal_stress * area - lid_weight) / len(lid),
-            "ramp_time": RAMP_TIME, "min_time": s.min_time, "max_time": s.max_time, "settle_speed": s.settle_speed,
+            "check_every": 1000, "thermo_every": 2000,
             "travel": travel, "shear_speed": speed, "shear_steps": shear_steps,
             "sample_steps": max(1, shear_steps // s.n_samples),
         }
@@ -191,10 +144,6 @@ class DirectShear(BenchTest):
                                                             meshes.square_ring(a, 0.0, split, rim, split)]), "lower"),
                  "upper.stl": meshes.to_stl(meshes.square_ring(a, split + gap, ring_top, rim, split + gap), "upper")}
         return ctx, files
-
-    def contact_roles(self, s: Settings) -> list[tuple[str, str]]:
-        """The grains among themselves, and against the walls only when these have friction."""
-        return super().contact_roles(s) if s.wall_friction == "declared" else [("material", "material")]
 
     def parse(self, run_dir: Path, s: Settings) -> dict[str, float]:
         """Readings of the shear curve; a short fill and a sample that did not consolidate
@@ -204,20 +153,8 @@ class DirectShear(BenchTest):
         m = marks(run_dir)
         if "final" not in m or "consolidated" not in m:
             raise RunFailed("missing_output", "the deck did not reach its final print")
-        try:
-            cons = mark_values(m["consolidated"])
-            inserted = mark_values(m.get("inserted", ["atoms", "0"]))["atoms"]
-            missing = {"done", "time", "force", "lid", "speed", "mass", "radius"} - set(cons)
-            if missing:
-                raise KeyError(", ".join(sorted(missing)))
-        except (KeyError, ValueError) as exc:
-            raise RunFailed("missing_output", f"a DEMCALIB line is short or garbled: {exc}") from None
         area = s.box_width ** 2
-        if inserted < 0.95 * _grain_count(s, cons["radius"]):
-            raise RunFailed("short_insertion", f"inserted {inserted:.0f} of {_grain_count(s, cons['radius'])} grains")
-        if cons["done"] < 1:
-            raise RunFailed("not_consolidated", f"at {cons['time']:.2f} s the lid still moved at "
-                            f"{abs(cons['speed']) * 1e3:.2g} mm/s")
+        cons = consolidated(m, lambda radius: grain_count(s, radius, area * s.sample_height))
         samples = read_samples(run_dir, "shear.txt", 5)
         u, f_lower, lid_force, lid_z = samples[:, 0], samples[:, 1], samples[:, 3], samples[:, 4]
         r = cons["radius"]
@@ -248,8 +185,3 @@ class DirectShear(BenchTest):
                 "stress_ratio": strength / normal, "dilation": float(lid_z[-1] - lid_z[0]),
                 "bulk_density": cons["mass"] / (area * height), "peak_found": float(peak_found)}
 
-
-def _grain_count(s: Settings, radius: float) -> int:
-    """The sample's grain count the deck asks for (the lid's grains not counted)."""
-    volume = 4.0 / 3.0 * math.pi * radius ** 3 * size_classes(1.0, s.radius_spread).mean_volume_factor
-    return int(PACKING_SETTLED * s.box_width ** 2 * s.sample_height / volume)

@@ -17,7 +17,7 @@ from real_runs import run_points
 pytestmark = [pytest.mark.liggghts,
               pytest.mark.skipif(shutil.which("liggghts") is None, reason="needs Debian's liggghts")]
 
-EXAMPLE = Path(__file__).resolve().parents[1] / "campaigns" / "shear-example.yaml"
+EXAMPLE = Path(__file__).resolve().parents[1] / "campaigns" / "soil-strength.yaml"
 STRESSES = {"2p5kpa": 2500.0, "5kpa": 5000.0, "10kpa": 10000.0}
 POINTS = {f"mu0.5_{k}": (f"shear_{k}", {"soil-soil.static_friction": 0.5}) for k in STRESSES} | {
     f"mu{mu}_5kpa": ("shear_5kpa", {"soil-soil.static_friction": mu}) for mu in (0.2, 0.9)}

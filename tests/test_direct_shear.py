@@ -316,13 +316,15 @@ def test_a_peak_under_5_percent_above_the_residual_is_no_peak(tmp_path):
     assert out["peak_found"] == 1.0
 
 
-def test_a_curve_still_rising_at_the_end_is_not_sheared_to_failure(tmp_path):
-    tau = 1000.0 + 3000.0 * U / TRAVEL                      # steeply, to the last sample
-    e = assert_invalid_reading(TEST, write_run(tmp_path, tau), S, "sheared_to_failure")
-    assert isinstance(e, RunFailed) and e.kind == "invalid_reading"
-    # a gentle creep in the last fifths (under 10 % of the strength) is levelled enough
+def test_a_curve_still_rising_at_the_end_reads_its_stress_at_the_travel_not_levelled(tmp_path):
+    tau = 1000.0 + 3000.0 * U / TRAVEL                      # a loose sample hardening to the last sample
+    out = TEST.read(write_run(tmp_path, tau), S)
+    assert out["levelled"] == 0.0 and out["peak_found"] == 0.0
+    assert out["shear_strength"] == pytest.approx(tau[-5:].mean(), rel=1e-9)   # the stress at the travel
+    # a gentle creep in the last fifths (under 10 % of the strength) is levelled
     creep = 3000.0 + 100.0 * U / TRAVEL
-    assert TEST.read(write_run(tmp_path, creep), S)["peak_found"] == 0.0
+    out = TEST.read(write_run(tmp_path, creep), S)
+    assert out["levelled"] == 1.0 and out["peak_found"] == 0.0
 
 
 @pytest.mark.parametrize("factor, sign", [(1.2, "+20%"), (0.8, "-20%")])

@@ -18,13 +18,18 @@ shrinks by the travel, 15 % by default, and so does a corrected stress's denomin
 
 - `shear_strength` (Pa): the largest shear stress (a running mean of five samples) over
   the travel, the failure stress ASTM reads (the peak, or the end of a curve that levels
-  off); `residual_shear_stress` (Pa): the mean over the last fifth of the travel;
+  off; for a loose sample still hardening at the end, the stress at `shear_travel`, as a
+  lab reports a curve without a peak at a stated displacement, with `levelled` 0);
+  `residual_shear_stress` (Pa): the mean over the last fifth of the travel;
 - `normal_stress` (Pa): the lid's mean stress over the travel (what the sample felt);
   `stress_ratio`: shear strength over it (tan of the mobilised friction angle);
 - `dilation` (m): the lid's rise over the travel (negative: the sample contracted);
 - `bulk_density` (kg/m3): the grains' mass over the box's area times the lid's height
   once consolidated; `peak_found`: 1 when the strength lies before the last fifth of
-  the travel and 5 % above the residual (a dense sample's peak), else 0.
+  the travel and 5 % above the residual (a dense sample's peak), else 0; `levelled`: 1 when
+  the stress ratio's mean over the last fifth of the travel is at most 10 % (of the
+  strength's ratio) above the fifth before's, else 0 (a lab and a campaign then compare
+  strengths at the same travel).
 
 Mohr-Coulomb's c and phi come from `shear_strength` at three or more normal stresses
 (`dem-calib measure shear` for lab rows). The shear is quasi-static when the inertial
@@ -89,15 +94,13 @@ class DirectShear(LidTest):
     Settings = Settings
     advise_variants = {"normal_stress": (0.5, 2.0)}
     responses = {"shear_strength": PA, "residual_shear_stress": PA, "normal_stress": PA, "stress_ratio": ONE,
-                 "dilation": M, "bulk_density": KG_M3, "peak_found": ONE}
+                 "dilation": M, "bulk_density": KG_M3, "peak_found": ONE, "levelled": ONE}
     readings = ("shear_strength", "residual_shear_stress", "dilation", "bulk_density")
     failures = SHORT_INSERTION | {
         "not_consolidated": "at max_time the lid still moved"}
     validity = {
         "normal_stress_held": (f"the lid's mean stress over the travel is within {HELD_BAND:.0%} of normal_stress; "
                                "lengthen min_time (the lid had not come to rest) or lower shear_speed"),
-        "sheared_to_failure": (f"the stress ratio's mean over the last fifth of the travel is at most {LEVELLED:.0%} "
-                               "(of the strength's ratio) above its mean over the fifth before; raise shear_travel"),
         "sample_height": ("the consolidated sample stands at least two grain diameters above the shear plane; "
                           "raise sample_height")}
 
@@ -147,8 +150,8 @@ class DirectShear(LidTest):
 
     def parse(self, run_dir: Path, s: Settings) -> dict[str, float]:
         """Readings of the shear curve; a short fill and a sample that did not consolidate
-        fail; a lid that lost its stress, a curve still rising at the end and a sample
-        under the shear plane are invalid readings."""
+        fail; a lid that lost its stress and a sample under the shear plane are invalid
+        readings."""
         run_dir = Path(run_dir)
         m = marks(run_dir)
         if "final" not in m or "consolidated" not in m:
@@ -174,14 +177,12 @@ class DirectShear(LidTest):
         last = u >= (1.0 - LAST) * u[-1]
         before = (u >= (1.0 - 2.0 * LAST) * u[-1]) & ~last
         rise = (np.mean(tau[last] / sigma[last]) - np.mean(tau[before] / sigma[before])) / (strength / normal)
-        if not rise <= LEVELLED:
-            raise InvalidReading("sheared_to_failure", f"the stress ratio rose by {rise:.0%} of the strength's from "
-                                 "the fourth to the last fifth of the travel")
         residual = float(tau[last].mean())
         u_peak = u[i_peak + SMOOTH // 2]                    # the window's middle sample
         peak_found = u_peak < (1.0 - LAST) * u[-1] and strength >= 1.05 * residual
         height = cons["lid"] - r                            # the sample's top: the lid grains' underside
         return {"shear_strength": strength, "residual_shear_stress": residual, "normal_stress": normal,
                 "stress_ratio": strength / normal, "dilation": float(lid_z[-1] - lid_z[0]),
-                "bulk_density": cons["mass"] / (area * height), "peak_found": float(peak_found)}
+                "bulk_density": cons["mass"] / (area * height), "peak_found": float(peak_found),
+                "levelled": float(rise <= LEVELLED)}
 

@@ -394,3 +394,17 @@ def test_report_lists_the_input_warnings(tmp_path, monkeypatch):
     drawn.clear()
     write_report(result)
     assert campaign.warnings == [] and any("interactions.soil-soil.cohesion" in t for t in drawn)
+
+
+def test_surfaces_of_one_response_from_several_tests_get_a_file_each():
+    """Three shear boxes each give shear_strength: three ANOVA files, not one written over
+    twice; a response of one test keeps its short name, a conditioned case its slug."""
+    from dem_calib.report.tables import surface_names
+    keys = [("1-box_behnken", f"shear_{s}", "shear_strength") for s in ("2p5kpa", "5kpa", "10kpa")]
+    keys += [("1-box_behnken", "funnel", "height_angle"), ("1-box_behnken", "shear_5kpa", "bulk_density"),
+             ("1-box_behnken", "funnel[n_particles=500]", "angle_of_repose")]
+    names = surface_names(keys + [keys[3]])      # a sequential stage's GP and polynomial share a key
+    assert len(set(names.values())) == len(keys)
+    assert names[keys[0]] == "1-box_behnken_shear_2p5kpa_shear_strength"
+    assert names[keys[3]] == "1-box_behnken_height_angle" and names[keys[4]] == "1-box_behnken_bulk_density"
+    assert names[keys[5]] == "1-box_behnken_funnel_n_particles=500_angle_of_repose"

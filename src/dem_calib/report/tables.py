@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import re
+from collections import Counter
 from pathlib import Path
 
 import pandas as pd
@@ -11,6 +12,19 @@ import pandas as pd
 from ..execution.store import write_json, write_text
 from ..manifest import atomic
 from .material import card_liggghts, material_card
+
+
+def surface_names(keys) -> dict[tuple, str]:
+    """'<stage>_<response>' for each surface key (stage, case, response), with the case
+    before the response where it has conditions or another test of the stage gives the
+    same response (three shear boxes' shear_strength: one file each)."""
+    shared = Counter((stage, response) for stage, _, response in set(keys))   # a GP and its polynomial: one case
+    out = {}
+    for stage, case, response in keys:
+        named = "[" in case or shared[stage, response] > 1
+        slug = re.sub(r"[^A-Za-z0-9.=_-]+", "_", case).strip("_") + "_" if named else ""
+        out[stage, case, response] = f"{stage}_{slug}{response}"
+    return out
 
 
 def write_tables(result) -> list[Path]:
@@ -27,12 +41,13 @@ def write_tables(result) -> list[Path]:
             written.append(_csv(table, out / f"{kind}_{stage}.csv"))
     # a sequential stage's surrogates are Gaussian processes (their kernel and noise); the
     # polynomials beside them give its ANOVA
-    for (stage, case, response), surface in [*result.surfaces.items(), *result.polynomials.items()]:
-        slug = "" if "[" not in case else re.sub(r"[^A-Za-z0-9.=_-]+", "_", case).strip("_") + "_"
+    surfaces = [*result.surfaces.items(), *result.polynomials.items()]
+    names = surface_names([key for key, _ in surfaces])
+    for key, surface in surfaces:
         if hasattr(surface, "anova"):
-            written.append(_csv(surface.anova, out / f"anova_{stage}_{slug}{response}.csv"))
+            written.append(_csv(surface.anova, out / f"anova_{names[key]}.csv"))
         else:
-            written.append(out / f"surrogate_{stage}_{slug}{response}.json")
+            written.append(out / f"surrogate_{names[key]}.json")
             write_json(written[-1], surface.to_dict())
     for stage, history in result.sequences.items():
         written.append(_csv(history, out / f"sequence_{stage}.csv"))

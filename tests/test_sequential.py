@@ -235,3 +235,21 @@ def test_seed_index_inverts_prime_seed():
     for i in [0, 1, 2, 299, 60_000 * 3, 700_013 * 3 + 2, 2_000_000]:
         assert seed_index(prime_seed(i)) == i
     assert seed_index(prime_seed(5) + 2) is None and seed_index(10_006) is None
+
+
+def test_a_one_parameter_sequence_starts_with_enough_runs_to_fit_and_verifies(tmp_path):
+    """One calibrated factor: 2k = 2 runs cannot fit a Gaussian process (MIN_RUNS 3), so
+    the Latin hypercube starts with 3 and the stage goes on to verify."""
+    base = CAMPAIGN.replace("  soil-soil.restitution: {low: 0.4, high: 0.6}\n", "").replace(
+        "  soil-soil.rolling_friction: {low: 0.2, high: 0.9}\n", "")
+    calls = []
+    result = _run(_campaign(tmp_path, base=base), tmp_path / "out", calls)
+    cal = result.calibration
+    assert result.sequences["1-sequential"].action.iloc[0] == "start"
+    assert len(result.stages[0].runs.drop_duplicates("point")) >= 3
+    mu = cal["parameters"]["soil-soil.static_friction"]["value"]
+    assert abs(fake_angle(mu, 0.5) - 38.0) < 1.0 and cal["verification"][0]["met"]
+    # the report of one parameter: its family is one histogram with the chosen value on it
+    write_tables(result)
+    assert write_report(result).stat().st_size > 0
+    assert any("family" in p.name for p in (tmp_path / "out" / "figures").glob("*.png"))

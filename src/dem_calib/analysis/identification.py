@@ -361,8 +361,11 @@ def pair_plot(fam: Family, chosen=None, truth=None):
         if point is None:
             continue
         values = _as_vector(point, fam.names)
-        corner.overplot_lines(fig, values, color=colour, lw=1.5)
-        corner.overplot_points(fig, values[None, :], marker="s", color=colour, ms=7)
+        if k == 1:                       # corner's overplots need a grid of panels
+            axes[0, 0].axvline(values[0], color=colour, lw=1.5)
+        else:
+            corner.overplot_lines(fig, values, color=colour, lw=1.5)
+            corner.overplot_points(fig, values[None, :], marker="s", color=colour, ms=7)
         handles.append(Line2D([], [], color=colour, marker="s", label=label))
     fig.legend(handles=handles, loc="upper right", fontsize=10, frameon=False)
     return fig

@@ -62,7 +62,8 @@ class Sequential(Stage):
 
     def initial_design(self, space, warm_points: int = 0) -> np.ndarray:
         k = len(space.names)
-        n = self.config.initial if self.config.initial is not None else max(2 * k - warm_points, 2)
+        # 2k runs (at least the surrogate's MIN_RUNS with the store's), never under 2
+        n = self.config.initial if self.config.initial is not None else max(max(2 * k, MIN_RUNS) - warm_points, 2)
         return latin_hypercube(k, n, self.config.seed)
 
     def preview(self, space):

@@ -50,6 +50,8 @@ class TargetSolution:
     extent: dict[str, tuple[float, float]]
     unidentified: list[str]
     direction: dict[str, int] | None
+    #: {target label: why the solution does not reach it}, as MultiTargetSolution's
+    misses: dict[str, str] = field(default_factory=dict)
 
     def to_dict(self) -> dict:
         return plain({f: getattr(self, f) for f in self.__dataclass_fields__})
@@ -98,8 +100,9 @@ class MultiTargetSolution:
 
 def solve_target(surface: ResponseSurface, target: float, rule: str = "nearest_centre",
                  n_samples: int = 100, seed: int = 0, alpha: float = 0.05,
-                 span_fraction: float = 0.5) -> TargetSolution:
-    """Solve ``surface.predict(x) == target`` for x in [-1, 1]^k (see module docstring)."""
+                 span_fraction: float = 0.5, label: str = "target") -> TargetSolution:
+    """Solve ``surface.predict(x) == target`` for x in [-1, 1]^k (see module docstring);
+    `label` names the target in ``misses``."""
     if rule not in RULES:
         raise ValueError(f"rule must be one of {sorted(RULES)}, not {rule!r}")
     k = len(surface.names)
@@ -142,7 +145,9 @@ def solve_target(surface: ResponseSurface, target: float, rule: str = "nearest_c
         rule_description=RULES[rule], point=point, predicted=float(surface.predict(point)[0]),
         interval=(float(lo[0]), float(hi[0])), alpha=alpha, gradient=surface.gradient(point),
         box_range=(low_value, high_value), samples=samples, extent=extent,
-        unidentified=unidentified, direction=direction)
+        unidentified=unidentified, direction=direction,
+        misses={} if reachable else {label: f"outside what the ranges give (its surface spans "
+                                            f"{low_value:.4g} to {high_value:.4g})"})
 
 
 def solve_targets(surfaces: dict[str, ResponseSurface], targets: dict[str, float],

@@ -137,7 +137,7 @@ class Loop:
     def on_bound(self, n: str) -> str | None:
         """'low' or 'high' when declared parameter n's calibrated value is on its range's bound."""
         lo, hi = self.bounds[n]
-        return on_bound(2 * (self.theta[n] - lo) / (hi - lo) - 1)
+        return on_bound(float(to_coded(self.theta[n], lo, hi)))
 
     def probe_step(self, n: str) -> float:
         lo, hi = self.bounds[n]
@@ -333,7 +333,7 @@ class Loop:
                                else cand.description) + f"; RMS error {before['rms_percent']:.2f}% -> "
                               f"{chosen['error']['rms_percent']:.2f}% on the calibration measurements"
                               + "".join(f"; {f['parameter']} ended on the {f['bound']} bound of its range "
-                                        f"({_four(f['value'])}): the range may be too narrow" for f in bounds)}
+                                        ": the range may be too narrow" for f in bounds)}
 
     def run_design(self, coded: np.ndarray, first: int, cand, space: FactorSpace):
         """Run coded points of the extended space (point ids and seeds from `first` on) for
@@ -412,11 +412,6 @@ class Loop:
     def _label(self, i: int) -> str:
         m = self.measurements[i]
         return f"{i}:{case_label(case_of(m))}.{m.response}"
-
-
-def _four(value: float) -> str:
-    """`value` to 4 significant digits, written out where it is not huge (60000, 0.3125)."""
-    return f"{float(f'{value:.4g}'):g}" if abs(value) >= 1e-4 else f"{value:.4g}"
 
 
 def close_loop(runner, campaign, result, name, stage, progress) -> tuple[pd.DataFrame, dict]:

@@ -27,7 +27,8 @@ from .surface_plots import (contour_plot, normal_probability_plot, pareto_chart,
 
 from .closing import met_findings  # noqa: E402
 from .layout import A4, Book, Sheet  # noqa: E402
-from .numbers import PROPERTY_SYMBOLS, fmt, fmt_difference, fmt_interval, fmt_p, fmt_pm, fmt_stat, missing, unit_of  # noqa: E402
+from .numbers import (PROPERTY_SYMBOLS, fmt, fmt_difference, fmt_interval, fmt_p, fmt_pm, fmt_stat,  # noqa: E402
+                      missing, significant, unit_of)
 
 
 def _short(column: str) -> str:
@@ -327,7 +328,7 @@ def _solution_sentences(sheet: Sheet, c, cal: dict) -> None:
     extent = sol.get("extent_coded") or {}
     spans = []
     for n, (a, b) in extent.items():
-        if n in factors:
+        if n in factors and b - a > 1e-3:          # one factor's solution set is a point
             lo, hi = factors[n]
             mid, half = (lo + hi) / 2, (hi - lo) / 2
             spans.append(f"{n} {fmt(mid + a * half, unit_of(n))} to {fmt(mid + b * half, unit_of(n))}")
@@ -499,7 +500,7 @@ def _two_decimals(v: float) -> str:
 def _loop_pages(book: Book, loop: dict) -> None:
     """The loop's verdict, every candidate's score and the residuals before and after."""
     m = loop["misfit"]
-    lines = [f"misfit of the calibrated model: chi2 = {m['statistic']:.2f} on {m['df']} df, p = {m['p']:.3g} "
+    lines = [f"misfit of the calibrated model: chi2 = {significant(m['statistic'])} on {m['df']} df, p = {m['p']:.3g} "
              f"(alpha {loop['alpha']})", f"conclusion: {loop.get('conclusion', '')}", "",
              "candidate effects (score = misfit explained - 2 per added parameter):"]
     lines += [f"  {c['name']:14s} {c['parameter']:28s} explains {c['explained']:8.2f} of {c['chi2_declared_only']:.2f}"
@@ -512,7 +513,7 @@ def _loop_pages(book: Book, loop: dict) -> None:
         lines += [f"  surface {k}: {v['runs']} runs, " + (f"R2 {v['r2']:.3f}" if v.get("r2") is not None else
                                                        f"Gaussian process, noise sd {v['noise_std']:.3g}")
               for k, v in recal.get("surfaces", {}).items()]
-        lines += [f"  check {h['step']}: chi2 = {h['misfit']['statistic']:.2f} on {h['misfit']['df']} df, "
+        lines += [f"  check {h['step']}: chi2 = {significant(h['misfit']['statistic'])} on {h['misfit']['df']} df, "
                   f"p = {h['misfit']['p']:.3g}" for h in loop["steps"]]
     lines += ["", "parameters before -> after:"]
     def value(k, v):
@@ -523,7 +524,8 @@ def _loop_pages(book: Book, loop: dict) -> None:
         e = loop[f"error_{when}"]
         lines += ["", f"error {when}: RMS {e['rms_percent']:.2f}% (scaled {e['rms_z']:.2f}) on the calibration set"
                   + (f", RMS {e['rms_percent_held_out']:.2f}% held out" if e["rms_percent_held_out"] is not None else "")]
-        lines += [f"  {p['test']}.{p['response']} {p['conditions']}: measured {p['measured']:.4g}, simulated "
+        lines += [f"  {p['test']}.{p['response']}" + (f" ({_conditions(p['conditions'])})" if p['conditions'] else "")
+                  + f": measured {p['measured']:.4g}, simulated "
                   + ("-" if p["simulated"] is None else f"{p['simulated']:.4g}, error {p['error_percent']:+.2f}%")
                   for p in e["per_measurement"]]
     _lines_page(book, "Closing the loop", lines)

@@ -81,7 +81,7 @@ def solve(surfaces: dict, campaign, stage: str, space: FactorSpace, progress):
                      + ", ".join(f"{k} {sol.predicted[k]:.4g} for {v:.4g}" for k, v in sol.targets.items()))
         return sol
     m = targets[0]
-    sol = solve_target(_latest(surfaces, m, stage), m.value)
+    sol = solve_target(_latest(surfaces, m, stage), m.value, label=target_label(m))
     actual = space.actual(sol.point)
     if sol.reachable:
         progress.log(f"{stage}: {m.response} = {m.value} is reachable; chosen point "

@@ -201,21 +201,9 @@ def calibration(campaign, result: CampaignResult, runs: pd.DataFrame, coded: np.
             "surface_warnings": [w for s in surfaces for w in s.warnings],
             "verification": checks,
             "verified": all(c["met"] is not False for c in checks if c["target"]),
-            "findings": findings(checks, params, unreached(sol, [target_label(m) for m in calibration_targets(campaign)
-                                                                 if surface_of(result, m) is not None])),
+            "findings": findings(checks, params, sol.misses),
             "met": all(c["met"] for c in checks if c["met"] is not None and not c["held_out"])
             and sol.reachable}
-
-
-def unreached(sol, labels: list[str]) -> dict[str, str]:
-    """{target: why the solution does not reach it} (one target alone: outside its
-    surface's range in the box; several: `MultiTargetSolution.misses`)."""
-    if hasattr(sol, "misses"):
-        return dict(sol.misses)
-    if sol.reachable:
-        return {}
-    lo, hi = sol.box_range
-    return {labels[0]: f"outside what the ranges give (its surface spans {lo:.4g} to {hi:.4g})"}
 
 
 def findings(checks: list[dict], params: dict, misses: dict[str, str]) -> list[dict]:

@@ -179,8 +179,9 @@ def validate(campaign):
             sys.exit(2)
         raise CampaignErrors(errors)
     _check_decks(c, campaign)
-    counts = {"parameters": len(c.parameters), "tests": len(c.tests), "measurements": len(c.measurements),
-              "stages": len(c.stages)}
+    counts = {"parameters": len(c.parameters), "tests": len(c.tests),
+              "measurements": len(c.measurements) + sum(len(level.measurements) for level in c.levels),
+              "stages": len(c.stages)} | ({"levels": len(c.levels)} if c.levels else {})
     _say({"campaign": campaign, "ok": True, **counts, "errors": [], "warnings": warnings},
          f"{campaign}: ok (" + ", ".join(_n(v, k.rstrip("s")) for k, v in counts.items())
          + (f", {_n(len(warnings), 'warning')}" if warnings else "") + ")")
@@ -426,13 +427,51 @@ def run(campaign, out, jobs, executor_name, scheduler, retry_failed):
     c = _load(campaign)
     _check_decks(c, campaign)
     executor = _executor(executor_name, scheduler, jobs or c.engine.jobs, c.engine.mpi_ranks)
-    _run_and_report(c, _default_out(out, c.name), jobs, executor, retry_failed)
+    out = _default_out(out, c.name)
+    try:
+        if not c.levels:
+            doc = _run_and_report(c, out, jobs, executor, retry_failed)
+        else:
+            doc = _run_levels(c, out, jobs, executor, retry_failed)
+    finally:
+        getattr(executor, "close", lambda: None)()
+    _finish(doc)
 
 
-def _run_and_report(c, out: Path, jobs, executor, retry_failed: bool = False) -> None:
+def _finish(doc: dict) -> None:
+    """Print a run's --json document; exit 1 when it gives reasons."""
+    if _as_json():
+        _say(doc, "")
+    if doc["exit_reasons"]:
+        sys.exit(1)
+
+
+def _run_levels(c, out: Path, jobs, executor, retry_failed: bool) -> dict:
+    """Each moisture level in turn into out/levels/<name>/ (one shared run store), then
+    levels.csv and levels.pdf; exit 1 when any level failed or missed."""
+    from .manifest import begin
+    from .pipeline import level_folder
+    from .progress import Progress
+    from .report.levels import level_lines, level_rows, write_levels
+    progress, docs = Progress(), []
+    out.mkdir(parents=True, exist_ok=True)
+    begin(out)
+    for j, level in enumerate(c.levels):
+        progress.log(f"level {level.name} (moisture {level.moisture:.3g} kg/kg)")
+        docs.append(_run_and_report(c.at_level(j), level_folder(out, level.name), jobs, executor, retry_failed)
+                    | {"level": level.name, "moisture": level.moisture})
+    written = write_levels(c, out)
+    for line in level_lines(level_rows(c, out)):
+        progress.log(line)
+    progress.log("wrote " + ", ".join(str(p) for p in written))
+    reasons = [f"level {d['level']}: {r}" for d in docs for r in d["exit_reasons"]]
+    return {"out": str(out), "levels": docs, "exit_reasons": reasons, "written": [str(p) for p in written]}
+
+
+def _run_and_report(c, out: Path, jobs, executor, retry_failed: bool = False) -> dict:
     """Run campaign `c` into `out` (resuming), write its tables and report, then the
-    manifest, all while holding the folder; exit 1 when runs failed or the target was
-    missed, with a closing summary of why."""
+    manifest, all while holding the folder; its --json document, whose exit_reasons
+    (logged) say why the command exits 1 (runs failed, a target missed)."""
     from .execution.dask import StoreNotShared
     from .pipeline import calibrate
     from .progress import Progress
@@ -454,8 +493,6 @@ def _run_and_report(c, out: Path, jobs, executor, retry_failed: bool = False) ->
         if exc.filename is None:              # a write deep in a writer: the folder it wrote to
             exc.filename = str(out)
         raise
-    finally:
-        getattr(executor, "close", lambda: None)()
     cal = result.calibration
     for check in cal.get("verification", []):
         unit = response_unit(c, check["test"], check["response"])
@@ -470,16 +507,13 @@ def _run_and_report(c, out: Path, jobs, executor, retry_failed: bool = False) ->
     progress.log("wrote " + ", ".join(str(p) for p in written))
     failed = bool(result.failed or not cal.get("met", False))
     reasons = (exit_reasons(result) or ["calibration.json says met: false"]) if failed else []
-    if _as_json():
-        _say({"out": str(out), "met": bool(cal.get("met", False)), "runs": len(result.runs), "exit_reasons": reasons,
-              "failed": int(result.failed), "verification": cal.get("verification", []),
-              "unidentified": cal.get("unidentified", []),
-              "loop": (result.loop or {}).get("conclusion"), "advice": (result.advice or {}).get("advice"),
-              "written": [str(p) for p in written]}, "")
     for reason in reasons:
         progress.log(f"exit 1: {reason}")
-    if failed:
-        sys.exit(1)
+    return {"out": str(out), "met": bool(cal.get("met", False)), "runs": len(result.runs), "exit_reasons": reasons,
+            "failed": int(result.failed), "verification": cal.get("verification", []),
+            "unidentified": cal.get("unidentified", []),
+            "loop": (result.loop or {}).get("conclusion"), "advice": (result.advice or {}).get("advice"),
+            "written": [str(p) for p in written]}
 
 
 def _finished_campaign(folder: str, kind: str):
@@ -515,7 +549,7 @@ def diagnose(folder, jobs):
     loop.json. Every finished run is reused; a loop stage is added if the campaign had none."""
     from .execution.local import LocalExecutor
     c = _finished_campaign(folder, "loop")
-    _run_and_report(c, Path(folder), jobs, LocalExecutor(jobs or c.engine.jobs))
+    _finish(_run_and_report(c, Path(folder), jobs, LocalExecutor(jobs or c.engine.jobs)))
 
 
 @main.command()
@@ -528,7 +562,7 @@ def advise(folder, jobs):
     had none."""
     from .execution.local import LocalExecutor
     c = _finished_campaign(folder, "advise")
-    _run_and_report(c, Path(folder), jobs, LocalExecutor(jobs or c.engine.jobs))
+    _finish(_run_and_report(c, Path(folder), jobs, LocalExecutor(jobs or c.engine.jobs)))
 
 
 @main.command()

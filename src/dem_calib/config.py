@@ -58,6 +58,8 @@ def check_campaign(path: str | Path) -> tuple[Campaign | None, list[CampaignErro
         except CampaignError as exc:
             errors.append(exc)
             data["measurements"] = None
+    if isinstance(data.get("levels"), list):
+        data.setdefault("measurements", [])     # each level holds its own
     upstream_errors, upstream_warnings = take_calibrated(data, doc, path)
 
     def locate(loc: tuple, message: str) -> CampaignError:
@@ -129,6 +131,10 @@ def _model_level(msg: str, loc: tuple, data: dict) -> tuple[tuple, str]:
         entry = entries[int(index)]
         if sep and isinstance(entry, dict) and field in entry and not isinstance(entry[field], (dict, list)):
             return (section, int(index), field), message      # 'stages: 1: tolerance: ...': its line
+        if sep and isinstance(entry, dict) and isinstance(entry.get(field), list):
+            inner, message = _model_level(after, (), {field: entry[field]})   # 'levels: 0: measurements: 1: ...'
+            if inner:
+                return (section, int(index), *inner), message
         return (section, int(index)), after
     if section == "measurements" and isinstance(entries, list):
         for i, m in enumerate(entries):

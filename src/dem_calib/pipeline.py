@@ -57,6 +57,20 @@ def calibrate(campaign: Campaign, out: Path, jobs: int | None = None, progress: 
         return result, write_outputs(result)
 
 
+def level_folder(out: Path, name: str) -> Path:
+    """out/levels/<name>, a level's folder, whose runs/ is the campaign's one store
+    (out/runs, by a relative link): a level reuses every run an earlier level made (same
+    deck, same key), and its sequential stages start from them."""
+    out = Path(out)
+    folder = out / "levels" / name
+    folder.mkdir(parents=True, exist_ok=True)
+    (out / "runs").mkdir(exist_ok=True)
+    link = folder / "runs"
+    if not link.is_symlink() and not link.exists():
+        link.symlink_to(Path("..", "..", "runs"), target_is_directory=True)
+    return folder
+
+
 def save_campaign(c: Campaign, out: Path) -> None:
     """out/campaign.json, what `diagnose` and `advise` read: in the campaign's own order,
     since the order of its parameters is the order of the design's factors."""

@@ -233,8 +233,10 @@ def campaign_findings(data: dict) -> list[tuple[str, tuple, str]]:
             q = setting_quantity(field, fields[field].description) if field in fields else None
             if q and fine(("tests", name, field)):
                 add(("tests", name, field), q, value, field)
-    rows = data.get("measurements") if isinstance(data.get("measurements"), list) else []
-    for i, m in enumerate(rows):
+    rows = [(("measurements", i), m) for i, m in enumerate(_list(data.get("measurements")))]
+    rows += [(("levels", j, "measurements", i), m) for j, level in enumerate(_list(data.get("levels")))
+             if isinstance(level, dict) for i, m in enumerate(_list(level.get("measurements")))]
+    for where, m in rows:
         if not isinstance(m, dict):
             continue
         t = tests.get(m.get("test")) if isinstance(m.get("test"), str) else None
@@ -244,11 +246,15 @@ def campaign_findings(data: dict) -> list[tuple[str, tuple, str]]:
             continue
         unit = bench.responses.get(m.get("response"))
         q = response_quantity(m.get("response"), unit) if unit else None
-        if q and fine(("measurements", i, "value")):
-            add(("measurements", i, "value"), q, m.get("value"), f"measured {m.get('response')}")
+        if q and fine((*where, "value")):
+            add((*where, "value"), q, m.get("value"), f"measured {m.get('response')}")
         fields = bench.Settings.model_fields
         for field, value in m.items():
             sq = setting_quantity(field, fields[field].description) if field in fields else None
-            if sq and fine(("measurements", i, field)):
-                add(("measurements", i, field), sq, value, field)
+            if sq and fine((*where, field)):
+                add((*where, field), sq, value, field)
     return out
+
+
+def _list(v) -> list:
+    return v if isinstance(v, list) else []

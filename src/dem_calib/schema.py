@@ -254,6 +254,15 @@ class Engine(Strict):
         return kinds
 
 
+class Level(Strict):
+    """One moisture content the machine meets, with the readings measured at it: the
+    campaign is calibrated at each level in turn (`dem-calib run`, out/levels/<name>/),
+    every level sharing one run store, so a level starts from the runs of those before."""
+    name: str = Field(pattern=r"^[A-Za-z0-9_.-]+$")
+    moisture: float = Field(ge=0, le=1, description="water content, kg water per kg dry solids (0.09 for 9 %)")
+    measurements: list[Measurement]
+
+
 class Campaign(Strict):
     name: str = Field(pattern=r"^[A-Za-z0-9_.-]+$")
     description: str = ""
@@ -265,6 +274,8 @@ class Campaign(Strict):
     measurements: list[Measurement]
     stages: list[Stage]   # may be empty: a campaign of bench tests to `simulate` one by one
     engine: Engine = Engine()
+    #: moisture levels, each with its measurements (then `measurements` is empty)
+    levels: list[Level] = []
     #: implausible (not impossible) values, "file:line: field: message" (set by the loader)
     _warnings: list[str] = PrivateAttr(default_factory=list)
 
@@ -304,42 +315,83 @@ class Campaign(Strict):
                 if m not in self.materials:
                     problems.append(f"tests: {name}: {role} {m!r} is not a declared material")
         problems += self._candidates_known()
+        problems += self._levels_apart()
+        for prefix, view in self._views():
+            problems += view._measurement_problems(prefix)
+        if not problems:
+            for _, view in self._views():
+                problems += view._parameters_seen() + view._stage_order() + view._tolerance_units()
+        if problems:
+            raise ValueError(PROBLEMS_SEP.join(dict.fromkeys(problems)))    # a level's repeats once
+        return self
+
+    def _measurement_problems(self, prefix: str = "measurements") -> list[str]:
+        """Each measurement names a declared test, its settings and one of its responses,
+        once; messages start with `prefix` (a level's measurements are under it)."""
+        problems: list[str] = []
         seen_cases: dict = {}
         for i, m in enumerate(self.measurements):
             if m.test not in self.tests:
-                problems.append(f"measurements: {i}: test {m.test!r} is not declared under tests "
+                problems.append(f"{prefix}: {i}: test {m.test!r} is not declared under tests "
                                 f"({', '.join(sorted(self.tests))})")
                 continue
             test = self.tests[m.test]
             unknown = set(m.conditions) - set(type(test).model_fields) - {"template", "material", "wall"}
             if unknown:
-                problems.append(f"measurements: {i}: condition {sorted(unknown)[0]!r} of test {m.test!r} is "
+                problems.append(f"{prefix}: {i}: condition {sorted(unknown)[0]!r} of test {m.test!r} is "
                                 f"not one of its settings {sorted(set(type(test).model_fields) - {'template'})}")
                 continue
             try:
                 type(test).model_validate(test.model_dump() | m.conditions)
             except ValidationError as exc:
-                problems.append(f"measurements: {i}: conditions of test {m.test!r}: "
+                problems.append(f"{prefix}: {i}: conditions of test {m.test!r}: "
                                 f"{exc.errors()[0]['msg']} ({exc.errors()[0]['loc'][0]})")
                 continue
             known = responses_of(self.tests[m.test].template)
             if m.response not in known:
-                problems.append(f"measurements: {i}: response {m.response!r} of test {m.test!r} "
+                problems.append(f"{prefix}: {i}: response {m.response!r} of test {m.test!r} "
                                 f"must be one of {known}")
                 continue
             key = (case_of(m), m.response)
             if key in seen_cases:
-                problems.append(f"measurements: {i}: repeats measurement {seen_cases[key]} (test {m.test}, "
+                problems.append(f"{prefix}: {i}: repeats measurement {seen_cases[key]} (test {m.test}, "
                                 f"response {m.response}, same conditions): give one row per measurement, "
                                 "repeats as its std and n")
             seen_cases.setdefault(key, i)
-        if not problems:
-            problems += self._parameters_seen()
-            problems += self._stage_order()
-            problems += self._tolerance_units()
-        if problems:
-            raise ValueError(PROBLEMS_SEP.join(problems))
-        return self
+        return problems
+
+    def _levels_apart(self) -> list[str]:
+        """Levels have names and moisture contents of their own, and hold the measurements."""
+        if not self.levels:
+            return []
+        out = []
+        if self.measurements:
+            out.append("measurements: a campaign with levels gives each level its measurements; "
+                       "move these under a level")
+        for what in ("name", "moisture"):
+            seen: dict = {}
+            for j, level in enumerate(self.levels):
+                v = getattr(level, what)
+                if v in seen:
+                    out.append(f"levels: {j}: {what}: {v!r} is level {seen[v]}'s too")
+                seen.setdefault(v, j)
+        return out
+
+    def _views(self) -> list[tuple[str, "Campaign"]]:
+        """(message prefix, campaign) for each set of measurements: the campaign itself,
+        or each level's campaign."""
+        if not self.levels:
+            return [("measurements", self)]
+        return [(f"levels: {j}: measurements", self.at_level(j)) for j in range(len(self.levels))]
+
+    def at_level(self, j: int) -> "Campaign":
+        """The campaign calibrated at level j: its measurements, no levels, its name
+        `<campaign>-<level>`, the level in its description."""
+        level = self.levels[j]
+        about = f"level {level.name}, moisture {level.moisture:g} kg/kg"
+        return self.model_copy(update={"measurements": level.measurements, "levels": [],
+                                       "name": f"{self.name}-{level.name}",
+                                       "description": f"{self.description} ({about})" if self.description else about})
 
     def _candidates_known(self) -> list[str]:
         """An advise stage's candidates name a declared test or a library template, one of

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 from .closing import WHAT_TO_DO
 
@@ -28,9 +29,12 @@ def _minutes(seconds: float) -> str:
 
 def status_text(folder, s: dict) -> str:
     """The lines of `status` for the `folder_state` `s`."""
+    shared = (Path(folder) / "runs").is_symlink()       # a moisture level's view of its campaign's store
     lines = [f"{folder}: {_n(s['runs'], 'run folder')} of the current campaign"
              + (f"; {_n(len(s['other']), 'other run folder')} (not asked for by the campaign's last "
-                "invocation: from before an edit of it; kept, not counted)" if s["other"] else "")]
+                "invocation: " + ("the store is shared with the campaign's other levels, and a sequential "
+                                  "stage may have started from them" if shared else "from before an edit of it")
+                + "; kept, not counted)" if s["other"] else "")]
     p = s.get("progress")
     if p:
         left = time_left_s(p)

@@ -22,7 +22,8 @@ from .numbers import fmt, fmt_interval, unit_of  # noqa: E402
 
 
 def level_rows(campaign, out: Path) -> pd.DataFrame:
-    """One row per (level, parameter): value, 95 % interval, identified, whether the
+    """One row per (level, parameter): value (a rolling friction in the campaign's
+    convention, named in `convention`), 95 % interval, identified, whether the
     level verified, the runs its calibration rests on (its own and those its sequential
     stages took from the store) and how many of them no earlier level had made."""
     rows, earlier = [], set()
@@ -37,7 +38,9 @@ def level_rows(campaign, out: Path) -> pd.DataFrame:
         earlier |= keys
         for name, p in (cal.get("parameters") or {}).items():
             lo, hi = p.get("interval_95") or (None, None)
+            rolling = name.endswith("rolling_friction")
             rows.append({"level": level.name, "moisture": level.moisture, "parameter": name, "unit": unit_of(name),
+                         "convention": campaign.rolling_friction_convention if rolling else "",
                          "value": p.get("value"), "interval_low": lo, "interval_high": hi,
                          "identified": p.get("identified"), "verified": cal.get("verified"),
                          "runs": len(keys), "new_runs": len(new)})

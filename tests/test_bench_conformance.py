@@ -264,3 +264,17 @@ def test_every_test_declares_the_readings_a_lab_takes(name):
     assert set(test.readings) <= set(test.responses), name
     diagnostics = {"particles_on_plate", "settle_time", "clears_plate", "rolled", "frames", "particles"}
     assert not set(test.readings) & diagnostics and all(test.responses[r] != "count" for r in test.readings), name
+
+
+@pytest.mark.parametrize("name", TESTS)
+def test_a_lab_reduction_gives_readings_of_its_test_and_belongs_to_one_test(name):
+    """`dem-calib measure` finds a reduction's bench test by the test's `lab_reduction`;
+    its `lab_inputs` are readings of the test, and no other test claims the reduction."""
+    from dem_calib.measure import lab_bench
+    test = bench_test(name)
+    assert set(test.lab_inputs.values()) <= set(test.readings), name
+    assert not test.lab_inputs or test.lab_reduction, name
+    if test.lab_reduction:
+        assert lab_bench(test.lab_reduction) is test, name
+        others = [t.name for t in REGISTRY.values() if t.lab_reduction == test.lab_reduction]
+        assert others == [name], others

@@ -20,10 +20,13 @@ from .responses import lab, mohr_coulomb
 
 #: a reading's quantity, by the option's unit suffix
 _INPUT_QUANTITY = {"_deg": "angle", "_m": "length", "_s": "time"}
-#: the bench test a reduction's rows belong to, and the readings that are its responses
-_BENCH = {"slip": "incline_slip", "roll": "incline_roll", "collision": "collision"}
-_INPUT_RESPONSES = {"angle_deg": "slip_angle", "landing_distance_m": "landing_distance",
-                    "flight_time_s": "flight_time"}
+
+
+def lab_bench(reduction: str):
+    """The bench test whose measurements a `measure` reduction gives (its declaration
+    `lab_reduction`), or None."""
+    from .benchtests import REGISTRY
+    return next((t for t in REGISTRY.values() if t.lab_reduction == reduction), None)
 
 
 @dataclass(frozen=True)
@@ -48,18 +51,17 @@ class Reduction:
     def rows(self) -> list[dict]:
         """Measurement rows (test, response, value, std, n) for a campaign's CSV: the
         reduction's results and readings that are responses of the simulated bench test."""
-        from .benchtests import REGISTRY
-        bench = _BENCH.get(self.test)
+        bench = lab_bench(self.test)
         if bench is None:
             return []
-        responses = REGISTRY[bench].responses
+        responses = bench.responses
         table = dict(self.summary())
-        for name, response in _INPUT_RESPONSES.items():
+        for name, response in bench.lab_inputs.items():
             if name in self.inputs:
                 v = np.asarray(self.inputs[name], dtype=float)
                 table[response] = {"mean": float(v.mean()), "std": float(v.std(ddof=1)) if v.size > 1 else None,
                                    "n": int(v.size)}
-        return [{"test": bench, "response": k, "value": s["mean"], "std": s["std"], "n": s["n"]}
+        return [{"test": bench.name, "response": k, "value": s["mean"], "std": s["std"], "n": s["n"]}
                 for k, s in table.items() if k in responses]
 
     def as_dict(self) -> dict:
@@ -176,9 +178,9 @@ def collision(drop_height_m, landing_distance_m, plate_length_m, flight_time_s,
         "speed_ratio: |v_rebound| / |v_impact| (the study's coefficient); speeds in m/s",))
 
 
-#: the direct shear bench test, its response that a shear row measures, and the material
-#: its printed test blocks name (a placeholder)
-SHEAR_TEMPLATE, SHEAR_RESPONSE, SHEAR_MATERIAL = "direct_shear", "shear_strength", "soil"
+#: the direct shear test's response that a shear row measures, and the material its printed
+#: test blocks name (a placeholder)
+SHEAR_RESPONSE, SHEAR_MATERIAL = "shear_strength", "soil"
 
 
 @dataclass(frozen=True)
@@ -257,7 +259,7 @@ def shear(normal_stress_pa, shear_stress_pa, test_prefix: str = "shear") -> Shea
             single.append(name)
         rows.append({"test": name, "response": SHEAR_RESPONSE, "value": float(v.mean()), "std": std,
                      "n": int(v.size)})
-        tests[name] = {"template": SHEAR_TEMPLATE, "material": SHEAR_MATERIAL, "normal_stress": s}
+        tests[name] = {"template": lab_bench("shear").name, "material": SHEAR_MATERIAL, "normal_stress": s}
     notes = ["tau = c + sigma tan(phi) by ordinary least squares; se_phi by the delta method"]
     if single:
         notes.append(f"{', '.join(single)}: one row{' each' if len(single) > 1 else ''}, "

@@ -123,6 +123,11 @@ class BenchTest:
     #: its particle-particle contact is calibrated), "cohesion" (when its particle-particle
     #: cohesion is calibrated, with the measured pair's wall); None: never
     advise_library: ClassVar[Literal["pair", "itself", "cohesion"] | None] = None
+    #: the `dem-calib measure` reduction whose rows are this test's measurements ("slip",
+    #: "roll", "collision", "shear"), and its lab inputs that are this test's responses
+    #: beside the reduction's results (option -> response)
+    lab_reduction: ClassVar[str | None] = None
+    lab_inputs: ClassVar[dict[str, str]] = {}
     #: named settings over the defaults that build another kind of deck (a flake, a sheet),
     #: for a 1 mm material: the conformance suite renders each of them as it does the defaults
     deck_variants: ClassVar[dict[str, dict]] = {}

@@ -88,6 +88,8 @@ class Collision(BenchTest):
     """A particle dropped onto a 45-degree plate: restitution and the lab's landing readings."""
     name = "collision"
     advise_library = "itself"
+    lab_reduction = "collision"
+    lab_inputs = {"landing_distance_m": "landing_distance", "flight_time_s": "flight_time"}
     Settings = Settings
     deterministic = True
     deck_variants = flakes.DECK_VARIANTS

@@ -91,6 +91,7 @@ class DirectShear(LidTest):
     """The lower half of a split box shears a bed under a lid loaded at a normal stress."""
     name = "direct_shear"
     advise_library = "cohesion"
+    lab_reduction = "shear"
     Settings = Settings
     advise_variants = {"normal_stress": (0.5, 2.0)}
     responses = {"shear_strength": PA, "residual_shear_stress": PA, "normal_stress": PA, "stress_ratio": ONE,

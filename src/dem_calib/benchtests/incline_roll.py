@@ -95,6 +95,7 @@ def _flat_rolling_friction(t, x, z, vx, wy, r) -> float | None:
 class InclineRoll(BenchTest):
     """A ball rolled off a slope onto the flat: roll distance and rolling friction."""
     name = "incline_roll"
+    lab_reduction = "roll"
     Settings = Settings
     deterministic = True
     deck_variants = flakes.DECK_VARIANTS

@@ -73,6 +73,8 @@ class InclineSlip(BenchTest):
     """A raft on a tilting plate: the slip angle and static friction."""
     name = "incline_slip"
     advise_library = "itself"
+    lab_reduction = "slip"
+    lab_inputs = {"angle_deg": "slip_angle"}
     Settings = Settings
     deterministic = True
     deck_variants = flakes.DECK_VARIANTS

@@ -448,7 +448,8 @@ def _finish(doc: dict) -> None:
 
 def _run_levels(c, out: Path, jobs, executor, retry_failed: bool) -> dict:
     """Each moisture level in turn into out/levels/<name>/ (one shared run store), then
-    levels.csv and levels.pdf; exit 1 when any level failed or missed."""
+    levels.csv and levels.pdf; the --json document of every level, whose exit reasons
+    (prefixed by their level) make the command exit 1."""
     from .manifest import begin
     from .pipeline import level_folder
     from .progress import Progress

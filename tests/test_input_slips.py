@@ -96,6 +96,8 @@ CAMPAIGN_SLIPS = [
     ("readings in two units, each with a tolerance in its own", CAMPAIGN,
      [("n: 20}\n", "n: 20}\n  - {test: funnel, response: heap_height, value: 0.012, std: 0.001, n: 20, "
                    "tolerance: 0.0005}\n")], 0, ["ok ("]),
+    ("a std of 0", CAMPAIGN, [("std: 1.0, n: 20}", "std: 0, n: 20}")], 2,
+     ["campaign.yaml:15: measurements.0.std", "0 would make the reading exact", "leave std out"]),
     ("landing distance in mm", WALL_CAMPAIGN, [("value: 0.0098", "value: 98")], 2,
      ["campaign.yaml:17: measurements.0.value", "did you mean mm (0.098 m)?"]),
 ]

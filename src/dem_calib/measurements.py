@@ -8,7 +8,7 @@ import math
 from pathlib import Path
 from typing import Any
 
-from pydantic import ConfigDict, Field
+from pydantic import ConfigDict, Field, field_validator
 
 from .source import CampaignError, Strict, decode_text
 
@@ -33,6 +33,14 @@ class Measurement(Strict):
                                     "in the response's units (the stage's tolerance otherwise)")
     tolerance_percent: float | None = Field(default=None, gt=0, le=100, description="accepted |error| of its "
                                             "verification in percent of its value")
+
+    @field_validator("std")
+    @classmethod
+    def _not_exact(cls, v: float | None):
+        if v == 0:
+            raise ValueError("0 would make the reading exact and weigh the solve without limit: give the "
+                             "spread of its repeats, or leave std out (then 1 % of its value)")
+        return v
 
     @property
     def conditions(self) -> dict[str, Any]:

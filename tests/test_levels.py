@@ -131,7 +131,7 @@ def test_a_second_run_launches_nothing(levelled, monkeypatch):
                                                          "response: angel_of_repose, value: 40.0"),
      ["angel_of_repose", "levels.1.measurements.0"]),
     ("moisture as a percent", levels_text().replace("moisture: 0.12", "moisture: 12"),
-     ["levels.1.moisture", "less than or equal to 1"]),
+     ["levels.1.moisture", "did you mean 12 % (0.12)?"]),
 ])
 def test_a_broken_level_is_refused_at_its_line(tmp_path, what, text, words):
     path = write_campaign(tmp_path, text)

@@ -259,8 +259,16 @@ class Level(Strict):
     campaign is calibrated at each level in turn (`dem-calib run`, out/levels/<name>/),
     every level sharing one run store, so a level starts from the runs of those before."""
     name: str = Field(pattern=r"^[A-Za-z0-9_.-]+$")
-    moisture: float = Field(ge=0, le=1, description="water content, kg water per kg dry solids (0.09 for 9 %)")
+    moisture: float = Field(ge=0, description="water content, kg water per kg dry solids (0.09 for 9 %)")
     measurements: list[Measurement]
+
+    @field_validator("moisture")
+    @classmethod
+    def _a_fraction(cls, v: float):
+        if v > 1:
+            raise ValueError(f"{v:g} kg/kg is over 1: moisture is a fraction of the dry mass; "
+                             f"did you mean {v:g} % ({v / 100:g})?")
+        return v
 
 
 class Campaign(Strict):

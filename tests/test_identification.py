@@ -292,3 +292,19 @@ def test_pooled_seed_noise_and_model_error():
     runs = s.predict(point[None, :])[0] + 3.0 + rng.normal(0, 0.5, 8)
     assert model_error_std(s, [(point, runs)], 0.5) == pytest.approx(3.0, abs=0.5)
     assert model_error_std(s, [(point, s.predict(point[None, :])[0] + rng.normal(0, 0.5, 8))], 0.5) < 0.5
+
+
+def test_an_interval_piled_against_a_bound_is_cut_not_identified():
+    """Measured at 42.9 where the reading tops out at 43 (static friction 0.8), the family
+    piles against that bound: its interval is narrow but the range ends it, so it is
+    `cut_by_bound` 'high' and not identified; a parameter the measurement leaves free
+    keeps its percentiles in from the bounds and is not cut."""
+    from dem_calib.analysis.identification import cut_by_bound
+    rng = np.random.default_rng(4)
+    s = _fit(lambda x: 35 + 8 * x[:, 0] + 0.0 * x[:, 1], _design(seeds=2), 0.2, rng)
+    fam = family({"a": s}, {"a": (42.9, 0.3, 5)}, NAMES, LOWS, HIGHS, seed=1)
+    mu, mu_r = NAMES
+    assert fam.interval_95[mu][1] > 0.79 and fam.width_fraction[mu] < 0.2
+    assert fam.cut_by_bound[mu] == "high" and not fam.identified[mu]
+    assert fam.cut_by_bound[mu_r] is None and fam.to_dict()["parameters"][mu]["cut_by_bound"] == "high"
+    assert cut_by_bound(0.2, 0.5, 0.2, 0.8) == "low" and cut_by_bound(0.215, 0.785, 0.2, 0.8) is None

@@ -141,7 +141,8 @@ class Family:
     ``samples``: one row per draw, a column per parameter in actual units, ``<name>_coded``
     in coded units and ``log_prob``. ``interval_95`` (2.5 and 97.5 percentiles) and
     ``median`` are in actual units; ``identified[name]`` is whether the interval is
-    narrower than ``identified_fraction`` of the parameter's range (``width_fraction``).
+    narrower than ``identified_fraction`` of the parameter's range (``width_fraction``) and
+    not cut by one of its bounds (``cut_by_bound[name]``: 'low', 'high' or None).
     ``diagnostics``: walkers, steps, burn-in, thinning, seed, mean acceptance fraction and
     integrated autocorrelation time per parameter (steps; ``autocorr_reliable`` when the
     kept chain is longer than 50 times it).
@@ -159,6 +160,7 @@ class Family:
     measurements: dict[str, dict]
     diagnostics: dict = field(default_factory=dict)
     prior: str = PRIOR
+    cut_by_bound: dict[str, str | None] = field(default_factory=dict)
 
     @property
     def acceptance_fraction(self) -> float:
@@ -181,7 +183,7 @@ class Family:
         return plain({
             "parameters": {n: {"interval_95": list(self.interval_95[n]), "median": self.median[n],
                                "width_fraction": self.width_fraction[n],
-                               "identified": self.identified[n],
+                               "identified": self.identified[n], "cut_by_bound": self.cut_by_bound.get(n),
                                "range": [self.lows[i], self.highs[i]]}
                            for i, n in enumerate(self.names)},
             "identified_fraction": self.identified_fraction, "unidentified": self.unidentified,
@@ -312,6 +314,7 @@ def family(surfaces: dict[str, ResponseSurface], measurements: dict[str, tuple],
     samples["log_prob"] = lp
     lo, med, hi = np.percentile(actual, [2.5, 50, 97.5], axis=0)
     width = (hi - lo) / (highs - lows)
+    cut = {n: cut_by_bound(a, b, low, high) for n, a, b, low, high in zip(names, lo, hi, lows, highs)}
     diagnostics = {
         "sampler": "emcee EnsembleSampler, moves 0.8 DEMove + 0.2 DESnookerMove",
         "n_walkers": n_walkers, "n_steps": sampler.iteration, "burn": burn, "thin": thin, "seed": seed,
@@ -330,8 +333,21 @@ def family(surfaces: dict[str, ResponseSurface], measurements: dict[str, tuple],
         names=names, lows=lows, highs=highs, samples=samples,
         interval_95={n: (float(a), float(b)) for n, a, b in zip(names, lo, hi)},
         median=dict(zip(names, map(float, med))), width_fraction=dict(zip(names, map(float, width))),
-        identified={n: bool(w < identified_fraction) for n, w in zip(names, width)},
-        identified_fraction=identified_fraction, measurements=used, diagnostics=diagnostics)
+        identified={n: bool(w < identified_fraction and cut[n] is None) for n, w in zip(names, width)},
+        identified_fraction=identified_fraction, measurements=used, diagnostics=diagnostics, cut_by_bound=cut)
+
+
+#: an interval's end this close to its range's bound (fraction of the range) is cut by it
+CUT_FRACTION = 0.01
+
+
+def cut_by_bound(lo: float, hi: float, low: float, high: float) -> str | None:
+    """'low' or 'high' when the 95 % interval [lo, hi] ends at that bound of the range
+    [low, high]: 2.5 % of the family is piled in its outer 1 %, so the likelihood still
+    rises (or stays) there and the range, not the measurements, ends the interval; a
+    parameter the measurements leave free keeps its percentiles 2.5 % in from the bounds."""
+    margin = CUT_FRACTION * (high - low)
+    return "low" if lo - low < margin else ("high" if high - hi < margin else None)
 
 
 def pair_plot(fam: Family, chosen=None, truth=None):

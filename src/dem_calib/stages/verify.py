@@ -62,6 +62,7 @@ def identify(campaign, result: CampaignResult, progress, name: str, runs: pd.Dat
         return None
     progress.log(f"{name}: 95 % intervals " + "; ".join(
         f"{n} {lo:.3g}..{hi:.3g}" + ("" if fam.identified[n] else " (NOT identified)")
+        + (f" (cut by its {fam.cut_by_bound[n]} bound)" if fam.cut_by_bound.get(n) else "")
         for n, (lo, hi) in fam.interval_95.items()))
     return fam
 
@@ -78,7 +79,8 @@ def with_family(cal: dict, fam, campaign) -> dict:
         if n in fam.interval_95:
             lo, hi = fam.interval_95[n]
             entry = entry | {"interval_95": [float(lo), float(hi)], "median": float(fam.median[n]),
-                             "width_fraction": float(fam.width_fraction[n]), "identified": bool(fam.identified[n])}
+                             "width_fraction": float(fam.width_fraction[n]), "identified": bool(fam.identified[n]),
+                             "cut_by_bound": fam.cut_by_bound.get(n)}
             if n.endswith("rolling_friction"):
                 pair = n.rpartition(".")[0]
                 entry["interval_95_liggghts"] = [campaign.to_liggghts_rolling(pair, float(v)) for v in (lo, hi)]

@@ -44,3 +44,51 @@ def test_a_reading_across_the_valley_pins_it_and_one_along_it_does_not():
     assert along.width_after["mu"] > 0.8 * along.width_before["mu"]
     assert [a.test for a in rank([along, across])] == ["drum", "funnel"]
     assert across.to_dict()["conditions"] == {} and along.to_dict()["conditions"] == {"plate_radius": 0.02}
+
+
+def _sheet(n=6000, seed=2):
+    """A family thick in two directions (mu over [-1, 1], mu_r over [-0.5, 0.5]) and thin in
+    the third (e): one heap would leave such a sheet when it reads e alone."""
+    rng = np.random.default_rng(seed)
+    coded = np.column_stack([rng.uniform(-1, 1, n), rng.uniform(-0.5, 0.5, n), rng.normal(0, 0.02, n)])
+    actual = pd.DataFrame({"mu": 0.5 + 0.2 * coded[:, 0], "mu_r": 0.3 + 0.1 * coded[:, 1],
+                           "e": 0.5 + 0.1 * coded[:, 2]})
+    return coded, actual
+
+
+def _exact_widths(coded, actual, reading, noise, chosen):
+    """The widths the family keeps when the reading (exact) is measured at `chosen`."""
+    from dem_calib.analysis.advice import interval_widths
+    predicted = np.array([reading(p) for p in coded])
+    return interval_widths(actual, np.exp(-0.5 * ((predicted - reading(chosen)) / noise) ** 2))
+
+
+def test_a_reading_across_the_main_direction_is_seen():
+    """The family is thick in mu and mu_r: the points go out along both, not only along the
+    main direction, and a reading of mu_r alone (flat along the main direction) pins it, as
+    far as the exact reweighting does (within a factor 1.5)."""
+    coded, actual = _sheet()
+    pts, chosen = family_points(coded), np.zeros(3)
+    assert pts.shape == (4, 3)                           # 3 along mu, 1 out along mu_r, none along e
+    assert abs(pts[3, 1]) > 0.3 and abs(pts[3, 0]) < 0.2
+    reading = lambda p: 30 + 8 * p[1]
+    a = advise(coded, actual, chosen, {"test": "drum", "response": "dynamic_angle",
+                                       "runs": _runs(pts, reading, 0.3, seeds=3)}, pts)
+    exact = _exact_widths(coded, actual, reading, a.seed_std, chosen)
+    assert "mu_r" in a.pins and "mu" not in a.pins
+    assert exact["mu_r"] / 1.5 < a.width_after["mu_r"] < 1.5 * exact["mu_r"]
+    assert a.width_after["mu"] > 0.8 * a.width_before["mu"]
+
+
+def test_the_trends_own_error_keeps_the_promise_modest():
+    """A reading curved along the family (4 mu^2): the plane through 4 points cannot follow
+    it; its misfit and its few seeds widen what it promises, so it never promises a narrower
+    interval than the exact reading gives."""
+    coded, actual = _sheet()
+    pts, chosen = family_points(coded), np.zeros(3)
+    reading = lambda p: 30 + 2 * p[1] + 4 * p[0] ** 2
+    for seed in range(5):
+        a = advise(coded, actual, chosen, {"test": "drum", "response": "dynamic_angle",
+                                           "runs": _runs(pts, reading, 0.3, seeds=2, seed=seed)}, pts)
+        exact = _exact_widths(coded, actual, reading, a.seed_std, chosen)
+        assert all(a.width_after[n] > exact[n] / 1.5 for n in ("mu", "mu_r")), (seed, a.width_after, exact)

@@ -55,7 +55,7 @@ def test_advisor_ranks_the_heap_that_breaks_the_valley_first(tmp_path):
     assert "soil-soil.rolling_friction" in first["pins"]
     assert second["pins"] == [] and "n_particles" in advice["advice"]
     assert "soil-soil.restitution" in advice["unidentified"]
-    assert len(advice["family_points"]) == 3
+    assert len(advice["family_points"]) == 3 + 2      # along the main direction, 1 out along each other
     write_tables(result)
     assert write_report(result).stat().st_size > 0
     on_disk = json.loads((tmp_path / "out" / "advise.json").read_text())
@@ -78,6 +78,29 @@ def test_measuring_the_advised_heap_pins_the_rolling_friction(tmp_path):
     assert width(after[mu_r]) < width(before[mu_r]) / 3 and after[mu_r]["identified"] and not before[mu_r]["identified"]
     assert width(after[mu]) < 0.8 * width(before[mu])
     assert after["soil-soil.restitution"]["identified"] is False          # nothing sees it
+
+
+def test_the_joint_calibration_checks_the_advisors_promise(tmp_path):
+    """Advised, then measured in the same folder: calibration.json and page 1 put the widths
+    the advisor predicted beside those the joint calibration achieved, and a third run
+    (its advice now about something else) keeps the check."""
+    write_tables(_run(tmp_path, _text(MEASURED, advise=True)))
+    advised = json.loads((tmp_path / "out" / "advise.json").read_text())["candidates"][0]
+    result = _run(tmp_path, _text(MEASURED + SMALL, advise=True))
+    check, = result.calibration["advice_check"]
+    mu_r = "soil-soil.rolling_friction"
+    lo, hi = result.calibration["parameters"][mu_r]["interval_95"]
+    assert check["test"] == "funnel" and check["conditions"] == {"n_particles": 500} and check["rank"] == 1
+    assert check["width_after"][mu_r] == advised["width_after"][mu_r]
+    assert check["width_achieved"][mu_r] == pytest.approx(hi - lo)
+    assert check["ratio"][mu_r] == pytest.approx((hi - lo) / advised["width_after"][mu_r])
+    assert check["as_predicted"][mu_r] == (1 / 1.5 <= check["ratio"][mu_r] <= 1.5)
+    write_tables(result)
+    again = _run(tmp_path, _text(MEASURED + SMALL, advise=True)).calibration["advice_check"]
+    assert again == [check]
+    from dem_calib.report.closing import advice_sentences
+    line, = advice_sentences([check])
+    assert line.startswith("The advised funnel.angle_of_repose at {'n_particles': 500} (rank 1)") and mu_r in line
 
 
 def test_advise_command_on_a_folder_without_a_campaign(tmp_path):

@@ -476,7 +476,7 @@ def _run_and_report(c, out: Path, jobs, executor, retry_failed: bool = False) ->
     from .execution.dask import StoreNotShared
     from .pipeline import calibrate
     from .progress import Progress
-    from .report.closing import exit_reasons
+    from .report.closing import advice_sentences, exit_reasons
     from .report.numbers import fmt_pm
     from .benchtests import response_unit
     signal.signal(signal.SIGTERM, _interrupt)
@@ -505,6 +505,8 @@ def _run_and_report(c, out: Path, jobs, executor, retry_failed: bool = False) ->
         progress.log(f"loop: {result.loop.get('conclusion')}")
     if result.advice:
         progress.log(f"advice: {result.advice['advice']}")
+    for line in advice_sentences(cal.get("advice_check") or []):
+        progress.log(line)
     progress.log("wrote " + ", ".join(str(p) for p in written))
     failed = bool(result.failed or not cal.get("met", False))
     reasons = (exit_reasons(result) or ["calibration.json says met: false"]) if failed else []

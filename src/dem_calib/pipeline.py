@@ -32,7 +32,28 @@ def run_campaign(campaign: Campaign, out: Path, jobs: int | None = None, progres
             progress.log(f"{stage.name}: {why}")
             continue
         result = result.then(stage.run(runner, result))
+    check_advice(result)
     return result
+
+
+def check_advice(result: CampaignResult) -> None:
+    """calibration.json's `advice_check`: each candidate an earlier advise.json of this
+    folder proposed (or an earlier check held) that the campaign now measures, with the
+    widths it predicted against those achieved (`analysis.advice.check_promises`)."""
+    from .analysis.advice import check_promises
+    from .execution.store import read_json
+    from .measurements import case_of
+    cal, c = result.calibration, result.campaign
+    if not cal.get("parameters"):
+        return
+    advised = [*(read_json(result.out / "calibration.json") or {}).get("advice_check", []),
+               *(read_json(result.out / "advise.json") or {}).get("candidates", [])]
+    measured = [{"test": m.test, "template": c.tests[m.test].template, "material": c.tests[m.test].material,
+                 "wall": c.tests[m.test].wall, "response": m.response, "conditions": dict(case_of(m)[1])}
+                for m in c.measurements]
+    checks = check_promises(advised, measured, cal["parameters"])
+    if checks:
+        cal["advice_check"] = checks
 
 
 def calibrate(campaign: Campaign, out: Path, jobs: int | None = None, progress: Progress | None = None,

@@ -219,7 +219,11 @@ class AdviseStage(StageConfig):
                                                "measured, every unmeasured response of the measured cases, and "
                                                "the library's drum and discharge tests for the measured pair")
     seeds: int = Field(default=2, ge=2, le=10, description="seed replicates per candidate and point")
-    points: int = Field(default=3, ge=2, le=7, description="points along the family")
+    lab_repeats: int | None = Field(default=None, ge=1, le=100, description="the lab's repeats of a candidate "
+                                    "reading, whose mean the widths are predicted for (default: the median n of "
+                                    "the campaign's measurements, 1 where none is given)")
+    points: int = Field(default=3, ge=2, le=7, description="points along the family's main direction "
+                        "(and one more out along each other direction it is thick in)")
 
     def check(self, earlier, n_parameters, active):
         if not any(s.kind == "verify" for s in earlier):

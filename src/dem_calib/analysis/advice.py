@@ -1,18 +1,20 @@
-"""Which measurement to add: candidate measurements simulated at points spread along the
-family of parameter sets that fit the measurements so far, ranked by how far they move
-along it against their seed noise, and by how much they would narrow each parameter's
-95 % interval if the lab measured them.
+"""Which measurement to add: candidate measurements simulated at members of the family of
+parameter sets that fit the measurements so far, ranked by how far they move across it
+against their seed noise, and by how much they would narrow each parameter's 95 %
+interval if the lab measured them.
 
-The family is a sample (coded units) of the posterior on the surrogate. Its main extent
-is its first principal direction; the points are quantiles along it. A candidate's
-reading is taken as its straight-line trend along that direction (fitted to the points'
-means: a few seeds at a few points are noisy, and a line through them does not chase the
-noise), so every sample of the family gets a predicted reading; measuring the candidate
-then reweights the family by the likelihood of that reading at the chosen point
-(importance weights), and the weighted intervals are what the measurement would leave.
-Off the main direction the candidate's sensitivity is not simulated: `width_after` is
-what it would leave of the family's main extent, an optimistic bound where the family is
-thick in another direction.
+The family is a sample (coded units) of the posterior on the surrogate. The candidates are
+simulated at quantiles along its main (first principal) direction and at one member out
+along each further direction in which the family is thick, so a family thick in two
+directions is seen in both. A candidate's reading is its linear trend over those points
+(weighted least squares on the points' means: a few seeds at a few points are noisy, and a
+plane through them does not chase the noise); every sample of the family gets a predicted
+reading, with the trend's own uncertainty (its seed noise through the fit, and its misfit
+beyond the seeds where the points over-determine it). Measuring the candidate at the chosen
+point (the mean of the lab's repeats) then reweights the family by the likelihood of that
+reading, the trend's uncertainty added to the mean's noise (importance weights), and the
+weighted intervals are what the measurement would leave. In a direction the points do not span (a family thin there) the
+candidate is taken as flat: it narrows nothing there.
 """
 
 from __future__ import annotations
@@ -24,22 +26,75 @@ import pandas as pd
 
 #: quantiles along the family's main direction at which candidates are simulated
 POINT_QUANTILES = (0.05, 0.5, 0.95)
+#: a further principal direction gets a point when its spread is this fraction of the main one's
+THICK = 0.1
+#: the quantile along such a direction at which its point lies
+ACROSS = 0.9
 
 
-def main_direction(coded: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(centre, unit vector) of the first principal direction of coded samples (n, k)."""
+def principal_axes(coded: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(centre, unit vectors (k, k) one per row, spread (sd) along each) of coded samples
+    (n, k), the first the main direction, each signed so its largest component is positive."""
     centre = coded.mean(axis=0)
-    _, _, vt = np.linalg.svd(coded - centre, full_matrices=False)
-    v = vt[0]
-    return centre, v * np.sign(v[np.argmax(np.abs(v))])
+    _, s, vt = np.linalg.svd(coded - centre, full_matrices=False)
+    signs = np.sign(vt[np.arange(len(vt)), np.argmax(np.abs(vt), axis=1)])
+    return centre, vt * signs[:, None], s / np.sqrt(max(len(coded) - 1, 1))
 
 
 def family_points(coded: np.ndarray, quantiles=POINT_QUANTILES) -> np.ndarray:
-    """Members of the family at the given quantiles of its main direction (coded, one row
-    per quantile): actual samples, so each point fits the measurements."""
-    centre, v = main_direction(coded)
-    t = (coded - centre) @ v
-    return np.array([coded[np.argmin(np.abs(t - np.quantile(t, q)))] for q in quantiles])
+    """Members of the family (coded, one row each): the samples nearest the given quantiles
+    of its main direction on that axis, then the one nearest the `ACROSS` quantile of each
+    further direction whose spread is at least `THICK` of the main one's. Actual samples, so
+    each point fits the measurements."""
+    centre, axes, spread = principal_axes(coded)
+    t = (coded - centre) @ axes.T
+    nearest = lambda j, q: coded[np.argmin(((t - np.eye(len(axes))[j] * np.quantile(t[:, j], q)) ** 2).sum(axis=1))]
+    rows = [nearest(0, q) for q in quantiles]
+    rows += [nearest(j, ACROSS) for j in range(1, len(axes)) if spread[0] > 0 and spread[j] >= THICK * spread[0]]
+    return np.array(rows)
+
+
+@dataclass(frozen=True)
+class Trend:
+    """A reading's linear trend over the family: reading = intercept + (x - origin) @ slope
+    (coded x); `cov` the covariance of `slope`, `misfit_var` the variance of one reading
+    about the plane beyond its seed noise."""
+    origin: np.ndarray
+    intercept: float
+    slope: np.ndarray
+    cov: np.ndarray
+    misfit_var: float
+
+    def at(self, x: np.ndarray) -> np.ndarray:
+        return self.intercept + (np.atleast_2d(x) - self.origin) @ self.slope
+
+    def difference_var(self, x: np.ndarray, chosen: np.ndarray) -> np.ndarray:
+        """Variance of the trend's difference between samples `x` (n, k) and `chosen`."""
+        d = np.atleast_2d(x) - chosen
+        return np.einsum("ij,jk,ik->i", d, self.cov, d)
+
+
+def fit_trend(points: np.ndarray, means: np.ndarray, counts: np.ndarray, seed_var: float) -> Trend:
+    """The weighted least-squares plane through the points' mean readings (weights: their
+    seed counts) in the directions the points span; flat in the others."""
+    ok = np.isfinite(means) & (counts > 0)
+    p, y, w = points[ok], means[ok], counts[ok].astype(float)
+    origin = np.average(p, axis=0, weights=w)
+    _, s, vt = np.linalg.svd(p - origin, full_matrices=False)
+    basis = vt[s > 0.03 * s[0]] if len(s) and s[0] > 0 else vt[:0]     # (d, k) the spanned directions
+    z = (p - origin) @ basis.T
+    x = np.column_stack([np.ones(len(y)), z])
+    sw = np.sqrt(w)
+    beta, *_ = np.linalg.lstsq(x * sw[:, None], y * sw, rcond=None)
+    dof = len(y) - x.shape[1]
+    per_reading = seed_var
+    misfit = 0.0
+    if dof > 0:
+        scatter = float((w * (y - x @ beta) ** 2).sum() / dof)     # one reading's variance about the plane
+        misfit = max(scatter - seed_var, 0.0)
+        per_reading = max(scatter, seed_var)
+    cov_z = per_reading * np.linalg.pinv(x.T @ (x * w[:, None]))[1:, 1:]
+    return Trend(origin, float(beta[0]), basis.T @ beta[1:], basis.T @ cov_z @ basis, misfit)
 
 
 @dataclass(frozen=True)
@@ -66,7 +121,8 @@ class Advice:
                 "width_after": {k: r(v) for k, v in self.width_after.items()}}
 
 
-def _interval_widths(actual: pd.DataFrame, weights: np.ndarray | None = None) -> dict[str, float]:
+def interval_widths(actual: pd.DataFrame, weights: np.ndarray | None = None) -> dict[str, float]:
+    """Width of each column's (weighted) central 95 % interval."""
     out = {}
     for name in actual.columns:
         x = actual[name].to_numpy()
@@ -81,28 +137,33 @@ def _interval_widths(actual: pd.DataFrame, weights: np.ndarray | None = None) ->
 
 
 def advise(coded: np.ndarray, actual: pd.DataFrame, chosen: np.ndarray, candidate: dict,
-           points: np.ndarray, pin_fraction: float = 0.5) -> Advice:
+           points: np.ndarray, pin_fraction: float = 0.5, repeats: int = 1) -> Advice:
     """Rank one candidate. `coded` (n, k) and `actual` (n columns) are the family's
     samples; `chosen` the calibrated point (coded); `points` the coded points the candidate
     was simulated at; `candidate` holds `test`, `response`, `conditions` and `runs`, the
-    simulated readings per point (a list of arrays, seed replicates)."""
+    simulated readings per point (a list of arrays, seed replicates); `repeats` the lab's
+    repeats of the reading (its mean's noise is the seed noise over their root)."""
     runs = [np.asarray(r, dtype=float) for r in candidate["runs"]]
     runs = [r[np.isfinite(r)] for r in runs]
     means = np.array([r.mean() if len(r) else np.nan for r in runs])
+    counts = np.array([len(r) for r in runs])
     dof = sum(max(len(r) - 1, 0) for r in runs)
     pooled = np.sqrt(sum(((r - r.mean()) ** 2).sum() for r in runs if len(r) > 1) / dof) if dof else np.nan
     ok = np.isfinite(means)
     # a deterministic reading has no seed noise: its span counts against a 1 % floor
     noise = max(float(pooled) if np.isfinite(pooled) else 0.0, 0.01 * float(np.nanmean(np.abs(means)) or 1.0))
-    before = _interval_widths(actual)
-    centre, v = main_direction(coded)
-    t_points, t_samples = (points - centre) @ v, (coded - centre) @ v
-    slope, intercept = np.polyfit(t_points[ok], means[ok], 1) if ok.sum() > 1 else (0.0, float(np.nanmean(means)))
-    span = abs(slope) * float(np.ptp(t_points[ok])) if ok.sum() > 1 else 0.0
-    predicted = intercept + slope * t_samples
-    at_chosen = float(intercept + slope * ((chosen - centre) @ v))
-    weights = np.exp(-0.5 * ((predicted - at_chosen) / noise) ** 2)
-    after = _interval_widths(actual, weights) if weights.sum() > 0 else before
+    before = interval_widths(actual)
+    if ok.sum() < 2:
+        return Advice(candidate["test"], candidate["response"], dict(candidate.get("conditions", {})),
+                      [float(m) for m in means], noise, 0.0, before, before, [])
+    # the trend's uncertainty is the simulation's own scatter (none for a deterministic
+    # reading), not the floor the lab's reading gets
+    trend = fit_trend(points, means, counts, float(pooled) ** 2 if np.isfinite(pooled) else 0.0)
+    span = float(np.ptp(trend.at(points[ok])))
+    difference = trend.at(coded) - trend.at(chosen)
+    var = noise ** 2 / repeats + trend.misfit_var + trend.difference_var(coded, chosen)
+    weights = np.exp(-0.5 * difference ** 2 / var) / np.sqrt(var)
+    after = interval_widths(actual, weights) if weights.sum() > 0 else before
     pins = [n for n in before if before[n] > 0 and after[n] < pin_fraction * before[n]]
     return Advice(candidate["test"], candidate["response"], dict(candidate.get("conditions", {})),
                   [float(m) for m in means], noise, span / noise, before, after, pins)
@@ -112,3 +173,36 @@ def rank(advice: list[Advice]) -> list[Advice]:
     """Most informative first: the largest summed relative narrowing, then the span."""
     gain = lambda a: sum(1.0 - a.width_after[n] / a.width_before[n] for n in a.width_before if a.width_before[n] > 0)
     return sorted(advice, key=lambda a: (-round(gain(a), 3), -a.z_span))
+
+
+#: an advised narrowing counts as kept when the achieved width is within this factor of it
+PROMISE_FACTOR = 1.5
+
+_KEY = ("template", "material", "wall", "response")
+
+
+def _same_case(a: dict, b: dict) -> bool:
+    return all(a.get(k) == b.get(k) for k in _KEY) and dict(a.get("conditions") or {}) == dict(b.get("conditions") or {})
+
+
+def check_promises(advised: list[dict], measured: list[dict], parameters: dict) -> list[dict]:
+    """The advised candidates that are now measured, each with the 95 % interval widths it
+    predicted (`width_after`) beside those the joint calibration achieved, their ratio and
+    whether the prediction held within `PROMISE_FACTOR`. `advised`: candidates of an
+    earlier advise.json (or rows of an earlier check: their prediction stays); `measured`:
+    the campaign's measurements as {test, template, material, wall, response, conditions};
+    `parameters`: calibration.json's, with `interval_95`."""
+    rows, seen = [], []
+    for cand in advised:
+        hit = next((m for m in measured if _same_case(cand, m)), None)
+        if hit is None or any(_same_case(cand, s) for s in seen):
+            continue
+        seen.append(cand)
+        achieved = {n: float(p["interval_95"][1] - p["interval_95"][0]) for n, p in parameters.items()
+                    if p.get("interval_95") and n in cand.get("width_after", {})}
+        ratio = {n: w / cand["width_after"][n] if cand["width_after"][n] > 0 else float("inf")
+                 for n, w in achieved.items()}
+        rows.append({k: cand.get(k) for k in (*_KEY, "conditions", "rank", "width_before", "width_after")}
+                    | {"test": hit["test"], "width_achieved": achieved, "ratio": ratio,
+                       "as_predicted": {n: bool(1 / PROMISE_FACTOR <= r <= PROMISE_FACTOR) for n, r in ratio.items()}})
+    return rows

@@ -1,10 +1,12 @@
 """Why a campaign ends with exit 1: its failed runs and its unmet measurements, each said
-in a sentence, so a batch log's last lines explain the status."""
+in a sentence, so a batch log's last lines explain the status; and whether the advisor's
+promise held for a measurement it advised."""
 
 from __future__ import annotations
 
 from collections import Counter
 
+from ..analysis.advice import PROMISE_FACTOR
 from ..benchtests import response_unit
 from ..execution.launcher import TRANSIENT_FAILURES
 from .numbers import fmt, fmt_difference, fmt_pm, unit_of
@@ -59,4 +61,21 @@ def met_findings(campaign, cal: dict) -> list[tuple[bool, str]]:
             name = f["parameter"]
             out.append((False, f"{name} is on the {f['bound']} bound of its range ({fmt(f['value'], unit_of(name))}): "
                                "the range may be too narrow, and its interval is cut by it (widen the range)"))
+    return out
+
+
+def advice_sentences(checks: list[dict]) -> list[str]:
+    """Per advised measurement now measured: per parameter the width the advisor predicted
+    and the width achieved (calibration.json's `advice_check`)."""
+    def word(ratio: float) -> str:
+        return "as predicted" if 1 / PROMISE_FACTOR <= ratio <= PROMISE_FACTOR else \
+            ("narrower than predicted" if ratio < 1 else "NOT as narrow as predicted")
+    out = []
+    for ch in checks:
+        parts = [f"{n} {fmt(ch['width_before'][n], unit_of(n))} -> {fmt(ch['width_after'][n], unit_of(n))} "
+                 f"predicted, {fmt(w, unit_of(n))} achieved ({word(ch['ratio'][n])})"
+                 for n, w in ch["width_achieved"].items() if n in ch.get("width_before", {})]
+        where = f" at {ch['conditions']}" if ch.get("conditions") else ""
+        out.append(f"The advised {ch['test']}.{ch['response']}{where} (rank {ch.get('rank')}), widths of the 95 % "
+                   f"intervals: " + "; ".join(parts) + f" (within a factor {PROMISE_FACTOR:g} counts as predicted).")
     return out

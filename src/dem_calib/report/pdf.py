@@ -25,7 +25,7 @@ from .verification_plot import verification_plot  # noqa: E402
 from .surface_plots import (contour_plot, normal_probability_plot, pareto_chart,  # noqa: E402
                             predicted_vs_actual, residuals_vs_run_order, surface_3d_plot)
 
-from .closing import met_findings  # noqa: E402
+from .closing import advice_sentences, met_findings  # noqa: E402
 from .layout import A4, Book, Sheet  # noqa: E402
 from .numbers import (PROPERTY_SYMBOLS, fmt, fmt_difference, fmt_interval, fmt_p, fmt_pm, fmt_stat,  # noqa: E402
                       missing, significant, unit_of)
@@ -226,6 +226,8 @@ def _parameter_table(sheet: Sheet, c, cal: dict, edem: bool) -> None:
             status = "held (screened out)" if p.get("screened_out") else "held: no interval"
         else:
             status = "identified" if p.get("identified", True) else "NOT identified"
+            if p.get("cut_by_bound"):
+                status += f", cut by the {'upper' if p['cut_by_bound'] == 'high' else 'lower'} bound: widen the range"
         lo_hi = factors.get(n)
         row = [pair, prop.replace("_", " "), "-" if unit == "1" else unit, fmt(p["value"], unit)]
         if edem:
@@ -335,6 +337,7 @@ def _solution_sentences(sheet: Sheet, c, cal: dict) -> None:
     if spans:
         lines.append("Many parameter sets predict the target, not one: over that set " + "; ".join(spans)
                      + " (calibration.json, solution_set).")
+    lines += advice_sentences(cal.get("advice_check") or [])
     for line in lines:
         sheet.para(line, size=7.5)
 

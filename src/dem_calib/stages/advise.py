@@ -7,8 +7,9 @@ their bench tests propose (another tube, lift speed, drum speed, orifice), and t
 library's tests each bench test declares for (`BenchTest.advise_library`): the drum and
 the discharge for the measured particle-wall pair, the slip and the drop on a plate of the
 particle material itself when its particle-particle contact is calibrated, the shear box
-when its cohesion is; or the campaign's own list) are simulated at points
-spread along the family of the verified calibration, with a few seeds each, and ranked.
+when its cohesion is; or the campaign's own list) are simulated at members of the family
+of the verified calibration (along its main direction and out along each other direction
+it is thick in), with a few seeds each, and ranked.
 """
 
 from __future__ import annotations
@@ -114,6 +115,7 @@ class Advise(Stage):
         params = before.calibration["parameters"]
         chosen = np.array([params[n]["coded"] for n in space.names], dtype=float)
         actual = fam.samples[list(space.names)]
+        repeats = cfg.lab_repeats or int(np.median([m.n or 1 for m in campaign.measurements]))
         ranked = []
         for case, responses in cases:
             label = case_label(case)
@@ -124,12 +126,15 @@ class Advise(Stage):
                     continue
                 per_point = [done[done.point == i][col].dropna().to_numpy() for i in range(len(points))]
                 ranked.append(advise(coded, actual, chosen, {"test": case[0], "response": response,
-                                                             "conditions": dict(case[1]), "runs": per_point}, points))
+                                                             "conditions": dict(case[1]), "runs": per_point},
+                                     points, repeats=repeats))
         ranked = rank(ranked)
         advice = {"family_points": [{n: round(float(x), 6) for n, x in v.items() if n in space.names} for v in values],
+                  "lab_repeats": repeats,
                   "unidentified": list(before.calibration.get("unidentified", [])),
-                  "candidates": [a.to_dict() | {"rank": i + 1,
-                                                "template": extended.tests[a.test].template}
+                  "candidates": [a.to_dict() | {"rank": i + 1, "template": extended.tests[a.test].template,
+                                                "material": extended.tests[a.test].material,
+                                                "wall": extended.tests[a.test].wall}
                                  for i, a in enumerate(ranked)],
                   "advice": sentence(ranked, before.calibration.get("unidentified", []),
                                      {n: f"the {t.template} test of {t.material} on {t.wall}" for n, t in extra.items()})}

@@ -109,17 +109,23 @@ class GaussianProcessSurface:
                 "warnings": list(self.warnings)}
 
 
-def _kernel(k: int):
+#: the white noise of a deterministic reading's surrogate (every seed gives the same run)
+DETERMINISTIC_NOISE_BOUNDS = (1e-10, 1e-4)
+
+
+def _kernel(k: int, noise_bounds=NOISE_BOUNDS):
     """Linear trend + anisotropic squared exponential + white noise (y standardised)."""
     from sklearn.gaussian_process.kernels import RBF, ConstantKernel, DotProduct, WhiteKernel
 
     return (ConstantKernel(0.5, (1e-3, 1e2)) * DotProduct(1.0, (1e-2, 1e2))
             + ConstantKernel(0.5, (1e-3, 1e2)) * RBF(np.ones(k), LENGTH_SCALE_BOUNDS)
-            + WhiteKernel(0.05, NOISE_BOUNDS))
+            + WhiteKernel(min(0.05, noise_bounds[1]), noise_bounds))
 
 
-def fit_gaussian_process(coded, y, names, seed: int = 0, restarts: int = 5) -> GaussianProcessSurface:
-    """Fit the surrogate to runs at coded points (n x k, columns in `names` order)."""
+def fit_gaussian_process(coded, y, names, seed: int = 0, restarts: int = 5,
+                         deterministic: bool = False) -> GaussianProcessSurface:
+    """Fit the surrogate to runs at coded points (n x k, columns in `names` order); a
+    `deterministic` reading's white noise is held near zero (it interpolates its runs)."""
     import warnings as warnings_module
 
     from sklearn.exceptions import ConvergenceWarning
@@ -132,7 +138,8 @@ def fit_gaussian_process(coded, y, names, seed: int = 0, restarts: int = 5) -> G
     if len(y) < 2:
         raise ValueError("a Gaussian process needs at least 2 runs")
     k = len(names)
-    kernel = _kernel(k)
+    bounds = DETERMINISTIC_NOISE_BOUNDS if deterministic else NOISE_BOUNDS
+    kernel = _kernel(k, bounds)
     gp = GaussianProcessRegressor(kernel, normalize_y=False, n_restarts_optimizer=restarts,
                                   random_state=seed)
     y_mean, scale = float(np.mean(y)), float(np.std(y)) or 1.0
@@ -143,10 +150,10 @@ def fit_gaussian_process(coded, y, names, seed: int = 0, restarts: int = 5) -> G
     noise = float(np.sqrt(fitted.k2.noise_level)) * scale
     lengths = dict(zip(names, np.atleast_1d(_lengths(fitted)).astype(float).tolist()))
     warnings = []
-    if fitted.k2.noise_level <= NOISE_BOUNDS[0] * 1.01:
+    if fitted.k2.noise_level <= NOISE_BOUNDS[0] * 1.01 and not deterministic:
         warnings.append("GP noise at its lower bound: the runs show almost no seed scatter; "
                         "replicates would tell")
-    if fitted.k2.noise_level >= NOISE_BOUNDS[1] * 0.99:
+    if fitted.k2.noise_level >= bounds[1] * 0.99 and not deterministic:
         warnings.append("GP noise at its upper bound: the response looks like noise over this "
                         "range (no factor effect above the seed scatter)")
     return GaussianProcessSurface(names, pd.DataFrame(x, columns=names), y, gp, y_mean, scale, str(fitted),

@@ -44,8 +44,9 @@ class AscentResult(StageResult):
 
 @dataclass(frozen=True)
 class DesignResult(StageResult):
-    surfaces: dict = field(default_factory=dict)   # (stage, case, response) -> ResponseSurface
+    surfaces: dict = field(default_factory=dict)   # (stage, case, response) -> ResponseSurface or GP
     solution: object = None                        # TargetSolution, None if no surface was fitted
+    polynomials: dict = field(default_factory=dict)   # where a GP is the surrogate: its polynomial, for the ANOVA
 
 
 @dataclass(frozen=True)
@@ -114,9 +115,9 @@ class CampaignResult:
 
     @property
     def polynomials(self) -> dict:
-        """Polynomial surfaces fitted beside a sequential stage's Gaussian processes, for
-        their ANOVA: (stage, case, response) -> ResponseSurface."""
-        return {k: s for r in self.stages for k, s in getattr(r, "polynomials", {}).items()}
+        """Polynomial surfaces fitted beside a stage's Gaussian processes, for their ANOVA:
+        (stage, case, response) -> ResponseSurface."""
+        return {k: s for r in self._of(DesignResult) for k, s in r.polynomials.items()}
 
     @property
     def screening(self) -> dict:

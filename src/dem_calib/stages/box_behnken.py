@@ -1,11 +1,12 @@
 """Box-Behnken: the quadratic design around the region the earlier stages left, a
-response surface per measured response, and the solution for the measurements."""
+response surface per measured response (a Gaussian process for a deterministic reading
+the quadratic cannot follow), and the solution for the measurements."""
 
 from __future__ import annotations
 
 from ..doe.box_behnken import box_behnken
 from .base import CampaignResult, DesignResult, Stage
-from .common import design_runs, fit_stage, solve
+from .common import design_runs, fit_stage, interpolate_deterministic, solve
 
 
 class BoxBehnken(Stage):
@@ -20,6 +21,7 @@ class BoxBehnken(Stage):
         coded, _ = self.preview(space)
         points = design_runs(coded, space, self.config.replicates)
         runs = runner.run(self.name, points, list(range(len(points))), space)
-        surfaces = fit_stage(runs, runner.campaign, self.name, space)
+        surfaces, polynomials = interpolate_deterministic(fit_stage(runs, runner.campaign, self.name, space), runs,
+                                                          runner.campaign, self.name, space, runner.progress)
         solution = solve(surfaces, runner.campaign, self.name, space, runner.progress)
-        return DesignResult(self.name, runs, space, surfaces, solution)
+        return DesignResult(self.name, runs, space, surfaces, solution, polynomials)

@@ -1,11 +1,13 @@
 """What the design stages share: design tables with seed replicates, the runs of a
-target, target labels, scales and tolerances, the stage's surfaces and their solution."""
+target, target labels, scales and tolerances, the stage's surfaces (a deterministic reading's
+Gaussian process where its polynomial does not fit) and their solution."""
 
 from __future__ import annotations
 
 import numpy as np
 import pandas as pd
 
+from ..analysis.gaussian_process import fit_gaussian_process
 from ..analysis.response_surface import fit_response_surface, mark_deterministic
 from ..analysis.target import solve_target, solve_targets
 from ..benchtests import bench_test
@@ -63,6 +65,32 @@ def fit_stage(runs: pd.DataFrame, campaign, stage: str, space: FactorSpace, mode
             mark_deterministic(surface, m.test)
         surfaces[(stage, case_label(case_of(m)), m.response)] = surface
     return surfaces
+
+
+def interpolate_deterministic(surfaces: dict, runs: pd.DataFrame, campaign, stage: str, space: FactorSpace,
+                              progress) -> tuple[dict, dict]:
+    """(surfaces to solve on, polynomials kept for their ANOVA): a deterministic reading
+    (every seed the same run) whose polynomial misses its own runs by more than the
+    reading's scale is solved on a Gaussian process of the same runs, which interpolates
+    them; a quadratic's bias would otherwise be solved for as if it were the reading."""
+    out, polynomials = dict(surfaces), {}
+    for m in calibration_targets(campaign):
+        key = (stage, case_label(case_of(m)), m.response)
+        poly = surfaces.get(key)
+        if poly is None or not bench_test(campaign.tests[m.test].template).deterministic \
+                or poly.std_dev <= target_scale(m):
+            continue
+        cols = [f"{n}_coded" for n in space.names]
+        ok = target_runs(runs, stage, m).groupby(cols, as_index=False)[f"resp_{m.response}"].mean()  # seeds: one run
+        said = (f"{target_label(m)}: its {poly.model} surface misses its own runs by {poly.std_dev:.3g} "
+                f"(residual sd), more than the reading's scale {target_scale(m):.3g}; solved on a Gaussian "
+                "process of the same runs, which passes through them")
+        out[key] = fit_gaussian_process(ok[cols].to_numpy(),
+                                        ok[f"resp_{m.response}"].to_numpy(), list(space.names), deterministic=True)
+        out[key].warnings.append(said)
+        polynomials[key] = poly
+        progress.log(f"{stage}: {said}")
+    return out, polynomials
 
 
 def solve(surfaces: dict, campaign, stage: str, space: FactorSpace, progress):

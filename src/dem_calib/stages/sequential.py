@@ -53,7 +53,6 @@ MIN_RUNS = 3
 class SequentialResult(DesignResult):
     history: pd.DataFrame | None = None    # one row per batch: what was run and why
     warm_start: int = 0                    # finished runs taken from the store
-    polynomials: dict = dataclasses.field(default_factory=dict)   # for the ANOVA only, see `result`
 
 
 class Sequential(Stage):

@@ -297,7 +297,7 @@ def test_loop_recalibrates_with_the_missing_cohesion(tmp_path):
     assert after["soil-soil.restitution"] == loop["parameters_before"]["soil-soil.restitution"]   # held
     assert loop["findings"] == [] and "bound" not in loop["conclusion"]       # 40,000 inside 0..60,000
     intervals = recal["intervals"]      # the seed noise the loop's replicates show widens no parameter to its range
-    assert intervals["soil-soil.cohesion"]["identified"]
+    assert intervals["soil-soil.cohesion"]["identified"] and intervals["soil-soil.cohesion"]["cut_by_bound"] is None
     assert loop["misfit_after"]["p"] > 0.05
     assert loop["error_after"]["rms_percent"] < 0.3 * loop["error_before"]["rms_percent"]
     write_report(result)

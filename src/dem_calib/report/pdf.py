@@ -213,6 +213,12 @@ def _answer_page(book: Book, result) -> None:
     sheet.close()
 
 
+def _cut(p: dict) -> str:
+    """', cut by the upper bound: widen the range' for an interval its range ends."""
+    bound = {"high": "upper", "low": "lower"}.get(p.get("cut_by_bound"))
+    return f", cut by the {bound} bound: widen the range" if bound else ""
+
+
 def _parameter_table(sheet: Sheet, c, cal: dict, edem: bool) -> None:
     sheet.heading("Calibrated parameters")
     factors = cal.get("space", {}).get("factors", {})
@@ -225,9 +231,7 @@ def _parameter_table(sheet: Sheet, c, cal: dict, edem: bool) -> None:
         if p.get("screened_out") or p.get("held"):
             status = "held (screened out)" if p.get("screened_out") else "held: no interval"
         else:
-            status = "identified" if p.get("identified", True) else "NOT identified"
-            if p.get("cut_by_bound"):
-                status += f", cut by the {'upper' if p['cut_by_bound'] == 'high' else 'lower'} bound: widen the range"
+            status = ("identified" if p.get("identified", True) else "NOT identified") + _cut(p)
         lo_hi = factors.get(n)
         row = [pair, prop.replace("_", " "), "-" if unit == "1" else unit, fmt(p["value"], unit)]
         if edem:
@@ -523,6 +527,11 @@ def _loop_pages(book: Book, loop: dict) -> None:
         return fmt(v, unit_of(k), True) if isinstance(v, (int, float)) and not isinstance(v, bool) else str(v)
     lines += [f"  {k:30s} {value(k, loop['parameters_before'][k]) if k in loop['parameters_before'] else '-'} -> "
               f"{value(k, v)}" for k, v in loop["parameters_after"].items()]
+    intervals = (recal or {}).get("intervals") or {}
+    if intervals:
+        lines += ["", "95 % intervals after (the extended model's family):"]
+        lines += [f"  {k:30s} {fmt_interval(p['interval_95'], unit_of(k))}  "
+                  + ("identified" if p["identified"] else "NOT identified") + _cut(p) for k, p in intervals.items()]
     for when in ("before", "after"):
         e = loop[f"error_{when}"]
         lines += ["", f"error {when}: RMS {e['rms_percent']:.2f}% (scaled {e['rms_z']:.2f}) on the calibration set"

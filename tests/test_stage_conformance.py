@@ -13,7 +13,7 @@ from dem_calib.config import load_campaign
 from dem_calib.execution.local import LocalExecutor
 from dem_calib.pipeline import run_campaign
 from dem_calib.progress import Progress
-from dem_calib.schema import Stage as StageConfigUnion
+from dem_calib.schema import STAGE_KINDS, Stage as StageConfigUnion
 from dem_calib.space import FactorSpace
 from dem_calib.stages import REGISTRY, CampaignResult, stages_of
 from dem_calib.stages.base import StageResult
@@ -22,10 +22,20 @@ from campaign_text import CAMPAIGN, write_campaign
 from fake_liggghts import FakeLauncher, fake_liggghts_run
 
 KINDS = sorted(REGISTRY)
-#: the shortest stage list that ends in each kind (what it needs before it)
-NEEDS = {"plackett_burman": [], "steepest_ascent": ["plackett_burman"], "box_behnken": [], "central_composite": [],
-         "sequential": [],
-         "verify": ["box_behnken"], "loop": ["box_behnken", "verify"], "advise": ["box_behnken", "verify"]}
+
+
+def _chain(kind: str) -> list[str]:
+    """The shortest stage list before `kind` that gives it what its config declares it
+    needs (`StageConfig.needs`: for each need the first kind that satisfies it)."""
+    out = []
+    for need in STAGE_KINDS[kind].needs:
+        first = next(k for k, c in STAGE_KINDS.items() if c.satisfies(need))
+        out += [k for k in [*_chain(first), first] if k not in out]
+    return out
+
+
+#: the shortest stage list that ends in each kind (what it needs before it), from the declarations
+NEEDS = {kind: _chain(kind) for kind in STAGE_KINDS}
 ENTRY = {"plackett_burman": "{kind: plackett_burman}", "steepest_ascent": "{kind: steepest_ascent, steps: 3}",
          "box_behnken": "{kind: box_behnken, centre_points: 1}", "central_composite": "{kind: central_composite, centre_points: 1}",
          "sequential": "{kind: sequential, budget: 10}", "verify": "{kind: verify, replicates: 2}",
@@ -45,7 +55,20 @@ def _config_kinds() -> set[str]:
 
 
 def test_every_stage_kind_has_a_config_model_and_back():
-    assert set(KINDS) == _config_kinds() == set(NEEDS)
+    assert set(KINDS) == _config_kinds() == set(STAGE_KINDS)
+    assert NEEDS["loop"] == ["box_behnken", "verify"] and NEEDS["steepest_ascent"] == ["plackett_burman"]
+
+
+@pytest.mark.parametrize("kind", [k for k in KINDS if STAGE_KINDS[k].needs])
+def test_validation_refuses_a_stage_without_what_it_declares_it_needs(kind, tmp_path):
+    """Put first, a stage that needs another is refused by validation at its line with the
+    reason its config declares."""
+    from click.testing import CliRunner
+    from dem_calib.cli import main
+    text = CAMPAIGN.split("stages:\n")[0] + f"stages:\n  - {ENTRY[kind]}\n" + "engine: {jobs: 2}\n"
+    result = CliRunner().invoke(main, ["validate", str(write_campaign(tmp_path, text))])
+    assert result.exit_code == 2 and f"campaign.yaml:17: stages.0: {kind}: needs a" in result.output
+    assert STAGE_KINDS[kind].needs_why in result.output and "Traceback" not in result.output
 
 
 @pytest.mark.parametrize("kind", KINDS)

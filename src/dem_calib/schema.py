@@ -3,7 +3,8 @@ values, calibrated parameters, bench tests, measurements, stages and the engine.
 
 from __future__ import annotations
 
-from typing import Annotated, Literal, Union
+import typing
+from typing import Annotated, ClassVar, Literal, Union
 
 from pydantic import Field, PrivateAttr, ValidationError, field_validator, model_validator
 
@@ -16,10 +17,6 @@ from .measurements import Measurement, case_of
 from .source import Strict
 
 PROPERTIES = ("restitution", "static_friction", "rolling_friction", "cohesion")
-#: stage kinds that solve for, or step toward, the calibration targets
-NEEDS_TARGETS = ("plackett_burman", "steepest_ascent", "box_behnken", "central_composite", "sequential", "verify")
-#: stage kinds whose surrogates give the point a verify stage simulates
-DESIGNS = ("box_behnken", "central_composite", "sequential")
 #: joins the model-level problems of one validation (config splits them again)
 PROBLEMS_SEP = "\n"
 
@@ -57,12 +54,45 @@ class Range(Strict):
 
 
 class StageConfig(Strict):
-    """An entry under `stages:`. `check` says whether it can follow the stages before it."""
+    """An entry under `stages:`. Its kind declares what it needs (`needs`, read by
+    validation, the stages' readiness and the stage conformance suite); `check` says what
+    else bars it from following the stages before it."""
+
+    #: stage kinds of which one must come before it ("design": any kind that `gives_point`)
+    needs: ClassVar[tuple[str, ...]] = ()
+    #: why, said when none does
+    needs_why: ClassVar[str] = ""
+    #: the first of `needs` must come just before it
+    needs_adjacent: ClassVar[bool] = False
+    #: it solves for, or steps toward, the calibration targets (a campaign needs one)
+    solves: ClassVar[bool] = False
+    #: its surrogates give the point a verify stage simulates
+    gives_point: ClassVar[bool] = False
 
     def check(self, earlier: list["StageConfig"], n_parameters: int, active: int) -> int:
         """Raise ValueError if this stage cannot follow `earlier`; return how many factors
         are active after it (`active` before it, of `n_parameters` declared)."""
         return active
+
+    @classmethod
+    def satisfies(cls, need: str) -> bool:
+        return cls.kind_name() == need or (need == "design" and cls.gives_point)
+
+    @classmethod
+    def kind_name(cls) -> str:
+        return typing.get_args(cls.model_fields["kind"].annotation)[0]
+
+    def missing(self, earlier: list["StageConfig"]) -> str | None:
+        """What this stage needs and `earlier` lacks, in a sentence, or None."""
+        if not self.needs:
+            return None
+        look = earlier[-1:] if self.needs_adjacent else earlier
+        if any(type(s).satisfies(need) for s in look for need in self.needs):
+            return None
+        kinds = [k for n in self.needs for k in STAGE_KINDS if STAGE_KINDS[k].satisfies(n)]
+        names = kinds[0] if len(kinds) == 1 else f"{', '.join(kinds[:-1])} or {kinds[-1]}"
+        where = "just before it" if self.needs_adjacent else "before it"
+        return f"needs a {names} stage {where} ({self.needs_why})"
 
 
 class PlackettBurmanStage(StageConfig):
@@ -70,6 +100,7 @@ class PlackettBurmanStage(StageConfig):
     whose main effect on the first calibrated response is not significant are held at the
     centre of their range for the stages after it."""
     kind: Literal["plackett_burman"]
+    solves: ClassVar[bool] = True
     alpha: float = Field(default=0.10, gt=0, lt=1, description="significance level of an effect")
     min_factors: int = Field(default=3, ge=1, description="keep at least this many (largest |t|)")
     max_factors: int | None = Field(default=None, ge=1)
@@ -87,18 +118,20 @@ class SteepestAscentStage(StageConfig):
     """Steps along the first-order model of the stage before it toward the measured value;
     the step nearest it becomes the centre of the next design, `base_step` coded units wide."""
     kind: Literal["steepest_ascent"]
+    solves: ClassVar[bool] = True
+    needs: ClassVar[tuple[str, ...]] = ("plackett_burman",)
+    needs_adjacent: ClassVar[bool] = True
+    needs_why: ClassVar[str] = "its first-order model gives the path"
     steps: int = Field(default=5, ge=2, le=20)
     base_step: float = Field(default=0.5, gt=0, le=2, description="coded units per step of the largest factor")
     replicates: int = Field(default=1, ge=1)
 
-    def check(self, earlier, n_parameters, active):
-        if not earlier or earlier[-1].kind != "plackett_burman":
-            raise ValueError("needs a plackett_burman stage just before it (its first-order model gives the path)")
-        return active
 
 
 class BoxBehnkenStage(StageConfig):
     kind: Literal["box_behnken"]
+    solves: ClassVar[bool] = True
+    gives_point: ClassVar[bool] = True
     centre_points: int = Field(default=5, ge=1)
     replicates: int = Field(default=1, ge=1, description="seed replicates of every point")
 
@@ -126,6 +159,8 @@ class SequentialStage(StageConfig):
     once the surrogates, not the noise, stop limiting it. Stops when that point is
     verified and the parameter intervals no longer shrink, or at `budget` runs."""
     kind: Literal["sequential"]
+    solves: ClassVar[bool] = True
+    gives_point: ClassVar[bool] = True
     initial: int | None = Field(default=None, ge=2, description="Latin-hypercube runs to start from "
                                 "(default 2 per active factor, fewer when the store already has runs)")
     budget: int = Field(default=30, ge=2, description="most runs the stage makes, replicates included")
@@ -149,6 +184,9 @@ class SequentialStage(StageConfig):
 
 class VerifyStage(StageConfig):
     kind: Literal["verify"]
+    solves: ClassVar[bool] = True
+    needs: ClassVar[tuple[str, ...]] = ("design",)
+    needs_why: ClassVar[str] = "its surrogate gives the point"
     replicates: int = Field(default=3, ge=1)
     tolerance: float | None = Field(default=None, gt=0,
                                     description="accepted |error| in the response's units; "
@@ -160,17 +198,14 @@ class VerifyStage(StageConfig):
                         description="corrective steps along the surface gradient while the "
                                     "verification misses the measurement")
 
-    def check(self, earlier, n_parameters, active):
-        if not any(s.kind in DESIGNS for s in earlier):
-            raise ValueError(f"needs a {', '.join(DESIGNS[:-1])} or {DESIGNS[-1]} stage before it "
-                             "(its surrogate gives the point)")
-        return active
 
 
 class LoopStage(StageConfig):
     """Close the loop: simulate every measurement at the calibrated point, test the misfit,
     score candidate effects the model lacks, add the best one and report before/after."""
     kind: Literal["loop"]
+    needs: ClassVar[tuple[str, ...]] = ("verify",)
+    needs_why: ClassVar[str] = "the loop starts from the verified calibration"
     replicates: int = Field(default=3, ge=2, description="seed replicates per measurement case")
     alpha: float = Field(default=0.05, gt=0, lt=1, description="significance of misfit and of an effect")
     candidates: list[str] | None = Field(default=None, description="effect names; default every one that applies")
@@ -187,8 +222,6 @@ class LoopStage(StageConfig):
                           "while some 95 % interval narrows by more than this fraction a batch")
 
     def check(self, earlier, n_parameters, active):
-        if not any(s.kind == "verify" for s in earlier):
-            raise ValueError("needs a verify stage before it (the loop starts from the verified calibration)")
         placing = {"design_points", "shrink"} & self.model_fields_set
         if placing and self.recalibration != "gaussian_process":
             raise ValueError(f"{', '.join(sorted(placing))} needs recalibration: gaussian_process "
@@ -215,6 +248,8 @@ class AdviseStage(StageConfig):
     spread along the family of parameter sets the verified calibration leaves, ranked by
     their span along it against seed noise and the interval widths they would leave."""
     kind: Literal["advise"]
+    needs: ClassVar[tuple[str, ...]] = ("verify",)
+    needs_why: ClassVar[str] = "the family of the verified calibration"
     candidates: list[Candidate] | None = Field(default=None, description="default: every declared test not "
                                                "measured, every unmeasured response of the measured cases, and "
                                                "the library's drum and discharge tests for the measured pair")
@@ -225,15 +260,13 @@ class AdviseStage(StageConfig):
     points: int = Field(default=3, ge=2, le=7, description="points along the family's main direction "
                         "(and one more out along each other direction it is thick in)")
 
-    def check(self, earlier, n_parameters, active):
-        if not any(s.kind == "verify" for s in earlier):
-            raise ValueError("needs a verify stage before it (the family of the verified calibration)")
-        return active
 
 
-Stage = Annotated[Union[PlackettBurmanStage, SteepestAscentStage, BoxBehnkenStage, CentralCompositeStage, SequentialStage,
-                        VerifyStage, LoopStage, AdviseStage],
-                  Field(discriminator="kind")]
+#: stage kind -> its config model, in the order a campaign would use them
+STAGE_KINDS: dict[str, type[StageConfig]] = {
+    c.kind_name(): c for c in (PlackettBurmanStage, SteepestAscentStage, BoxBehnkenStage, CentralCompositeStage,
+                               SequentialStage, VerifyStage, LoopStage, AdviseStage)}
+Stage = Annotated[Union[tuple(STAGE_KINDS.values())], Field(discriminator="kind")]
 
 
 class Engine(Strict):
@@ -466,10 +499,14 @@ class Campaign(Strict):
         active, out = len(self.parameters), []
         has_targets = any(m.target and not m.held_out for m in self.measurements)
         for i, stage in enumerate(self.stages):
-            if stage.kind in NEEDS_TARGETS and not has_targets:
+            if stage.solves and not has_targets:
                 out.append(f"stages: {i}: {stage.kind}: needs a calibration target, and the campaign "
                            "has no measurement to solve for (every one is held_out or target: false, "
                            "or there are none)")
+                break
+            missing = stage.missing(self.stages[:i])
+            if missing:
+                out.append(f"stages: {i}: {stage.kind}: {missing}")
                 break
             try:
                 active = stage.check(self.stages[:i], len(self.parameters), active)

@@ -139,8 +139,9 @@ def _warn(c) -> None:
 
 
 def _load(campaign):
-    """load_campaign, its warnings printed."""
-    c = load_campaign(campaign)
+    """load_campaign with this machine's profile (`machine`), its warnings printed."""
+    from .machine import with_machine
+    c = with_machine(load_campaign(campaign))
     _warn(c)
     return c
 
@@ -169,7 +170,13 @@ def validate(campaign):
     c, errors, warnings = check_campaign(campaign)
     for w in warnings:
         click.echo(f"warning: {w}", err=True)
-    engine = _engine_error(campaign)
+    from .machine import sets_executable, with_machine
+    engine = None if sets_executable() else _engine_error(campaign)
+    if c is not None:
+        try:
+            with_machine(c)
+        except CampaignError as exc:
+            errors.append(exc)
     if engine and not any(e.field.startswith("engine") for e in errors):
         errors.append(engine)
     if errors:
@@ -541,7 +548,8 @@ def _finished_campaign(folder: str, kind: str):
         raise UserError(f"{Path(folder) / 'campaign.json'}: {'.'.join(map(str, err['loc']))}: "
                         f"{err['msg'].removeprefix('Value error, ')} "
                         "(the file is written by `dem-calib run`; run the campaign again)") from None
-    return c
+    from .machine import with_machine
+    return with_machine(c)
 
 
 @main.command()

@@ -16,6 +16,7 @@ from pathlib import Path
 
 from ..benchtests.common import modulus_flags, property_lines
 from ..build import pair_values
+from ..machine import MACHINE_FIELDS
 from ..manifest import campaign_sha256
 from ..materials import youngs_modulus
 from .numbers import fmt, fmt_interval, unit_of
@@ -24,8 +25,9 @@ PROPERTIES = ("restitution", "static_friction", "rolling_friction", "cohesion")
 
 
 def campaign_hash(campaign) -> str:
-    """sha256 of the campaign as JSON (keys sorted): which campaign a card comes from."""
-    return campaign_sha256(campaign.model_dump(mode="json"))
+    """sha256 of the campaign as JSON (keys sorted): which campaign a card comes from;
+    without how this machine runs it (`machine.MACHINE_FIELDS`), which is not what it computes."""
+    return campaign_sha256(campaign.model_dump(mode="json", exclude={"engine": set(MACHINE_FIELDS)}))
 
 
 def liggghts_version(result) -> str | None:

@@ -92,3 +92,12 @@ def test_the_trends_own_error_keeps_the_promise_modest():
                                            "runs": _runs(pts, reading, 0.3, seeds=2, seed=seed)}, pts)
         exact = _exact_widths(coded, actual, reading, a.seed_std, chosen)
         assert all(a.width_after[n] > exact[n] / 1.5 for n in ("mu", "mu_r")), (seed, a.width_after, exact)
+
+
+def test_the_advice_says_to_widen_a_range_the_calibration_ends_on():
+    from dem_calib.stages.advise import bounds_sentence
+    params = {"mu": {"on_bound": "high", "screened_out": False}, "mu_r": {"cut_by_bound": "low"},
+              "e": {"on_bound": None, "cut_by_bound": None}, "c": {"on_bound": "low", "screened_out": True}}
+    said = bounds_sentence(params)
+    assert said.split(":")[0] == "; but first widen the range of mu, mu_r"      # not e (inside), not c (screened out)
+    assert bounds_sentence({"e": {}}) == ""

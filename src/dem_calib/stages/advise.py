@@ -137,9 +137,18 @@ class Advise(Stage):
                                                 "wall": extended.tests[a.test].wall}
                                  for i, a in enumerate(ranked)],
                   "advice": sentence(ranked, before.calibration.get("unidentified", []),
-                                     {n: f"the {t.template} test of {t.material} on {t.wall}" for n, t in extra.items()})}
+                                     {n: f"the {t.template} test of {t.material} on {t.wall}" for n, t in extra.items()})
+                  + bounds_sentence(params)}
         runner.progress.log(f"{self.name}: {advice['advice']}")
         return AdviceResult(self.name, runs, before.space_now, advice)
+
+
+def bounds_sentence(params: dict) -> str:
+    """'; first widen the range of ...' for calibrated values on a bound of their range or
+    intervals cut by one: a measurement cannot pin what the range cuts off."""
+    at = [n for n, p in params.items() if (p.get("on_bound") or p.get("cut_by_bound")) and not p.get("screened_out")]
+    return (f"; but first widen the range of {', '.join(at)}: the calibrated value or its interval ends on a "
+            "bound of its range, so the family there is cut by the range, not by the measurements") if at else ""
 
 
 def sentence(ranked: list, unidentified: list[str], library: dict[str, str] | None = None) -> str:

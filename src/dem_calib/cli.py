@@ -625,6 +625,30 @@ def _n(count: int, word: str) -> str:
 
 @main.command()
 @click.argument("folder", type=click.Path(file_okay=False))
+@click.option("--types", "types", required=True, metavar="MATERIAL=TYPE,...",
+              help="The production deck's atom types: soil=1,steel=2,steel=3 (a material may fill several; "
+                   "every type up to the deck's count needs one).")
+@click.option("--file", "out", type=click.Path(dir_okay=False), default=None,
+              help="File to write (default: FOLDER/material-<N>types.liggghts).")
+def card(folder, types, out):
+    """Write the material card of the finished calibration in FOLDER for a production deck
+    with its own atom types: every property block sized to the deck's type count."""
+    from .report.material import write_card_for
+    given = []
+    for item in types.split(","):
+        material, sep, number = item.strip().partition("=")
+        if not sep or not number.strip().isdigit():
+            raise UserError(f"--types {item.strip()!r}: expected MATERIAL=TYPE, e.g. soil=1")
+        given.append((material.strip(), int(number)))
+    try:
+        path = write_card_for(Path(folder), given, Path(out) if out else None)
+    except ValueError as exc:
+        raise UserError(f"--types {types}: {exc}" if "material.json" not in str(exc) else str(exc)) from None
+    _say({"written": str(path)}, f"wrote {path}")
+
+
+@main.command()
+@click.argument("folder", type=click.Path(file_okay=False))
 def status(folder):
     """Runs per state in a campaign's output FOLDER: finished (done, failed), running or
     interrupted, damaged; failures with reasons and whether they are tried again; the

@@ -31,28 +31,37 @@ def profile_path(environ=os.environ) -> Path | None:
     return default if default.is_file() else None
 
 
+def _profile(environ) -> tuple[dict, object]:
+    """(the profile file's machine settings, a maker of errors at their lines); ({}, None)
+    without a profile."""
+    path = profile_path(environ)
+    if path is None:
+        return {}, None
+    if not path.is_file():
+        raise CampaignError(path, None, "", "no such profile file (DEM_CALIB_PROFILE names it)")
+    doc, data = read_yaml(path, "profile file")
+    extra = sorted(set(data) - {"engine"}) if isinstance(data, dict) else []
+    given = data.get("engine") if isinstance(data, dict) else None
+    if not isinstance(given, dict) or extra:
+        raise CampaignError(path, None, extra[0] if extra else "engine",
+                            f"a profile holds one mapping, engine: {{{', '.join(MACHINE_FIELDS)}}}")
+    at = lambda loc, msg: field_error(path, doc, ("engine", *loc), msg)  # noqa: E731
+    for key in given:
+        if key not in MACHINE_FIELDS:
+            raise at((key,), f"not a machine setting; one of {', '.join(MACHINE_FIELDS)} "
+                     "(the others say what to compute: they stay in the campaign)")
+    return given, at
+
+
 def with_machine(campaign, environ=os.environ):
     """`campaign` with its engine's machine fields taken from the profile file and the
     environment where they set them; a bad value is a CampaignError naming the file, line
     and field, or the variable."""
     from .schema import Engine
     engine = campaign.engine.model_dump()
-    path = profile_path(environ)
-    if path is not None:
-        if not path.is_file():
-            raise CampaignError(path, None, "", "no such profile file (DEM_CALIB_PROFILE names it)")
-        doc, data = read_yaml(path, "profile file")
-        given = data.get("engine") if isinstance(data, dict) else None
-        extra = sorted(set(data or {}) - {"engine"}) if isinstance(data, dict) else []
-        if not isinstance(given, dict) or extra:
-            raise CampaignError(path, None, extra[0] if extra else "engine",
-                                f"a profile holds one mapping, engine: {{{', '.join(MACHINE_FIELDS)}}}")
-        for key in given:
-            if key not in MACHINE_FIELDS:
-                raise field_error(path, doc, ("engine", key), f"not a machine setting; one of {', '.join(MACHINE_FIELDS)} "
-                                  "(the others say what to compute: they stay in the campaign)")
-        _check(Engine, engine, given, lambda loc, msg: field_error(path, doc, ("engine", *loc), msg))
-        engine |= given
+    given, at = _profile(environ)
+    _check(Engine, engine, given, at)
+    engine |= given
     given = {field: environ[var] for var, field in ENVIRONMENT.items() if environ.get(var)}
     var = {field: var for var, field in ENVIRONMENT.items()}
     _check(Engine, engine, given, lambda loc, msg: CampaignError(var[loc[0]], None, "", msg))
@@ -62,13 +71,7 @@ def with_machine(campaign, environ=os.environ):
 def sets_executable(environ=os.environ) -> bool:
     """Whether the profile or the environment names the executable (then the campaign's
     is not the one that runs)."""
-    path = profile_path(environ)
-    if environ.get("DEM_CALIB_EXECUTABLE"):
-        return True
-    if path is None or not path.is_file():
-        return False
-    data = read_yaml(path, "profile file")[1]
-    return isinstance(data, dict) and isinstance(data.get("engine"), dict) and "executable" in data["engine"]
+    return bool(environ.get("DEM_CALIB_EXECUTABLE")) or "executable" in _profile(environ)[0]
 
 
 def _check(model, engine: dict, given: dict, error) -> None:

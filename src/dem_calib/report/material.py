@@ -16,6 +16,7 @@ from pathlib import Path
 
 from ..benchtests.common import modulus_flags, property_lines
 from ..build import pair_values
+from ..execution.store import write_text
 from ..machine import MACHINE_FIELDS
 from ..manifest import campaign_sha256
 from ..materials import youngs_modulus
@@ -124,36 +125,68 @@ def material_card(result) -> dict:
             "pairs": pairs, "evidence": evidence}
 
 
-def card_lines(card: dict) -> list[str]:
-    """The `fix property/global` lines of the card (LIGGGHTS' rolling convention)."""
-    names = sorted(card["atom_types"], key=card["atom_types"].get)
-    n = len(names)
+def campaign_types(card: dict) -> list[str]:
+    """The material of each atom type 1..N in the campaign's own order."""
+    return sorted(card["atom_types"], key=card["atom_types"].get)
+
+
+def type_map(card: dict, given: list[tuple[str, int]]) -> list[str]:
+    """The material of each atom type 1..N of a production deck from (material, type)
+    pairs (a material may fill several types); a ValueError names a type left without a
+    material, one given twice, or a material the card does not hold."""
+    out: dict[int, str] = {}
+    for material, t in given:
+        if material not in card["materials"] or not any(material in p.split("-") for p in card["pairs"]):
+            raise ValueError(f"{material!r} is not a material of this card's contacts "
+                             f"({', '.join(m for m in card['materials'] if any(m in p.split('-') for p in card['pairs']))}); "
+                             "a deck's other materials need a card of their own with their pairs to these")
+        if t < 1 or t in out:
+            raise ValueError(f"type {t} " + ("is given twice" if t in out else "is not an atom type (1 or more)"))
+        out[t] = material
+    missing = [t for t in range(1, max(out, default=0) + 1) if t not in out]
+    if missing or not out:
+        raise ValueError(f"type {missing[0] if missing else 1} has no material: every type up to the deck's count "
+                         "needs one (a material may fill several, e.g. steel=2,steel=3)")
+    return [out[t] for t in sorted(out)]
+
+
+def _pair(card: dict, a: str, b: str, prop: str) -> float:
+    """A pair's value (LIGGGHTS' convention); 0 where the card holds no pair of either
+    material (a material no declared pair names: `type_map` keeps it out of a deck)."""
+    name = _pair_name(card["pairs"], a, b)
+    return card["pairs"][name][prop]["value_liggghts"] if name else 0.0
+
+
+def card_lines(card: dict, types: list[str] | None = None) -> list[str]:
+    """The `fix property/global` lines of the card (LIGGGHTS' rolling convention) for a deck
+    whose atom type i + 1 is material `types[i]` (default: the campaign's order)."""
+    types = types or campaign_types(card)
 
     def matrix(prop):
-        m = [[0.0] * n for _ in range(n)]
-        for entry in card["pairs"].values():
-            i, j = (t - 1 for t in entry["types"])
-            m[i][j] = m[j][i] = entry[prop]["value_liggghts"]
-        return m
+        return [[_pair(card, a, b, prop) for b in types] for a in types]
     mats = card["materials"]
-    return property_lines([mats[x]["youngs_modulus"] for x in names], [mats[x]["poisson"] for x in names],
+    return property_lines([mats[x]["youngs_modulus"] for x in types], [mats[x]["poisson"] for x in types],
                           matrix("restitution"), matrix("static_friction"), matrix("rolling_friction"),
                           matrix("cohesion"))
 
 
-def card_liggghts(card: dict) -> str:
+def card_liggghts(card: dict, types: list[str] | None = None) -> str:
     """material.liggghts: comments naming the atom types and the values' provenance, the
-    soft/hard particle switches the moduli need, and the property lines."""
-    names = sorted(card["atom_types"], key=card["atom_types"].get)
+    soft/hard particle switches the moduli need, and the property lines, for a deck whose
+    atom type i + 1 is material `types[i]` (default: the campaign's order)."""
+    types = types or campaign_types(card)
+    used = {frozenset((a, b)) for a in types for b in types}
     out = [f"# dem-calib material card of campaign {card['campaign']} (campaign sha256 {card['campaign_sha256']})",
            f"# calibrated with LIGGGHTS {card['liggghts_version'] or 'unknown'}; include after create_box "
-           f"(at least {len(names)} atom types)",
-           "# atom types: " + ", ".join(f"{card['atom_types'][x]} = {x}" for x in names),
+           f"with {len(types)} atom types",
+           "# atom types: " + ", ".join(f"{i} = {x}" for i, x in enumerate(types, 1)),
            f"# contact model: pair_style {card['contact_model']['pair_style']}",
            "#                pair_coeff * *",
            f"#   walls:       fix ... {card['contact_model']['wall']} ...",
            "# rolling friction below is in LIGGGHTS' convention (torque limit mu_r |Fn| R*, R* = R/2 for equal spheres)"]
     for pair, entry in card["pairs"].items():
+        if frozenset(pair.split("-")) not in used:
+            continue
         if not entry["declared"]:
             out.append(f"# {pair}: not declared by the campaign (never acted in a bench test); "
                        f"{entry['stand_in_for']}'s values stand in")
@@ -167,10 +200,25 @@ def card_liggghts(card: dict) -> str:
                 text += (f" calibrated {fmt_interval(v.get('interval_95_liggghts') or v.get('interval_95'), v['unit'])}"
                          + ("" if v.get("identified") else " NOT identified"))
             out.append(f"# {pair} {text}")
-    flags = card["flags"]
+    flags = modulus_flags([card["materials"][x]["youngs_modulus"] for x in types])
     if flags["soft_particles"]:
         out.append("soft_particles  yes")
     if flags["hard_particles"]:
         out.append("hard_particles  yes")
-    out += card_lines(card)
+    out += card_lines(card, types)
     return "\n".join(out) + "\n"
+
+
+def write_card_for(folder: Path, given: list[tuple[str, int]], out: Path | None = None) -> Path:
+    """The finished calibration's card (FOLDER/material.json) for a production deck's atom
+    types, written to `out` (default FOLDER/material-<N>types.liggghts); a ValueError says
+    what is missing or wrong."""
+    folder = Path(folder)
+    try:
+        card = json.loads((folder / "material.json").read_text())
+    except (OSError, ValueError):
+        raise ValueError(f"{folder}: no readable material.json; is it the --out folder of a finished dem-calib run?")
+    types = type_map(card, given)
+    out = Path(out) if out else folder / f"material-{len(types)}types.liggghts"
+    write_text(out, card_liggghts(card, types))
+    return out

@@ -55,7 +55,8 @@ def test_card_numbers_are_the_calibration(calibrated):
     text = (out / "material.liggghts").read_text()
     assert "soft_particles  yes" in text and "hard_particles  yes" in text
     assert "# atom types: 1 = soil, 2 = steel" in text
-    assert "cohesionEnergyDensity peratomtypepair 2 50000.0" in text
+    assert "cohesionEnergyDensity peratomtypepair 2 50000 0 0 0" in text       # 6 digits, no float noise
+    assert "youngsModulus peratomtype 2.72e+06 2.054e+11" in text
 
 
 def test_card_lines_are_the_decks_lines(calibrated):
@@ -65,8 +66,10 @@ def test_card_lines_are_the_decks_lines(calibrated):
     values = {n: p["value"] for n, p in cal["parameters"].items()}
     deck = build_run(c, "funnel", values, 0, "fake").files["in.deck"].splitlines()
     card = json.loads((calibrated.out / "material.json").read_text())
-    for line in card_lines(card):
-        assert line in deck
+    for line in card_lines(card):                          # the same numbers, to the card's 6 digits
+        head = " ".join(line.split()[:6])                  # fix mN all property/global NAME peratomtype[pair]
+        ran = next(d for d in deck if d.startswith(head + " "))
+        assert [float(v) for v in line.split()[6:]] == pytest.approx([float(v) for v in ran.split()[6:]], rel=5e-7)
 
 
 def test_report_outputs_and_rounding(calibrated):

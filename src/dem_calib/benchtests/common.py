@@ -110,17 +110,18 @@ def modulus_flags(youngs) -> dict[str, bool]:
     return {"soft_particles": min(youngs) < SOFT_LIMIT_PA, "hard_particles": max(youngs) > HARD_LIMIT_PA}
 
 
-def property_lines(youngs, poisson, restitution, friction, rolling, cohesion_ed) -> list[str]:
+def property_lines(youngs, poisson, restitution, friction, rolling, cohesion_ed, number=lambda v: str(float(v))) -> list[str]:
     """`fix property/global` lines of an N-type deck: moduli and Poisson ratios per atom
     type, pair values as symmetric N x N matrices (LIGGGHTS' rolling convention). The
     cohesion line only when some pair has cohesion (the deck then adds `cohesion sjkr`).
-    Numbers are written as the templates render them (Python's float text)."""
+    Numbers are written by `number`: by default as the templates render them (Python's
+    float text, which the run keys hash)."""
     n = len(youngs)
 
     def flat(m):
-        return " ".join(str(float(m[i][j])) for i in range(n) for j in range(n))
-    lines = [f"fix m1 all property/global youngsModulus peratomtype {' '.join(str(float(e)) for e in youngs)}",
-             f"fix m2 all property/global poissonsRatio peratomtype {' '.join(str(float(p)) for p in poisson)}",
+        return " ".join(number(m[i][j]) for i in range(n) for j in range(n))
+    lines = [f"fix m1 all property/global youngsModulus peratomtype {' '.join(number(e) for e in youngs)}",
+             f"fix m2 all property/global poissonsRatio peratomtype {' '.join(number(p) for p in poisson)}",
              f"fix m3 all property/global coefficientRestitution peratomtypepair {n} {flat(restitution)}",
              f"fix m4 all property/global coefficientFriction peratomtypepair {n} {flat(friction)}",
              f"fix m5 all property/global coefficientRollingFriction peratomtypepair {n} {flat(rolling)}"]

@@ -158,8 +158,9 @@ def _pair(card: dict, a: str, b: str, prop: str) -> float:
 
 
 def card_lines(card: dict, types: list[str] | None = None) -> list[str]:
-    """The `fix property/global` lines of the card (LIGGGHTS' rolling convention) for a deck
-    whose atom type i + 1 is material `types[i]` (default: the campaign's order)."""
+    """The `fix property/global` lines of the card (LIGGGHTS' rolling convention, 6
+    significant digits) for a deck whose atom type i + 1 is material `types[i]` (default:
+    the campaign's order)."""
     types = types or campaign_types(card)
 
     def matrix(prop):
@@ -167,7 +168,7 @@ def card_lines(card: dict, types: list[str] | None = None) -> list[str]:
     mats = card["materials"]
     return property_lines([mats[x]["youngs_modulus"] for x in types], [mats[x]["poisson"] for x in types],
                           matrix("restitution"), matrix("static_friction"), matrix("rolling_friction"),
-                          matrix("cohesion"))
+                          matrix("cohesion"), number=lambda v: f"{float(v):.6g}")
 
 
 def card_liggghts(card: dict, types: list[str] | None = None) -> str:

@@ -80,18 +80,20 @@ def test_a_reading_across_the_main_direction_is_seen():
     assert a.width_after["mu"] > 0.8 * a.width_before["mu"]
 
 
-def test_the_trends_own_error_keeps_the_promise_modest():
-    """A reading curved along the family (4 mu^2): the plane through 4 points cannot follow
-    it; its misfit and its few seeds widen what it promises, so it never promises a narrower
-    interval than the exact reading gives."""
+def test_a_reading_curved_along_the_family_is_followed():
+    """A reading curved along the family's main direction (4 mu^2, or a slip angle's
+    atan(mu)): the trend curves along it too, so its promise is near the exact reweighting's:
+    never narrower than it by more than a factor 1.5, and at most twice as wide (its 2 noisy
+    seeds a point leave the trend unsure), not the much wider one a plane's misfit gave."""
     coded, actual = _sheet()
     pts, chosen = family_points(coded), np.zeros(3)
-    reading = lambda p: 30 + 2 * p[1] + 4 * p[0] ** 2
-    for seed in range(5):
-        a = advise(coded, actual, chosen, {"test": "drum", "response": "dynamic_angle",
-                                           "runs": _runs(pts, reading, 0.3, seeds=2, seed=seed)}, pts)
-        exact = _exact_widths(coded, actual, reading, a.seed_std, chosen)
-        assert all(a.width_after[n] > exact[n] / 1.5 for n in ("mu", "mu_r")), (seed, a.width_after, exact)
+    for reading in (lambda p: 30 + 2 * p[1] + 4 * p[0] ** 2, lambda p: np.degrees(np.arctan(0.6 + 0.3 * p[0]))):
+        for seed in range(3):
+            a = advise(coded, actual, chosen, {"test": "drum", "response": "dynamic_angle",
+                                               "runs": _runs(pts, reading, 0.3, seeds=2, seed=seed)}, pts)
+            exact = _exact_widths(coded, actual, reading, a.seed_std, chosen)
+            assert all(exact[n] / 1.5 < a.width_after[n] < 2 * exact[n] for n in ("mu", "mu_r")), \
+                (seed, a.width_after, exact)
 
 
 def test_the_advice_says_to_widen_a_range_the_calibration_ends_on():

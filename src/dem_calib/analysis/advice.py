@@ -6,9 +6,10 @@ interval if the lab measured them.
 The family is a sample (coded units) of the posterior on the surrogate. The candidates are
 simulated at quantiles along its main (first principal) direction and at one member out
 along each further direction in which the family is thick, so a family thick in two
-directions is seen in both. A candidate's reading is its linear trend over those points
-(weighted least squares on the points' means: a few seeds at a few points are noisy, and a
-plane through them does not chase the noise); every sample of the family gets a predicted
+directions is seen in both. A candidate's reading is its trend over those points, linear
+across the family and curved along its main direction (weighted least squares on the
+points' means: a few seeds at a few points are noisy, and a low-order trend through them
+does not chase the noise); every sample of the family gets a predicted
 reading, with the trend's own uncertainty (its seed noise through the fit, and its misfit
 beyond the seeds where the points over-determine it). Measuring the candidate at the chosen
 point (the mean of the lab's repeats) then reweights the family by the likelihood of that
@@ -56,45 +57,56 @@ def family_points(coded: np.ndarray, quantiles=POINT_QUANTILES) -> np.ndarray:
 
 @dataclass(frozen=True)
 class Trend:
-    """A reading's linear trend over the family: reading = intercept + (x - origin) @ slope
-    (coded x); `cov` the covariance of `slope`, `misfit_var` the variance of one reading
-    about the plane beyond its seed noise."""
+    """A reading's trend over the family: linear in the directions the points span, with a
+    curvature along the family's main direction `axis` where the points pin one:
+    reading = features(x) @ beta (coded x); `cov` the covariance of `beta`, `misfit_var`
+    the variance of one reading about the trend beyond its seed noise."""
     origin: np.ndarray
-    intercept: float
-    slope: np.ndarray
+    basis: np.ndarray           # (d, k) the directions the points span
+    axis: np.ndarray | None     # the main direction, when the trend is curved along it
+    beta: np.ndarray
     cov: np.ndarray
     misfit_var: float
 
+    def features(self, x: np.ndarray) -> np.ndarray:
+        d = np.atleast_2d(x) - self.origin
+        cols = [np.ones(len(d)), *(d @ self.basis.T).T] + ([(d @ self.axis) ** 2] if self.axis is not None else [])
+        return np.column_stack(cols)
+
     def at(self, x: np.ndarray) -> np.ndarray:
-        return self.intercept + (np.atleast_2d(x) - self.origin) @ self.slope
+        return self.features(x) @ self.beta
 
     def difference_var(self, x: np.ndarray, chosen: np.ndarray) -> np.ndarray:
         """Variance of the trend's difference between samples `x` (n, k) and `chosen`."""
-        d = np.atleast_2d(x) - chosen
-        return np.einsum("ij,jk,ik->i", d, self.cov, d)
+        g = self.features(x) - self.features(chosen)
+        return np.einsum("ij,jk,ik->i", g, self.cov, g)
 
 
-def fit_trend(points: np.ndarray, means: np.ndarray, counts: np.ndarray, seed_var: float) -> Trend:
-    """The weighted least-squares plane through the points' mean readings (weights: their
-    seed counts) in the directions the points span; flat in the others."""
+def fit_trend(points: np.ndarray, means: np.ndarray, counts: np.ndarray, seed_var: float,
+              axis: np.ndarray | None = None) -> Trend:
+    """The weighted least-squares trend through the points' mean readings (weights: their
+    seed counts): linear in the directions the points span, flat in the others, and
+    curved along `axis` (the family's main direction) when three points or more lie apart
+    along it and the points leave a degree of freedom for it."""
     ok = np.isfinite(means) & (counts > 0)
     p, y, w = points[ok], means[ok], counts[ok].astype(float)
     origin = np.average(p, axis=0, weights=w)
     _, s, vt = np.linalg.svd(p - origin, full_matrices=False)
-    basis = vt[s > 0.03 * s[0]] if len(s) and s[0] > 0 else vt[:0]     # (d, k) the spanned directions
-    z = (p - origin) @ basis.T
-    x = np.column_stack([np.ones(len(y)), z])
+    basis = vt[s > 0.03 * s[0]] if len(s) and s[0] > 0 else vt[:0]
+    along = (p - origin) @ axis if axis is not None else np.zeros(len(p))
+    curved = axis is not None and len(np.unique(np.round(along, 6))) >= 3 and len(y) >= len(basis) + 2
+    trend = Trend(origin, basis, axis if curved else None, np.zeros(0), np.zeros((0, 0)), 0.0)
+    x = trend.features(p)
     sw = np.sqrt(w)
     beta, *_ = np.linalg.lstsq(x * sw[:, None], y * sw, rcond=None)
     dof = len(y) - x.shape[1]
-    per_reading = seed_var
-    misfit = 0.0
+    per_reading, misfit = seed_var, 0.0
     if dof > 0:
-        scatter = float((w * (y - x @ beta) ** 2).sum() / dof)     # one reading's variance about the plane
+        scatter = float((w * (y - x @ beta) ** 2).sum() / dof)     # one reading's variance about the trend
         misfit = max(scatter - seed_var, 0.0)
         per_reading = max(scatter, seed_var)
-    cov_z = per_reading * np.linalg.pinv(x.T @ (x * w[:, None]))[1:, 1:]
-    return Trend(origin, float(beta[0]), basis.T @ beta[1:], basis.T @ cov_z @ basis, misfit)
+    cov = per_reading * np.linalg.pinv(x.T @ (x * w[:, None]))
+    return Trend(origin, basis, trend.axis, beta, cov, misfit)
 
 
 @dataclass(frozen=True)
@@ -158,7 +170,8 @@ def advise(coded: np.ndarray, actual: pd.DataFrame, chosen: np.ndarray, candidat
                       [float(m) for m in means], noise, 0.0, before, before, [])
     # the trend's uncertainty is the simulation's own scatter (none for a deterministic
     # reading), not the floor the lab's reading gets
-    trend = fit_trend(points, means, counts, float(pooled) ** 2 if np.isfinite(pooled) else 0.0)
+    trend = fit_trend(points, means, counts, float(pooled) ** 2 if np.isfinite(pooled) else 0.0,
+                      axis=principal_axes(coded)[1][0])
     span = float(np.ptp(trend.at(points[ok])))
     difference = trend.at(coded) - trend.at(chosen)
     var = noise ** 2 / repeats + trend.misfit_var + trend.difference_var(coded, chosen)

@@ -1,7 +1,8 @@
 """The material card in a production deck with its own atom types (real LIGGGHTS): the
 card written by `dem-calib card --types` for decks of 2, 3 and 5 types, materials in other
 slots, included after create_box; a soil grain dropped at 1 m/s on a wall of a given type
-rebounds at the restitution of that pair, read back from the simulation."""
+rebounds at the restitution of that pair, read back from the simulation. (A grain of type
+1 rests apart: LIGGGHTS refuses a granular run whose atom types do not start from 1.)"""
 
 import json
 import re
@@ -35,7 +36,9 @@ pair_coeff * *
 timestep 1e-6
 fix wall all {wall} primitive type {wall_type} zplane 0.0
 create_atoms {grain_type} single 0 0 0.002 units box
-set atom 1 diameter 0.002 density 1610 vz -1.0
+create_atoms 1 single 0.007 0.007 0.015 units box
+set atom * diameter 0.002 density 1610
+set atom 1 vz -1.0
 fix integrate all nve/sphere
 variable vz equal vz[1]
 run 3000

@@ -1,18 +1,19 @@
-# soil-identify.yaml with the measurement the advisor ranks first: the slip angle of a raft
-# of soil grains on a plate of the same soil (its grains glued to the plate), which reads
-# the soil-soil static friction directly, solved jointly with the heap.
+# soil-identify.yaml with a measurement the advisor ranks among its first: the slip angle
+# of a raft of soil grains on a plate of the same soil (its grains glued to the plate),
+# which reads the soil-soil static friction directly, solved jointly with the heap.
 #
 # The measurements are SYNTHETIC, from soil-identify's hidden truth (soil-soil mu 0.5,
 # mu_r 0.2 LIGGGHTS, e 0.5): the heap as there; the slip simulated at the truth, 26.76 deg
 # (the raft's deck is deterministic), with the std of a mean of five lab slips.
 #
-# What it gave here (LIGGGHTS 3.8.0: 13 + 6 new runs, 75 s on one core, the heap's 13
-# design runs reused from soil-identify): both readings verified (heap 22.48 +- 0.96 for
-# 22.08, slip 26.76 for 26.76); 95 % intervals static friction 0.491-0.509 (heap alone
-# 0.311-0.885: 32 times narrower), rolling friction 0.185-0.372 (0.176-0.392), now
-# identified, restitution 0.31-0.69, still not: no reading here answers to it (the drop
-# on the same plate would). The truth lies inside each. The chosen point (e 0.61, mu_r
-# 0.27) is one member of what is left of the family, not the truth: read the intervals.
+# What it gave here (LIGGGHTS 3.8.0, 2 cores: 19 new runs, 73 s, run into soil-identify's
+# folder, whose heap runs and advice it reuses): both readings verified (heap 22.5 +- 1.0
+# for 22.08, slip 26.76 for 26.76); 95 % intervals static friction 0.491-0.509 (heap alone
+# 0.316-0.887), identified, 0.0185 wide where soil-identify's advisor predicted 0.0163
+# (calibration.json advice_check: as predicted); rolling friction 0.150-0.423 (heap alone
+# 0.108-0.437) and restitution 0.311-0.689, still not identified (the drop on the same
+# plate reads restitution). The truth lies inside each. The chosen point is one member of
+# what is left of the family, not the truth: read the intervals.
 name: soil-identify-slip
 description: The heap and the slip on the soil's own grains, solved jointly, pin the static friction.
 rolling_friction_convention: liggghts

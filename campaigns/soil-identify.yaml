@@ -7,16 +7,17 @@
 # 22.08 deg; the drum's dynamic angle 36.66 +- 0.67 deg and the discharge's 0.02371 +-
 # 0.00071 kg/s at the same truth, for the advisor's candidates).
 #
-# What it gave here (LIGGGHTS 3.8.0: 13 + 3 runs and the advisor's 42, about 15 minutes
+# What it gave here (LIGGGHTS 3.8.0: 13 + 3 runs and the advisor's 70, about 20 minutes
 # on 2 cores): the heap is reached (verified 22.70 +- 1.58 against 22.08), and the family
-# leaves every parameter unidentified: restitution 0.31-0.69, static friction 0.31-0.89,
-# rolling friction 0.18-0.39 (95 %; the truth inside each). The advisor (49 readings)
-# ranks first the slip of a soil raft on a plate of soil grains (its static_friction and
-# slip_angle move 93 and 78 times their seed noise along the family; measured, static
-# friction would narrow from 0.57 to 0.11), then the drop on the same plate; the lift at
-# other conditions, the drum and the discharge move 4-6 times their noise and pin nothing
-# (the drum's dynamic angle would narrow static friction only to 0.45).
-# campaigns/soil-identify-slip.yaml measures the slip: static friction 0.491-0.509.
+# leaves every parameter unidentified: restitution 0.31-0.69, static friction 0.32-0.89,
+# rolling friction 0.11-0.44 (95 %; the truth inside each). The advisor (26 readings at 5
+# members of the family) ranks first the drop of a soil grain on a plate of soil grains
+# (its restitution would narrow from 0.38 to 0.010), then the slip on the same plate (its
+# static_friction and slip_angle would narrow static friction from 0.57 to 0.011 and
+# 0.016); the lift at other conditions, the drum and the discharge move 2-6 times their
+# seed noise and narrow rolling friction at best to 0.15.
+# campaigns/soil-identify-slip.yaml measures the slip: static friction 0.491-0.509 (0.0185
+# wide, as the advisor predicted).
 # campaigns/soil-identify-joint.yaml measures the drum and the bulk density instead.
 name: soil-identify
 description: One heap leaves a friction family; the advisor names the measurement that breaks it.

@@ -135,10 +135,10 @@ def type_map(card: dict, given: list[tuple[str, int]]) -> list[str]:
     pairs (a material may fill several types); a ValueError names a type left without a
     material, one given twice, or a material the card does not hold."""
     out: dict[int, str] = {}
+    held = [m for m in card["materials"] if any(m in p.split("-") for p in card["pairs"])]
     for material, t in given:
-        if material not in card["materials"] or not any(material in p.split("-") for p in card["pairs"]):
-            raise ValueError(f"{material!r} is not a material of this card's contacts "
-                             f"({', '.join(m for m in card['materials'] if any(m in p.split('-') for p in card['pairs']))}); "
+        if material not in held:
+            raise ValueError(f"{material!r} is not a material of this card's contacts ({', '.join(held)}); "
                              "a deck's other materials need a card of their own with their pairs to these")
         if t < 1 or t in out:
             raise ValueError(f"type {t} " + ("is given twice" if t in out else "is not an atom type (1 or more)"))

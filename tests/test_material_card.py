@@ -57,6 +57,7 @@ def test_card_numbers_are_the_calibration(calibrated):
     assert "# atom types: 1 = soil, 2 = steel" in text
     assert "cohesionEnergyDensity peratomtypepair 2 50000 0 0 0" in text       # 6 digits, no float noise
     assert "youngsModulus peratomtype 2.72e+06 2.054e+11" in text
+    assert "# soil: radius 0.001 m, density 1610 kg/m3, E 2.72e+06 Pa, G 1e+06 Pa, Poisson 0.36" in text
 
 
 def test_card_lines_are_the_decks_lines(calibrated):

@@ -171,6 +171,14 @@ def card_lines(card: dict, types: list[str] | None = None) -> list[str]:
                           matrix("cohesion"), number=lambda v: f"{float(v):.6g}")
 
 
+def _material_text(m: dict) -> str:
+    """'radius 0.001 m, density 1610 kg/m3, E 2.72e+06 Pa, G 1e+06 Pa, Poisson 0.36': what
+    the values hold for (a grain's radius where the material is a particle's)."""
+    radius = f"radius {m['radius']:.6g} m, " if m.get("radius") else ""
+    return (f"{radius}density {m['density']:.6g} kg/m3, E {m['youngs_modulus']:.6g} Pa, "
+            f"G {m['shear_modulus']:.6g} Pa, Poisson {m['poisson']:.6g}")
+
+
 def card_liggghts(card: dict, types: list[str] | None = None) -> str:
     """material.liggghts: comments naming the atom types and the values' provenance, the
     soft/hard particle switches the moduli need, and the property lines, for a deck whose
@@ -181,6 +189,7 @@ def card_liggghts(card: dict, types: list[str] | None = None) -> str:
            f"# calibrated with LIGGGHTS {card['liggghts_version'] or 'unknown'}; include after create_box "
            f"with {len(types)} atom types",
            "# atom types: " + ", ".join(f"{i} = {x}" for i, x in enumerate(types, 1)),
+           *(f"# {x}: {_material_text(card['materials'][x])}" for x in dict.fromkeys(types)),
            f"# contact model: pair_style {card['contact_model']['pair_style']}",
            "#                pair_coeff * *",
            f"#   walls:       fix ... {card['contact_model']['wall']} ...",

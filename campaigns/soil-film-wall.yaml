@@ -16,9 +16,9 @@
 # The soil is the sphere of soil-steel-wall.yaml; the film's elastic values are those of
 # reference-materials.yaml (as a wall its radius is unused). These decks use no random
 # numbers: a seed replicate repeats its run exactly, so one centre point, no replicates.
-# Run here (42 runs, 44 s on one core): e 0.60, mu 0.545, mu_r 0.249 (LIGGGHTS' = EDEM's
-# convention on a wall); verified S 118.4 mm (-1.3 %), slip 28.80 deg (0.0 %), S1 12.8 mm
-# (-1.3 %), and t2 0.154 s against 0.16 (-3.4 %: the sphere's down-slope ratio is 0.43,
+# Run here (42 runs, 29 s on two cores): e 0.60, mu 0.545, mu_r 0.249 (LIGGGHTS' = EDEM's
+# convention on a wall); verified S 118.3 mm (-1.4 %), slip 28.80 deg (0.0 %), S1 13.0 mm
+# (-0.3 %), and t2 0.155 s against 0.16 (-3.4 %: the sphere's down-slope ratio is 0.43,
 # the readings' 0.38), so `met` is false on t2 alone. The study's Eq. 12 value (0.46) is
 # 1.8 times the rolling friction that reproduces its S; its "restitution" 0.5 is the speed
 # ratio (0.52 here), the normal restitution is 0.60.

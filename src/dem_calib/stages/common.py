@@ -82,9 +82,10 @@ def interpolate_deterministic(surfaces: dict, runs: pd.DataFrame, campaign, stag
             continue
         cols = [f"{n}_coded" for n in space.names]
         ok = target_runs(runs, stage, m).groupby(cols, as_index=False)[f"resp_{m.response}"].mean()  # seeds: one run
-        said = (f"{target_label(m)}: its {poly.model} surface misses its own runs by {poly.std_dev:.3g} "
-                f"(residual sd), more than the reading's scale {target_scale(m):.3g}; solved on a Gaussian "
-                "process of the same runs, which passes through them")
+        said = (f"{m.test} is deterministic (every seed gives the same run) and the {poly.model} surface of "
+                f"{target_label(m)} misses its own runs by {poly.std_dev:.3g} (residual sd), more than the "
+                f"reading's scale {target_scale(m):.3g}: solved on a Gaussian process of the same runs, which "
+                "passes through them")
         out[key] = fit_gaussian_process(ok[cols].to_numpy(),
                                         ok[f"resp_{m.response}"].to_numpy(), list(space.names), deterministic=True)
         out[key].warnings.append(said)

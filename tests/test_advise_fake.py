@@ -100,7 +100,7 @@ def test_the_joint_calibration_checks_the_advisors_promise(tmp_path):
     assert again == [check]
     from dem_calib.report.closing import advice_sentences
     line, = advice_sentences([check])
-    assert line.startswith("The advised funnel.angle_of_repose at {'n_particles': 500} (rank 1)") and mu_r in line
+    assert line.startswith("The advised funnel.angle_of_repose at n_particles=500 (rank 1)") and mu_r in line
 
 
 def test_advise_command_on_a_folder_without_a_campaign(tmp_path):

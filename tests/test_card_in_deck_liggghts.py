@@ -88,3 +88,11 @@ def test_a_grain_rebounds_at_its_pairs_restitution_in_any_type_map(folder, tmp_p
 def test_a_type_map_that_cannot_be_written_is_refused(folder, types, message):
     result = CliRunner().invoke(main, ["card", str(folder), "--types", types])
     assert result.exit_code == 2 and message in result.output and "Traceback" not in result.output, result.output
+
+
+@pytest.mark.parametrize("text", [None, "{bad", '{"x": 1}', "[]"])
+def test_a_missing_or_damaged_card_is_refused_without_a_traceback(tmp_path, text):
+    if text is not None:
+        (tmp_path / "material.json").write_text(text)
+    result = CliRunner().invoke(main, ["card", str(tmp_path), "--types", "soil=1"])
+    assert result.exit_code == 2 and "no readable material.json" in result.output, result.output

@@ -75,7 +75,7 @@ def advice_sentences(checks: list[dict]) -> list[str]:
         parts = [f"{n} {fmt(ch['width_before'][n], unit_of(n))} -> {fmt(ch['width_after'][n], unit_of(n))} "
                  f"predicted, {fmt(w, unit_of(n))} achieved ({word(ch['ratio'][n])})"
                  for n, w in ch["width_achieved"].items() if n in ch.get("width_before", {})]
-        where = f" at {ch['conditions']}" if ch.get("conditions") else ""
+        where = " at " + ", ".join(f"{k}={v}" for k, v in ch["conditions"].items()) if ch.get("conditions") else ""
         out.append(f"The advised {ch['test']}.{ch['response']}{where} (rank {ch.get('rank')}), widths of the 95 % "
                    f"intervals: " + "; ".join(parts) + f" (within a factor {PROMISE_FACTOR:g} counts as predicted).")
     return out

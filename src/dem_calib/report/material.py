@@ -227,7 +227,11 @@ def write_card_for(folder: Path, given: list[tuple[str, int]], out: Path | None 
     try:
         card = json.loads((folder / "material.json").read_text())
     except (OSError, ValueError):
-        raise ValueError(f"{folder}: no readable material.json; is it the --out folder of a finished dem-calib run?")
+        card = None
+    if not isinstance(card, dict) or not all(isinstance(card.get(k), dict) for k in ("materials", "pairs",
+                                                                                     "atom_types", "contact_model")):
+        raise ValueError(f"{folder}: no readable material.json (missing, damaged, or not dem-calib's); run the "
+                         "campaign again into this folder to write it")
     types = type_map(card, given)
     out = Path(out) if out else folder / f"material-{len(types)}types.liggghts"
     write_text(out, card_liggghts(card, types))

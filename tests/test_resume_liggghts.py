@@ -41,7 +41,9 @@ def test_killed_campaign_resumes_without_rerunning(tmp_path):
     driver.wait()
     before = _finished(out / "runs")
     assert 3 <= len(before) < 15
-    time.sleep(0.5)
+    gone = time.monotonic() + 5.0            # the kernel signals them; a loaded machine may take a moment
+    while liggghts_in(tmp_path) and time.monotonic() < gone:
+        time.sleep(0.1)
     assert liggghts_in(tmp_path) == []  # the runs died with their driver
 
     result = subprocess.run(cmd, capture_output=True, text=True, timeout=900)

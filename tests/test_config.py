@@ -9,7 +9,7 @@ from dem_calib.config import load_campaign
 
 # (description, old text, new text, expected line, words the message must contain)
 BROKEN = [
-    ("misspelt key", "centre_points: 1", "center_points: 1", 17, ["stages.0", "center_points", "not permitted"]),
+    ("misspelt key", "centre_points: 1", "center_points: 1", 17, ["stages.0", "center_points", "unknown key", "did you mean 'centre_points'", "valid keys: kind, centre_points, replicates"]),
     ("wrong type", "density: 1610,", "density: heavy,", 3, ["materials.soil.density", "number"]),
     ("negative friction", "static_friction: 0.50", "static_friction: -0.5", 6,
      ["interactions.soil-steel.static_friction", "static_friction -0.5 is negative: it must be [0, 10]"]),
@@ -31,7 +31,7 @@ BROKEN = [
      "", 1, ["measurements", "required"]),
     ("duplicate key", "  steel: {density", "  soil: {density", 4, ["duplicate key"]),
     ("YAML syntax error", "stages:\n", "stages: [\n", 17, ["YAML syntax error"]),
-    ("name with a newline escape", "name: tiny", "name: \"tiny\\nshell rm -rf x\"", 1, ["name", "pattern"]),
+    ("name with a newline escape", "name: tiny", "name: \"tiny\\nshell rm -rf x\"", 1, ["name", "must be letters, digits"]),
     ("zero jobs", "jobs: 2", "jobs: 0", 19, ["engine.jobs"]),
     ("ascent without screening", "  - {kind: box_behnken, centre_points: 1}\n",
      "  - {kind: steepest_ascent}\n  - {kind: box_behnken, centre_points: 1}\n", 17,

@@ -42,15 +42,15 @@ CAMPAIGN_SLIPS = [
     ("negative angle of repose", CAMPAIGN, [("value: 38.0", "value: -26.5")], 2,
      ["campaign.yaml:15: measurements.0.value", "-26.5 deg is negative"]),
     ("restitution in percent", CAMPAIGN, [("restitution: 0.43", "restitution: 43")], 2,
-     ["campaign.yaml:6: interactions.soil-steel.restitution", "a percentage? (0.43)"]),
+     ["campaign.yaml:6: interactions.soil-steel.restitution", "did you mean a percentage (0.43)?"]),
     ("restitution above 1", CAMPAIGN, [("restitution: 0.43", "restitution: 1.5")], 2,
      ["campaign.yaml:6: interactions.soil-steel.restitution", "restitution 1.5 is not physical"]),
     ("friction typed as its angle", CAMPAIGN, [("static_friction: 0.50", "static_friction: 26.5")], 2,
-     ["campaign.yaml:6: interactions.soil-steel.static_friction", "an angle in degrees? (tan(26.5 deg) = 0.499)"]),
+     ["campaign.yaml:6: interactions.soil-steel.static_friction", "did you mean an angle in degrees (tan(26.5 deg) = 0.499)?"]),
     ("infinite range end", CAMPAIGN, [("{low: 0.5, high: 1.0}", "{low: 0.5, high: .inf}")], 2,
      ["campaign.yaml:10: parameters.soil-soil.static_friction.high", "not a finite number"]),
     ("range end of an angle", CAMPAIGN, [("{low: 0.5, high: 1.0}", "{low: 20, high: 40}")], 2,
-     ["campaign.yaml:10: parameters.soil-soil.static_friction.low", "an angle in degrees?"]),
+     ["campaign.yaml:10: parameters.soil-soil.static_friction.low", "did you mean an angle in degrees"]),
     ("nan measurement", CAMPAIGN, [("value: 38.0", "value: .nan")], 2,
      ["campaign.yaml:15: measurements.0.value", "not a finite number"]),
     ("executable typo", CAMPAIGN, [("engine: {jobs: 2", "engine: {executable: liggghtz, jobs: 2")], 2,
@@ -84,11 +84,14 @@ CAMPAIGN_SLIPS = [
      ["campaign.yaml:19: measurements.2.value", "measured slip_angle 95 deg is not physical"]),
     ("slip angle negative", WALL_CAMPAIGN, [("value: 26.5", "value: -26.5")], 2,
      ["campaign.yaml:19: measurements.2.value", "is negative"]),
-    ("slip angle in radians: a warning", WALL_CAMPAIGN, [("value: 26.5", "value: 0.76")], 0,
-     ["warning: ", "campaign.yaml:19: measurements.2.value", "radians? (43.5 deg)"]),
+    ("slip angle in radians: refused", WALL_CAMPAIGN, [("value: 26.5", "value: 0.76")], 2,
+     ["campaign.yaml:19: measurements.2.value", "did you mean radians (43.5 deg)?",
+      "end line 19 with '# dem-calib: plausible'"]),
+    ("slip angle of 0.76 deg, marked as meant", WALL_CAMPAIGN,
+     [("value: 26.5}", "value: 0.76}  # dem-calib: plausible")], 0, ["ok ("]),
     ("static friction typed as the angle", WALL_CAMPAIGN,
      [("response: slip_angle, value: 26.5", "response: static_friction, value: 26.5")], 2,
-     ["campaign.yaml:19: measurements.2.value", "an angle in degrees? (tan(26.5 deg) = 0.499)"]),
+     ["campaign.yaml:19: measurements.2.value", "did you mean an angle in degrees (tan(26.5 deg) = 0.499)?"]),
     ("one absolute tolerance over readings in two units", CAMPAIGN,
      [("n: 20}\n", "n: 20}\n  - {test: funnel, response: heap_height, value: 0.012, std: 0.001, n: 20}\n")], 2,
      ["campaign.yaml:19: stages.1.tolerance", "2 units (deg: funnel.angle_of_repose; m: funnel.heap_height)",
@@ -98,6 +101,27 @@ CAMPAIGN_SLIPS = [
                    "tolerance: 0.0005}\n")], 0, ["ok ("]),
     ("a std of 0", CAMPAIGN, [("std: 1.0, n: 20}", "std: 0, n: 20}")], 2,
      ["campaign.yaml:15: measurements.0.std", "0 would make the reading exact", "leave std out"]),
+    ("Young's modulus instead of the shear modulus", CAMPAIGN,
+     [("shear_modulus: 7.9e10", "youngs_modulus: 2.054e11")], 0, ["ok ("]),
+    ("both moduli", CAMPAIGN, [("shear_modulus: 7.9e10", "shear_modulus: 7.9e10, youngs_modulus: 2.0e11")], 2,
+     ["campaign.yaml:4: materials.steel", "not both", "E = 2 G (1 + nu)"]),
+    ("no modulus", CAMPAIGN, [(", shear_modulus: 7.9e10", "")], 2,
+     ["campaign.yaml:4: materials.steel", "give youngs_modulus or shear_modulus"]),
+    ("a tab", CAMPAIGN, [("  soil: {", "\tsoil: {")], 2, ["campaign.yaml:3:", "a tab at column 1", "use spaces"]),
+    ("schema, reference and key errors in one pass", CAMPAIGN,
+     [("density: 1610", "density: -3"), ("{test: funnel,", "{test: funel,"), ("centre_points: 1", "center_points: 1")],
+     2, ["3 errors:", "campaign.yaml:3: materials.soil.density", "campaign.yaml:15: measurements.0: test 'funel'",
+         "campaign.yaml:17: stages.0.center_points: unknown key 'center_points' (did you mean 'centre_points'?); "
+         "valid keys: kind, centre_points, replicates"]),
+    ("a material and a pair no test uses", CAMPAIGN,
+     [("  steel: {", "  acrylic: {density: 1190, poisson: 0.35, shear_modulus: 1.2e9}\n  steel: {"),
+      ("interactions:\n", "interactions:\n  soil-acrylic: {restitution: 0.5, static_friction: 0.4, rolling_friction: 0.1}\n")],
+     0, ["campaign.yaml:4: materials.acrylic: material 'acrylic' is used by no test",
+         "campaign.yaml:7: interactions.soil-acrylic: pair 'soil-acrylic' is read by no test's deck"]),
+    ("a friction range from 0", CAMPAIGN, [("{low: 0.5, high: 1.0}", "{low: 0, high: 1.0}")], 0,
+     ["campaign.yaml:10: parameters.soil-soil.static_friction.low", "the range includes 0"]),
+    ("a reading without a std", CAMPAIGN, [("std: 1.0, n: 20", "n: 20")], 0,
+     ["campaign.yaml:15: measurements.0: no std", "1 % of its value (0.38 deg)", "its n (20) is kept"]),
     ("landing distance in mm", WALL_CAMPAIGN, [("value: 0.0098", "value: 98")], 2,
      ["campaign.yaml:17: measurements.0.value", "did you mean mm (0.098 m)?"]),
 ]
@@ -210,7 +234,7 @@ MEASURE_SLIPS = [
      ["--drop-height 200 m is not physical", "did you mean mm (0.2 m)?"]),
     ("slip angle above 90", ["slip", "--angle", "95"], 2, ["--angle 95 deg is not physical"]),
     ("negative slip angle", ["slip", "--angle", "-26.5"], 2, ["--angle -26.5 deg is negative"]),
-    ("slip angle in radians", ["slip", "--angle", "0.46"], 0, ["warning: ", "radians? (26.4 deg)"]),
+    ("slip angle in radians", ["slip", "--angle", "0.46"], 0, ["warning: ", "did you mean radians (26.4 deg)?"]),
     ("roll distance in mm", ["roll", "--slope-length", "0.1", "--slope-angle", "45",
                              "--roll-distance", "158"], 2, ["did you mean mm (0.158 m)?"]),
 ]
@@ -252,3 +276,15 @@ def test_status_counts_every_folder(tmp_path):
     out = json.loads(_invoke(["status", str(tmp_path / "out"), "--json"]).output)
     assert out["runs"] == 4 and [d["key"] for d in out["damaged"]] == ["b", "d"]
     assert out["interrupted"] == ["c"] and out["running"] == []
+
+
+def test_a_youngs_modulus_is_the_campaign_of_its_shear_modulus(tmp_path):
+    """E and the G it gives (E = 2 G (1 + nu)) make the same campaign: same dump, same hash."""
+    from dem_calib.config import load_campaign
+    from dem_calib.manifest import campaign_sha256
+    g = load_campaign(write_campaign(tmp_path, CAMPAIGN, "g.yaml"))
+    e = load_campaign(write_campaign(tmp_path, CAMPAIGN.replace("shear_modulus: 7.9e10", "youngs_modulus: 2.054e11"),
+                                     "e.yaml"))
+    assert e.materials["steel"].shear_modulus == pytest.approx(7.9e10)
+    assert e.materials["steel"].youngs_modulus == pytest.approx(2.054e11)
+    assert campaign_sha256(e.model_dump(mode="json")) == campaign_sha256(g.model_dump(mode="json"))

@@ -142,7 +142,7 @@ def test_a_broken_level_is_refused_at_its_line(tmp_path, what, text, words):
     for w in words:
         assert w in result.output, (what, w, result.output)
     # the message names the line of the entry it is about
-    named = int(result.output.split(f"{path}:")[1].split(":")[0])
+    named = int(result.output.split("Error")[1].split(f"{path}:")[1].split(":")[0])   # warnings come first
     assert 1 <= named <= len(lines)
     key = {"measurements beside levels": "measurements:", "a level's name twice": "name: dry",
            "a level's unknown response": "angel_of_repose", "moisture as a percent": "moisture: 12"}[what]

@@ -10,23 +10,45 @@ from pydantic import Field, PrivateAttr, ValidationError, field_validator, model
 
 from .benchtests import REGISTRY as BENCH_TESTS
 from .benchtests import SETTINGS_MODELS, responses_of
+from .benchtests.base import BenchTest
 from .execution.launcher import ENGINE_FAILURES
 from .effects import EFFECTS
-from .materials import MIN_RESTITUTION
+from .materials import MIN_RESTITUTION, youngs_modulus
 from .measurements import Measurement, case_of
 from .source import Strict
 
 PROPERTIES = ("restitution", "static_friction", "rolling_friction", "cohesion")
 #: joins the model-level problems of one validation (config splits them again)
 PROBLEMS_SEP = "\n"
+#: the names a campaign and its levels may have, and the rule in words (config says it)
+NAME_PATTERN = r"^[A-Za-z0-9_.-]+$"
+PATTERN_WORDS = {NAME_PATTERN: "letters, digits, '_', '.', '-' only (no spaces)"}
 
 
 class Material(Strict):
-    """Intrinsic properties (SI). `radius` for particle materials only."""
+    """Intrinsic properties (SI). `radius` for particle materials only. The stiffness is
+    `youngs_modulus` or `shear_modulus`, exactly one; the other follows from
+    E = 2 G (1 + nu) (G to 12 digits), and both are attributes. A dump holds `shear_modulus`
+    only, so a campaign that gives G and one that gives the E of that G are the same campaign."""
     density: float = Field(gt=0, description="kg/m3")
     poisson: float = Field(gt=0, lt=0.5)
-    shear_modulus: float = Field(gt=0, description="Pa")
+    shear_modulus: float = Field(default=None, gt=0, description="Pa")    # type: ignore[assignment]
+    youngs_modulus: float = Field(default=None, gt=0, exclude=True, description="Pa")  # type: ignore[assignment]
     radius: float | None = Field(default=None, gt=0, description="particle radius, m")
+
+    @model_validator(mode="after")
+    def _one_modulus(self):
+        given = [f for f in ("youngs_modulus", "shear_modulus") if getattr(self, f) is not None]
+        if len(given) != 1:
+            raise ValueError("give youngs_modulus or shear_modulus (Pa), not both: the other follows "
+                             "from E = 2 G (1 + nu)" if given else
+                             "a stiffness is required: give youngs_modulus or shear_modulus (Pa)")
+        if given == ["youngs_modulus"]:
+            g = self.youngs_modulus / (2.0 * (1.0 + self.poisson))
+            object.__setattr__(self, "shear_modulus", float(f"{g:.12g}"))   # no float noise in the hash
+        else:
+            object.__setattr__(self, "youngs_modulus", youngs_modulus(self.shear_modulus, self.poisson))
+        return self
 
 
 class Interaction(Strict):
@@ -295,7 +317,7 @@ class Level(Strict):
     """One moisture content the machine meets, with the readings measured at it: the
     campaign is calibrated at each level in turn (`dem-calib run`, out/levels/<name>/),
     every level sharing one run store, so a level starts from the runs of those before."""
-    name: str = Field(pattern=r"^[A-Za-z0-9_.-]+$")
+    name: str = Field(pattern=NAME_PATTERN)
     moisture: float = Field(ge=0, description="water content, kg water per kg dry solids (0.09 for 9 %)")
     measurements: list[Measurement]
 
@@ -308,8 +330,12 @@ class Level(Strict):
         return v
 
 
+def _listed_raw(v) -> list:
+    return v if isinstance(v, list) else []
+
+
 class Campaign(Strict):
-    name: str = Field(pattern=r"^[A-Za-z0-9_.-]+$")
+    name: str = Field(pattern=NAME_PATTERN)
     description: str = ""
     rolling_friction_convention: Literal["liggghts", "edem"] = "liggghts"
     materials: dict[str, Material]
@@ -339,6 +365,76 @@ class Campaign(Strict):
     @model_validator(mode="after")
     def _consistent(self):
         """Every model-level problem at once (joined by PROBLEMS_SEP), in section order."""
+        problems = self.problems()
+        if problems:
+            raise ValueError(PROBLEMS_SEP.join(problems))
+        return self
+
+    def problems(self, lenient: bool = False) -> list[str]:
+        """Every model-level problem (references between sections, then the logic of the
+        stages), each once. `lenient`: of a campaign `lenient_of` built, whose entries may
+        be unvalidated: a check that fails on them gives nothing."""
+        def each(check) -> list[str]:
+            if not lenient:
+                return check()
+            try:
+                return check()
+            except Exception:                   # an unvalidated entry: its schema error says it
+                return []
+        problems = each(self._references)
+        for prefix, view in self._views():
+            problems += each(lambda: view._measurement_problems(prefix))
+        if not problems:
+            for _, view in self._views():
+                problems += each(lambda: view._parameters_seen() + view._stage_order() + view._tolerance_units())
+        return list(dict.fromkeys(problems))    # a level's repeats once
+
+    @classmethod
+    def lenient_of(cls, data: dict) -> "Campaign":
+        """The campaign of `data` with each entry validated on its own, an entry that fails
+        built unvalidated (`model_construct`) and one that cannot be built (no known
+        template or kind) left out: the model-level checks then see every name while some
+        entries have schema errors. Stages only when every one could be built."""
+        from .benchtests import REGISTRY
+
+        def one(model, raw):
+            if model is None or not isinstance(raw, dict):
+                return None
+            try:
+                return model.model_validate(raw)
+            except ValidationError:
+                return model.model_construct(**raw)
+
+        def named(section, model_of) -> dict:
+            raw = data.get(section) if isinstance(data.get(section), dict) else {}
+            return {k: e for k, v in raw.items() if (e := one(model_of(v), v)) is not None}
+
+        def listed(rows, model_of) -> list:
+            return [e for v in _listed_raw(rows) if (e := one(model_of(v), v)) is not None]
+
+        def template(raw):
+            bench = REGISTRY.get(raw.get("template")) if isinstance(raw, dict) else None
+            return bench.Settings if bench else None
+
+        def kind(raw):
+            return STAGE_KINDS.get(raw.get("kind")) if isinstance(raw, dict) else None
+
+        stages = listed(data.get("stages"), kind)
+        levels = [Level.model_construct(**(v | {"measurements": listed(v.get("measurements"), lambda r: Measurement)}))
+                  for v in _listed_raw(data.get("levels")) if isinstance(v, dict)]
+        fields = {k: v for k, v in data.items() if k in cls.model_fields}
+        return cls.model_construct(**fields | {
+            "materials": named("materials", lambda v: Material),
+            "interactions": named("interactions", lambda v: Interaction),
+            "parameters": named("parameters", lambda v: Range),
+            "tests": named("tests", template),
+            "measurements": listed(data.get("measurements"), lambda v: Measurement),
+            "stages": stages if len(stages) == len(_listed_raw(data.get("stages"))) else [],
+            "engine": Engine(), "levels": levels})
+
+    def _references(self) -> list[str]:
+        """Pairs of declared materials, parameters of declared pairs, tests of declared
+        materials, candidates and levels that name what exists."""
         problems: list[str] = []
         for pair in self.interactions:
             a, sep, b = pair.partition("-")
@@ -359,16 +455,28 @@ class Campaign(Strict):
             for role, m in BENCH_TESTS[test.template].roles(test).items():
                 if m not in self.materials:
                     problems.append(f"tests: {name}: {role} {m!r} is not a declared material")
-        problems += self._candidates_known()
-        problems += self._levels_apart()
-        for prefix, view in self._views():
-            problems += view._measurement_problems(prefix)
-        if not problems:
-            for _, view in self._views():
-                problems += view._parameters_seen() + view._stage_order() + view._tolerance_units()
-        if problems:
-            raise ValueError(PROBLEMS_SEP.join(dict.fromkeys(problems)))    # a level's repeats once
-        return self
+        return problems + self._candidates_known() + self._levels_apart()
+
+    def unused(self) -> list[tuple[tuple, str]]:
+        """(loc, warning) of every material and pair no bench test uses (an advise
+        candidate's wall counts as used; a pair is used where a deck reads its values)."""
+        materials = {c.wall for s in self.stages for c in getattr(s, "candidates", None) or []
+                     if isinstance(c, Candidate) and c.wall}
+        pairs: set[frozenset] = set()
+        for test in self.tests.values():
+            bench = BENCH_TESTS[test.template]
+            roles = bench.roles(test)
+            materials |= set(roles.values())
+            read = BenchTest.contact_roles(bench, test) + bench.contact_roles(test)   # what the deck reads
+            pairs |= {frozenset((roles[a], roles[b])) for a, b in read if a in roles and b in roles}
+        out = [(("materials", name), f"material {name!r} is used by no test (a test's material or wall)")
+               for name in self.materials if name not in materials]
+        for pair in self.interactions:
+            a, _, b = pair.partition("-")
+            if frozenset((a, b)) not in pairs:
+                out.append((("interactions", pair), f"pair {pair!r} is read by no test's deck (of the "
+                            "materials and walls of its tests), so its values do nothing"))
+        return out
 
     def _measurement_problems(self, prefix: str = "measurements") -> list[str]:
         """Each measurement names a declared test, its settings and one of its responses,

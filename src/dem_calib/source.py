@@ -68,6 +68,9 @@ def read_yaml(path: str | Path, what: str = "campaign file") -> tuple[Any, dict]
                             f"duplicate key: {exc.problem}") from None
     except MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
+        if mark and "'\\t'" in str(exc.problem):
+            raise CampaignError(path, mark.line + 1, "", f"a tab at column {mark.column + 1}: "
+                                "use spaces, not tabs, to indent YAML") from None
         raise CampaignError(path, mark.line + 1 if mark else None, "",
                             f"YAML syntax error: {exc.problem or exc.context}") from None
     except YAMLError as exc:            # e.g. a control character: a binary or mis-encoded file

@@ -36,7 +36,7 @@ def test_every_command_has_the_same_style(path):
 def _json(args, code=0):
     result = CliRunner().invoke(main, [*map(str, args), "--json"])
     assert result.exit_code == code, result.output
-    return json.loads(result.output)
+    return json.loads(result.stdout)                 # one JSON object on stdout; messages on stderr
 
 
 def test_json_results(tmp_path, monkeypatch):
@@ -46,7 +46,9 @@ def test_json_results(tmp_path, monkeypatch):
     assert ok["ok"] and ok["parameters"] == 3 and ok["errors"] == []
     bad = write_campaign(tmp_path, CAMPAIGN.replace("density: 1610", "density: -1"), "bad.yaml")
     refused = _json(["validate", bad], code=2)
-    assert not refused["ok"] and "bad.yaml:3: materials.soil.density" in refused["errors"][0]
+    assert not refused["ok"] and refused["exit_code"] == 2 and "bad.yaml:3: materials.soil.density" in refused["error"]
+    assert refused["errors"][0]["file"].endswith("bad.yaml") and refused["errors"][0]["line"] == 3
+    assert refused["errors"][0]["field"] == "materials.soil.density" and "negative" in refused["errors"][0]["message"]
     design = _json(["design", path])
     assert len(design["designs"][0]["runs"]) == 13 and (tmp_path / "out" / "tiny").is_dir()
     fit = _json(["fit", _write_table5(tmp_path / "t5.csv"), *FACTORS, "--response", "angle"])

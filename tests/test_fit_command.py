@@ -202,7 +202,7 @@ def test_non_numeric_cell_names_line_and_column(tmp_path):
     lines[6] = lines[6].replace("0.6", "o.6")  # run 6 restitution, reported after line 5
     path.write_text("\n".join(lines) + "\n")
     _bad([path, *FACTORS, "--response", "angle", "--out", tmp_path / "o"],
-         str(path), "line 5", "column 'angle'", "'39,98' is not a finite number")
+         str(path), "line 5", "column 'angle'", "decimal comma: '39,98'", "write 39.98")
     lines[4] = lines[4].replace('"39,98"', "39.98")
     path.write_text("\n".join(lines) + "\n")
     _bad([path, *FACTORS, "--response", "angle", "--out", tmp_path / "o"],
@@ -263,4 +263,7 @@ def test_runs_outside_the_ranges_are_fitted_with_a_warning(table, tmp_path):
                    "--model", "linear", "--out", tmp_path])
     assert result.exit_code == 0, result.output
     warnings = json.loads((tmp_path / "fit.json").read_text())["warnings"]
-    assert any("outside the --factor ranges: restitution (0.4..0.6)" in w for w in warnings)
+    expected = (f"{table}, column 'restitution': 8 of 17 runs lie outside --factor restitution:0.45:0.55 "
+                "(data 0.4..0.6; lines 2, 3, 4, 5, 6, 7, 8, 9)")   # runs 1-8 of Table 5
+    assert any(w.startswith(expected) for w in warnings), warnings
+    assert f"warning: {expected}" in result.stderr           # said on stderr, not an error

@@ -27,8 +27,14 @@ from .manifest import Incomplete
 
 class UserError(click.ClickException):
     """A user mistake: one message, exit 2. Raise it `from` the error it explains, so that
-    --debug can show that error's traceback."""
+    --debug can show that error's traceback (and --json its file, line and field).
+    ``errors``: the structured errors (dicts with file, line, field, message) when the
+    message sums up several; ``extra``: more keys of the --json error document."""
     exit_code = 2
+
+    def __init__(self, message: str, errors: list[dict] | None = None, extra: dict | None = None):
+        super().__init__(message)
+        self.errors, self.extra = errors, extra or {}
 
 
 class MachineError(click.ClickException):
@@ -56,7 +62,47 @@ MACHINE_ERRORS = {
 def machine_error(exc: OSError) -> MachineError:
     """One message for an OSError of the machine: the path, the cause, what to do."""
     where = exc.filename if exc.filename is not None else "a file"
-    return MachineError(f"{where}: {exc.strerror or exc}; {MACHINE_ERRORS[exc.errno]}")
+    error = MachineError(f"{where}: {exc.strerror or exc}; {MACHINE_ERRORS[exc.errno]}")
+    error.errors = [{"file": None if exc.filename is None else str(exc.filename), "line": None,
+                     "field": None, "message": f"{exc.strerror or exc}; {MACHINE_ERRORS[exc.errno]}"}]
+    return error
+
+
+def _error_item(exc) -> dict | None:
+    """file, line, field, message of an error that carries them (CampaignError: file, line,
+    field; TableError: file, line, column), else None."""
+    if not (hasattr(exc, "file") and hasattr(exc, "message")):
+        return None
+    field = getattr(exc, "field", None) or getattr(exc, "column", None)
+    return {"file": None if exc.file is None else str(exc.file), "line": getattr(exc, "line", None),
+            "field": field or None, "message": str(exc.message)}
+
+
+def error_items(exc: BaseException) -> list[dict]:
+    """The structured errors behind a command's failure, for --json: those the error (or the
+    error it was raised from) carries; else one item with the message and null file, line
+    and field (an option's name as the field for click's own usage errors)."""
+    given = getattr(exc, "errors", None)
+    if isinstance(given, list) and given and all(isinstance(e, dict) for e in given):
+        return given
+    for e in (exc, exc.__cause__, exc.__context__):
+        if isinstance(e, CampaignErrors):
+            return [_error_item(x) for x in e.errors]
+        item = _error_item(e) if e is not None else None
+        if item is not None:
+            return [item]
+    field = None
+    param = getattr(exc, "param", None)
+    if param is not None:
+        field = (param.opts[0] if getattr(param, "opts", None) else None) or param.name
+    message = exc.format_message() if isinstance(exc, click.ClickException) else str(exc)
+    return [{"file": None, "line": None, "field": field, "message": message}]
+
+
+def error_document(exc: BaseException, exit_code: int) -> dict:
+    """The one JSON object a failed command prints with --json."""
+    message = exc.format_message() if isinstance(exc, click.ClickException) else str(exc)
+    return {"error": message, "errors": error_items(exc), "exit_code": exit_code} | getattr(exc, "extra", {})
 
 
 def _flag(key: str):
@@ -80,17 +126,57 @@ class Commands(click.Group):
                                            callback=_flag("dem_calib.debug"), help="Show tracebacks."))
         super().add_command(cmd, name)
 
+    def parse_args(self, ctx, args):
+        if ctx.parent is None:                  # the whole command line, for --json on usage errors
+            ctx.meta["dem_calib.argv"] = list(args)
+        return super().parse_args(ctx, args)
+
     def invoke(self, ctx):
+        if ctx.parent is not None:
+            return self._invoke(ctx)
+        try:
+            return self._invoke(ctx)
+        except click.ClickException as exc:     # the top command: --json says the error as JSON
+            if not _json_wanted(ctx):
+                raise
+            code = exc.exit_code
+            click.echo(json.dumps(error_document(exc, code), indent=2, default=str))
+            exc.show()
+            raise click.exceptions.Exit(code) from None
+        except (click.exceptions.Exit, click.Abort, KeyboardInterrupt, SystemExit):
+            raise
+        except Exception as exc:                # a bug: still one JSON object, the traceback on stderr
+            if not _json_wanted(ctx) or ctx.meta.get("dem_calib.debug"):
+                raise
+            import traceback
+            traceback.print_exc()
+            click.echo(json.dumps({"error": f"internal error: {type(exc).__name__}: {exc} (a bug in "
+                                            "dem-calib; the traceback is on stderr)",
+                                   "errors": [{"file": None, "line": None, "field": None, "message": str(exc)}],
+                                   "exit_code": 1}, indent=2, default=str))
+            raise click.exceptions.Exit(1) from None
+
+    def _invoke(self, ctx):
         try:
             return super().invoke(ctx)
         except (UserError, *USER_ERRORS) as exc:
             if not ctx.meta.get("dem_calib.debug"):
-                raise exc if isinstance(exc, UserError) else UserError(str(exc)) from None
+                if isinstance(exc, UserError):
+                    raise
+                raise UserError(str(exc), error_items(exc)) from None
             raise exc.__cause__ if isinstance(exc, UserError) and exc.__cause__ else exc
         except OSError as exc:
             if exc.errno not in MACHINE_ERRORS or ctx.meta.get("dem_calib.debug"):
                 raise
             raise machine_error(exc) from None
+
+
+def _json_wanted(ctx) -> bool:
+    """--json was given (parsed, or on the command line before click could parse it)."""
+    if ctx.meta.get("dem_calib.json"):
+        return True
+    argv = ctx.meta.get("dem_calib.argv", [])
+    return "--json" in (argv[:argv.index("--")] if "--" in argv else argv)
 
 
 def _as_json() -> bool:
@@ -162,7 +248,7 @@ def _engine_error(source) -> CampaignError | None:
                        "apt-get install -y liggghts)")
 
 
-@main.command()
+@main.command(short_help='Check a campaign: schema, ranges, templates, decks.')
 @click.argument("campaign", type=click.Path(dir_okay=False))
 def validate(campaign):
     """Check a campaign file: schema, ranges, plausibility, templates and rendered decks;
@@ -181,10 +267,9 @@ def validate(campaign):
         errors.append(engine)
     if errors:
         errors = sorted(errors, key=lambda e: (e.file != campaign, e.file, e.line or 0))
-        if _as_json():
-            _say({"campaign": campaign, "ok": False, "errors": [str(e) for e in errors], "warnings": warnings}, "")
-            sys.exit(2)
-        raise CampaignErrors(errors)
+        every = CampaignErrors(errors)
+        raise UserError(str(every), error_items(every),
+                        {"campaign": campaign, "ok": False, "warnings": warnings}) from every
     _check_decks(c, campaign)
     counts = {"parameters": len(c.parameters), "tests": len(c.tests),
               "measurements": len(c.measurements) + sum(len(level.measurements) for level in c.levels),
@@ -194,7 +279,7 @@ def validate(campaign):
          + (f", {_n(len(warnings), 'warning')}" if warnings else "") + ")")
 
 
-@main.command()
+@main.command(short_help='Response surface and ANOVA of any CSV table.')
 @click.argument("table", type=click.Path())
 @click.option("--factor", "factors", multiple=True, required=True, metavar="NAME:LOW:HIGH",
               help="A factor column and its actual values at coded -1 and +1; repeat, letters A, B, ... follow this order.")
@@ -212,6 +297,8 @@ def fit(table, factors, response, model, target, reduce_terms, out):
     try:
         result = fit_table(table, [parse_factor(f) for f in factors], response, model=model,
                            reduce_terms=reduce_terms, target=target)
+        for w in result.data_warnings:
+            click.echo(f"warning: {w}", err=True)
         written = write_fit(result, _default_out(out, f"fit-{Path(table).stem}"))
     except TableError as exc:
         raise UserError(str(exc)) from exc
@@ -221,29 +308,28 @@ def fit(table, factors, response, model, target, reduce_terms, out):
         sys.exit(1)
 
 
-@main.command()
+@main.command(short_help="Print and write the first design stage's matrix.")
 @click.argument("campaign", type=click.Path(dir_okay=False))
 @click.option("--out", type=click.Path(file_okay=False), default=None,
               help="Folder for design_<stage>.csv (default: out/<campaign name>).")
 def design(campaign, out):
     """Print and write the design matrix (coded and actual, standard and run order) of
     CAMPAIGN's first design stage; later stages depend on earlier results."""
-    from .design import stage_designs, write_designs
+    from .design import designs_text, stage_designs, write_designs
+    from .space import FactorSpace
     c = load_campaign(campaign)
     try:
         designs = stage_designs(c)
     except ValueError as exc:
         raise UserError(f"{campaign}: {exc}") from None
     written = write_designs(designs, _default_out(out, c.name))
-    text = "\n".join(f"{d.stage}: {d.note}" + ("" if d.table is None else "\n" + d.table.to_string(index=False))
-                     for d in designs)
     _say({"designs": [{"stage": d.stage, "note": d.note,
                        "runs": None if d.table is None else d.table.to_dict("records")} for d in designs],
           "written": [str(p) for p in written]},
-         text + ("\nwrote " + ", ".join(str(p) for p in written) if written else ""))
+         designs_text(designs, FactorSpace.of(c).names, written))
 
 
-@main.group(cls=Commands)
+@main.group(cls=Commands, short_help='Reduce lab measurements to contact parameters.')
 def measure():
     """Reduce lab measurements to contact parameters (mean, std, n; SI units).
     Repeat an option for repeated readings; a single value holds for every repeat."""
@@ -258,7 +344,7 @@ def _reduce(fn, **readings):
     _say(r.as_dict(), text(r))
 
 
-@measure.command()
+@measure.command(short_help='Static friction = tan(slip angle) on a tilting plate.')
 @click.option("--angle", "angle_deg", multiple=True, type=float, required=True, help="Slip angle, degrees (Eq. 11).")
 def slip(angle_deg):
     """Static friction = tan(slip angle) of a sample on a tilting plate."""
@@ -266,7 +352,7 @@ def slip(angle_deg):
     _reduce(m.slip, angle_deg=angle_deg)
 
 
-@measure.command()
+@measure.command(short_help='Rolling friction by Eq. 12 of a ball rolled off a slope.')
 @click.option("--slope-length", "slope_length_m", multiple=True, type=float, required=True, help="L: release point to the slope's foot, m.")
 @click.option("--slope-angle", "slope_angle_deg", multiple=True, type=float, required=True, help="theta, degrees.")
 @click.option("--roll-distance", "roll_distance_m", multiple=True, type=float, required=True, help="S: roll on the flat, m.")
@@ -278,7 +364,7 @@ def roll(slope_length_m, slope_angle_deg, roll_distance_m, height_m):
             roll_distance_m=roll_distance_m, height_m=height_m or None)
 
 
-@measure.command()
+@measure.command(short_help='Normal restitution of a drop onto an inclined plate.')
 @click.option("--drop-height", "drop_height_m", multiple=True, type=float, required=True, help="H1: drop above the impact point, m.")
 @click.option("--landing-distance", "landing_distance_m", multiple=True, type=float, required=True, help="S1: landing beyond the plate's foot, m.")
 @click.option("--plate-length", "plate_length_m", multiple=True, type=float, required=True, help="S2: impact point to the floor along the plate, m.")
@@ -304,7 +390,7 @@ def _stresses(option: str, values) -> list[float]:
     return out
 
 
-@measure.command()
+@measure.command(short_help='Cohesion and friction angle from direct shear rows.')
 @click.option("--normal-stress", "normal_stress", multiple=True, metavar="PA",
               help="sigma: normal stress of one row, Pa; repeat, one per row (at least 3 rows, 2 stresses).")
 @click.option("--shear-stress", "shear_stress", multiple=True, metavar="PA",
@@ -320,13 +406,11 @@ def shear(normal_stress, shear_stress, test_prefix):
         r = m.shear(_stresses("--normal-stress", normal_stress), _stresses("--shear-stress", shear_stress),
                     test_prefix)
     except ValueError as exc:
-        if _as_json():
-            click.echo(json.dumps({"error": str(exc)}, indent=2))
         raise UserError(str(exc)) from exc
     _say(r.as_dict(), m.shear_text(r))
 
 
-@main.command()
+@main.command(short_help='Picking-wheel tooth trajectory and design numbers.')
 @click.option("--forward-speed", type=float, required=True, help="v0: forward speed of the machine, m/s.")
 @click.option("--rpm", type=float, required=True, help="n: wheel speed, rev/min.")
 @click.option("--radius", type=float, required=True, help="R: hub to tooth tip, m.")
@@ -359,7 +443,7 @@ def kinematics(forward_speed, rpm, radius, teeth, depth, penetration, rotation, 
         sys.exit(1)
 
 
-@main.command()
+@main.command(short_help="A published study's values beside dem-calib's outputs.")
 @click.argument("study", type=click.Path(dir_okay=False))
 @click.argument("outputs", nargs=-1, metavar="[NAME=]OUT_DIR...")
 @click.option("--out", type=click.Path(file_okay=False), default=None,
@@ -407,7 +491,7 @@ def _executor(name: str, scheduler: str | None, jobs: int, mpi_ranks: int):
     return executor
 
 
-@main.command()
+@main.command(short_help='Run every stage of a campaign; resumes finished runs.')
 @click.argument("campaign", type=click.Path(dir_okay=False))
 @click.option("--out", type=click.Path(file_okay=False), default=None,
               help="Output folder (default: out/<campaign name>).")
@@ -552,7 +636,7 @@ def _finished_campaign(folder: str, kind: str):
     return with_machine(c)
 
 
-@main.command()
+@main.command(short_help='Close the loop on a finished campaign: misfit, effects.')
 @click.argument("folder", type=click.Path(file_okay=False))
 @click.option("--jobs", type=click.IntRange(1), default=None, help="Runs at once (default: engine.jobs).")
 def diagnose(folder, jobs):
@@ -563,7 +647,7 @@ def diagnose(folder, jobs):
     _finish(_run_and_report(c, Path(folder), jobs, LocalExecutor(jobs or c.engine.jobs)))
 
 
-@main.command()
+@main.command(short_help='Rank measurements to add to a finished calibration.')
 @click.argument("folder", type=click.Path(file_okay=False))
 @click.option("--jobs", type=click.IntRange(1), default=None, help="Runs at once (default: engine.jobs).")
 def advise(folder, jobs):
@@ -576,7 +660,7 @@ def advise(folder, jobs):
     _finish(_run_and_report(c, Path(folder), jobs, LocalExecutor(jobs or c.engine.jobs)))
 
 
-@main.command()
+@main.command(short_help='Run one bench test of a campaign once.')
 @click.argument("campaign", type=click.Path(dir_okay=False))
 @click.option("--test", "test", required=True, help="Bench test of the campaign.")
 @click.option("--set", "sets", multiple=True, metavar="KEY=VALUE",
@@ -623,7 +707,7 @@ def _n(count: int, word: str) -> str:
     return f"{count} {word}{'' if count == 1 else 's'}"
 
 
-@main.command()
+@main.command(short_help="Material card of a calibration for a deck's atom types.")
 @click.argument("folder", type=click.Path(file_okay=False))
 @click.option("--types", "types", required=True, metavar="MATERIAL=TYPE,...",
               help="The production deck's atom types: soil=1,steel=2,steel=3 (a material may fill several; "
@@ -647,7 +731,7 @@ def card(folder, types, out):
     _say({"written": str(path)}, f"wrote {path}")
 
 
-@main.command()
+@main.command(short_help='Runs per state in an output folder; reads only.')
 @click.argument("folder", type=click.Path(file_okay=False))
 def status(folder):
     """Runs per state in a campaign's output FOLDER: finished (done, failed), running or

@@ -8,11 +8,13 @@ verification solves the fitted surface).
 
 from __future__ import annotations
 
+import textwrap
 from dataclasses import dataclass
 from pathlib import Path
 
 import pandas as pd
 
+from .doe.table import design_text, output_table
 from .space import FactorSpace
 from .stages import stages_of
 from .stages.common import design_runs
@@ -29,7 +31,8 @@ class StageDesign:
 
 
 def stage_designs(campaign) -> list[StageDesign]:
-    """Every stage in order: the first design stage's matrix, the others explained."""
+    """Every stage in order: the first design stage's matrix (its numbers at 12 significant
+    digits: 0.2, not 0.19999999999999996), the others explained."""
     space = FactorSpace.of(campaign)
     out, first = [], None
     for stage in stages_of(campaign):
@@ -37,7 +40,7 @@ def stage_designs(campaign) -> list[StageDesign]:
         if preview is not None:
             coded, what = preview
             replicates = stage.design_replicates
-            table = design_runs(coded, space, replicates)
+            table = output_table(design_runs(coded, space, replicates))
             first = stage.name
             out.append(StageDesign(stage.name, table, f"{what} x {replicates} seed replicates = {len(table)} "
                                    f"runs per test, in the declared ranges of {len(space.names)} factors"))
@@ -61,3 +64,12 @@ def write_designs(designs: list[StageDesign], out: Path) -> list[Path]:
             d.table.to_csv(path, index=False)
             written.append(path)
     return written
+
+
+def designs_text(designs: list[StageDesign], names, written: list[Path], width: int = 100) -> str:
+    """The designs as `dem-calib design` prints them: no line wider than `width`."""
+    wrap = textwrap.TextWrapper(width=width, subsequent_indent="    ", break_long_words=False,
+                                break_on_hyphens=False)
+    text = "\n".join(wrap.fill(f"{d.stage}: {d.note}") + ("" if d.table is None else "\n"
+                     + design_text(d.table, names, width)) for d in designs)
+    return text + ("\n" + wrap.fill("wrote " + ", ".join(str(p) for p in written)) if written else "")

@@ -14,8 +14,10 @@ from __future__ import annotations
 
 import csv
 import dataclasses
+import io
 import json
 import math
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -67,6 +69,8 @@ class TableFit:
     actual: pd.DataFrame
     surface: ResponseSurface
     solution: TargetSolution | None = None
+    format: "TableFormat" = None
+    data_warnings: tuple[str, ...] = ()
 
     @property
     def lows(self) -> np.ndarray:
@@ -99,14 +103,35 @@ def parse_factor(spec: str) -> Factor:
     return Factor(name, low, high)
 
 
+SEPARATORS = (",", ";", "\t")
+SEPARATOR_NAMES = {",": "comma", ";": "semicolon", "\t": "tab"}
+_DECIMAL_COMMA = re.compile(r"^[+-]?(\d+,\d*|,\d+)([eE][+-]?\d+)?$")
+
+
+@dataclass(frozen=True)
+class TableFormat:
+    """How a table was read: its field separator and decimal mark."""
+
+    separator: str = ","
+    decimal: str = "."
+
+    def as_dict(self) -> dict:
+        return {"separator": SEPARATOR_NAMES[self.separator], "decimal": self.decimal}
+
+
 def read_table(path: str | Path, columns: list[str]) -> pd.DataFrame:
     """The named columns of a CSV file (header on the first line) as floats, one row per
     data line; blank lines are skipped. The index holds each row's line number in the
-    file. Other columns may hold anything."""
+    file; ``attrs["format"]`` the :class:`TableFormat` it was read with. Other columns may
+    hold anything.
+
+    The separator is sniffed (comma, semicolon or tab: the one that splits the header
+    into several fields and every data line into as many); in a semicolon- or
+    tab-separated file a decimal comma (``0,2``) reads as 0.2."""
     path = Path(path)
     try:
         with open(path, newline="", encoding="utf-8-sig") as fh:
-            rows = _records(fh, path)
+            text = fh.read()
     except FileNotFoundError:
         raise TableError("no such file", path) from None
     except IsADirectoryError:
@@ -115,6 +140,8 @@ def read_table(path: str | Path, columns: list[str]) -> pd.DataFrame:
         raise TableError("is not a UTF-8 text file", path) from None
     except OSError as exc:
         raise TableError(f"cannot read: {exc.strerror}", path) from None
+    separator = sniff_separator(text)
+    rows = _records(text, path, separator)
     if not rows:
         raise TableError("the file is empty (expected a header line and data rows)", path)
     header_line, header = rows[0]
@@ -128,7 +155,7 @@ def read_table(path: str | Path, columns: list[str]) -> pd.DataFrame:
         if len(hits) > 1:
             raise TableError("the header names this column more than once", path, header_line, name)
         index[name] = hits[0]
-    data, lines = {name: [] for name in columns}, []
+    data, lines, decimal = {name: [] for name in columns}, [], "."
     for line, row in rows[1:]:
         for name in columns:
             i = index[name]
@@ -138,22 +165,55 @@ def read_table(path: str | Path, columns: list[str]) -> pd.DataFrame:
             text = row[i].strip()
             if not text:
                 raise TableError("empty cell (drop the row or fill in the value)", path, line, name)
+            if _DECIMAL_COMMA.match(text):
+                if separator == ",":
+                    point = text.replace(",", ".")
+                    raise TableError(f"decimal comma: {text!r} is not a number in a comma-separated "
+                                     f"file; write {point}, or separate the fields with ';' (then "
+                                     "decimal commas are read)", path, line, name)
+                text, decimal = text.replace(",", "."), ","
             try:
                 value = float(text)
             except ValueError:
                 value = math.nan
             if not math.isfinite(value):
-                raise TableError(f"{text!r} is not a finite number", path, line, name)
+                shown = row[i].strip()
+                hint = (" (decimal comma: a number like 1.234,5 with a thousands separator is not "
+                        "read; write 1234.5)" if "," in shown and separator != "," else "")
+                raise TableError(f"{shown!r} is not a finite number{hint}", path, line, name)
             data[name].append(value)
         lines.append(line)
     if not lines:
         raise TableError("no data rows after the header", path)
-    return pd.DataFrame(data, index=pd.Index(lines, name="line"))
+    table = pd.DataFrame(data, index=pd.Index(lines, name="line"))
+    table.attrs["format"] = TableFormat(separator, decimal)
+    return table
 
 
-def _records(fh, path) -> list[tuple[int, list[str]]]:
+def sniff_separator(text: str) -> str:
+    """',', ';' or tab: the separator that splits the first non-blank line into the most
+    fields (more than one) with the most data lines of that many fields; ',' when none
+    splits it."""
+    lines = [line for line in text.splitlines() if line.strip()][:200]
+    best, best_score = ",", None
+    for sep in SEPARATORS:
+        try:
+            records = list(csv.reader(lines, delimiter=sep))
+        except csv.Error:
+            continue
+        if not records or len(records[0]) < 2:
+            continue
+        width = len(records[0])
+        same = sum(len(r) == width for r in records[1:])
+        score = (same, width)
+        if best_score is None or score > best_score:
+            best, best_score = sep, score
+    return best
+
+
+def _records(text: str, path, separator: str = ",") -> list[tuple[int, list[str]]]:
     """(line number where the record starts, fields) of every non-blank CSV record."""
-    reader = csv.reader(fh)
+    reader = csv.reader(io.StringIO(text, newline=""), delimiter=separator)
     out, start = [], 1
     try:
         for row in reader:
@@ -215,15 +275,35 @@ def fit_table(path: str | Path, factors: list[Factor], response: str, model: str
     if not surface.terms:
         surface.warnings.append("Reduction removed every term: no factor acts on the response "
                                 "at p <= 0.1, so the model is the mean of the runs.")
-    outside = [f"{f.name} ({actual[f.name].min():g}..{actual[f.name].max():g})"
-               for f in factors if np.abs(coded[f.name]).max() > 1 + 1e-9]
-    if outside:
-        surface.warnings.append(
-            f"Some runs lie outside the --factor ranges: {', '.join(outside)}; coded values "
-            "beyond +-1 are fitted, but the target is solved only inside the ranges.")
     solution = solve_target(surface, target, alpha=alpha) if target is not None else None
     return TableFit(path=str(path), response=response, factors=factors, actual=actual,
-                    surface=surface, solution=solution)
+                    surface=surface, solution=solution, format=table.attrs.get("format"),
+                    data_warnings=tuple(range_warnings(path, factors, actual)))
+
+
+def range_warnings(path, factors, actual: pd.DataFrame) -> list[str]:
+    """Warnings (not errors) for factors whose data do not fit their --factor range: runs
+    outside it (coded beyond +-1, the line numbers named), or data covering less than half
+    of it (a range typed for other data, or in other units: the coded effects shrink)."""
+    out = []
+    for f in factors:
+        column = actual[f.name]
+        lo, hi = float(column.min()), float(column.max())
+        tol = 1e-9 * (f.high - f.low)
+        where = f"{path}, column {f.name!r}"
+        spec = f"--factor {f.name}:{f.low:g}:{f.high:g}"
+        beyond = column[(column < f.low - tol) | (column > f.high + tol)]
+        if len(beyond):
+            lines = ", ".join(map(str, list(beyond.index[:8]))) + (", ..." if len(beyond) > 8 else "")
+            out.append(f"{where}: {len(beyond)} of {len(column)} runs lie outside {spec} (data "
+                       f"{lo:g}..{hi:g}; line{'s' if len(beyond) > 1 else ''} {lines}); coded values "
+                       "beyond +-1 are fitted, but a target is solved only inside the range")
+        cover = (hi - lo) / (f.high - f.low)
+        if cover < 0.5:
+            out.append(f"{where}: the data ({lo:g}..{hi:g}) cover {100 * cover:.0f}% of {spec}; "
+                       "is the range right? The coded coefficients describe the whole range, "
+                       f"far beyond the data (--factor {f.name}:{lo:g}:{hi:g} codes the data's own range)")
+    return out
 
 
 def _actual_point(fit: TableFit, coded) -> dict[str, float]:
@@ -265,13 +345,90 @@ def fit_document(fit: TableFit) -> dict:
         "r2": s.r2, "adj_r2": s.adj_r2, "pred_r2": s.pred_r2,
         "adeq_precision": s.adeq_precision, "std_dev": s.std_dev, "mean": s.mean,
         "cv_percent": s.cv_percent, "press": s.press, "alpha": s.alpha,
-        "warnings": list(s.warnings),
+        "equation_coded": dict(coded_equation(fit)),
+        "equation_actual": dict(actual_equation(fit)),
+        "warnings": list(fit.data_warnings) + list(s.warnings),
     }
+    if fit.format is not None:
+        doc["table_format"] = fit.format.as_dict()
     if s.fit_summary is not None:
         doc["fit_summary"] = s.fit_summary
     if fit.solution is not None:
         doc["target"] = target_document(fit)
     return plain(doc)
+
+
+def coded_equation(fit: TableFit) -> list[tuple[str, float]]:
+    """The fitted equation in coded factors, Design-Expert's labels: [('Intercept', b0),
+    ('A', b_A), ('AB', b_AB), ('A^2', b_AA), ...]."""
+    return [(k, float(v)) for k, v in fit.surface.coefficients.items()]
+
+
+def _monomial(exponents: tuple[int, ...], names: list[str]) -> str:
+    """'Intercept', 'x', 'x * y', 'x^2' (factor names, actual units)."""
+    parts = [name if e == 1 else f"{name}^{e}" for name, e in zip(names, exponents) if e]
+    return " * ".join(parts) if parts else "Intercept"
+
+
+def actual_polynomial(fit: TableFit) -> dict[tuple[int, ...], float]:
+    """The coded polynomial expanded exactly in actual units: exponents per factor ->
+    coefficient, with coded x_i = (X_i - centre_i) / half_i."""
+    s = fit.surface
+    k = len(fit.factors)
+    centre = (fit.highs + fit.lows) / 2.0
+    half = (fit.highs - fit.lows) / 2.0
+    poly: dict[tuple[int, ...], float] = {(0,) * k: float(s.params[0])}
+    for b, term in zip(s.params[1:], s.terms):
+        product = {(0,) * k: float(b)}          # multiply out prod_i (X_i / h_i - c_i / h_i)
+        for i in term:
+            step = {}
+            for exps, c in product.items():
+                up = tuple(e + (j == i) for j, e in enumerate(exps))
+                step[up] = step.get(up, 0.0) + c / half[i]
+                step[exps] = step.get(exps, 0.0) - c * centre[i] / half[i]
+            product = step
+        for exps, c in product.items():
+            poly[exps] = poly.get(exps, 0.0) + c
+    return poly
+
+
+def actual_equation(fit: TableFit) -> list[tuple[str, float]]:
+    """The fitted equation in actual factors (Design-Expert's 'Final Equation in Terms of
+    Actual Factors'), terms in the coded equation's order: [('Intercept', b0),
+    ('restitution', b), ('restitution * static_friction', b), ('restitution^2', b), ...]."""
+    names = [f.name for f in fit.factors]
+    k = len(names)
+    poly = actual_polynomial(fit)
+
+    def exps_of(term) -> tuple[int, ...]:
+        return tuple(term.count(i) for i in range(k))
+
+    order = [(0,) * k] + [exps_of(t) for t in fit.surface.terms]
+    order += sorted((e for e in poly if e not in order), key=lambda e: (sum(e), [-x for x in e]))
+    return [(_monomial(e, names), poly[e]) for e in order if e in poly]
+
+
+def predict_actual(fit: TableFit, point: dict[str, float]) -> float:
+    """The actual-units equation evaluated at a point in actual units."""
+    x = [point[f.name] for f in fit.factors]
+    return float(sum(c * np.prod([xi ** e for xi, e in zip(x, exps)])
+                     for exps, c in actual_polynomial(fit).items()))
+
+
+def _equation_lines(response: str, terms: list[tuple[str, float]], digits: int) -> list[str]:
+    lines = [f"  {response} ="]
+    for label, c in terms:
+        lines.append(f"    {c:+.{digits}g}" + ("" if label == "Intercept" else f" * {label}"))
+    return lines
+
+
+def anova_output(fit: TableFit) -> pd.DataFrame:
+    """The ANOVA as written and printed: the Cor total row's mean square (and F, p) blank,
+    as Design-Expert leaves it."""
+    table = fit.surface.anova.copy()
+    total = table["term"] == "Cor total"
+    table.loc[total, ["mean_sq", "F", "p"]] = np.nan
+    return table
 
 
 def write_fit(fit: TableFit, out: str | Path) -> list[Path]:
@@ -280,7 +437,7 @@ def write_fit(fit: TableFit, out: str | Path) -> list[Path]:
     paths = [out / "anova.csv", out / "fit.json"]
     try:
         out.mkdir(parents=True, exist_ok=True)
-        fit.surface.anova.to_csv(paths[0], index=False)
+        anova_output(fit).to_csv(paths[0], index=False)
         paths[1].write_text(json.dumps(fit_document(fit), indent=2) + "\n")
     except OSError as exc:
         raise TableError(f"cannot write the results: {exc.strerror}", exc.filename or out) from None
@@ -301,15 +458,20 @@ def summary_text(fit: TableFit) -> str:
         lines.append(f"  {letter} = {name} ({f.low:g} .. {f.high:g})")
     lines.append("")
     header = ("term", "sum_sq", "df", "mean_sq", "F", "p")
-    rows = [header] + [(r.term, _num(r.sum_sq), str(r.df), _num(r.mean_sq), _num(r.F),
-                        _num(r.p, 3)) for r in s.anova.itertuples()]
+    rows = [header] + [(r.term, _num(r.sum_sq), str(r.df), *(("", "", "") if r.term == "Cor total" else
+                        (_num(r.mean_sq), _num(r.F), _num(r.p, 3)))) for r in s.anova.itertuples()]
     widths = [max(len(row[i]) for row in rows) for i in range(len(header))]
     for row in rows:
-        lines.append("  " + "  ".join(cell.ljust(w) if i == 0 else cell.rjust(w)
-                                      for i, (cell, w) in enumerate(zip(row, widths))))
+        lines.append(("  " + "  ".join(cell.ljust(w) if i == 0 else cell.rjust(w)
+                                       for i, (cell, w) in enumerate(zip(row, widths)))).rstrip())
     lines.append("")
     lines.append(f"R2 {_num(s.r2)}   adjusted R2 {_num(s.adj_r2)}   predicted R2 "
                  f"{_num(s.pred_r2)}   adequate precision {_num(s.adeq_precision)}")
+    lines.append("")
+    lines.append("Final Equation in Terms of Coded Factors:")
+    lines += _equation_lines(fit.response, coded_equation(fit), 6)
+    lines.append("Final Equation in Terms of Actual Factors:")
+    lines += _equation_lines(fit.response, actual_equation(fit), 8)
     if s.warnings:
         lines.append("warnings:")
         lines += [f"  - {w}" for w in s.warnings]

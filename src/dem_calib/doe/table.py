@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+import textwrap
 from collections.abc import Sequence
 
 import numpy as np
@@ -28,3 +30,48 @@ def design_table(coded, names: Sequence[str], lows, highs, seed: int) -> pd.Data
         table[name] = actual[:, i]
         table[f"{name}_coded"] = coded[:, i]
     return table
+
+
+#: significant digits of the actual values a design writes: 0.2, not 0.19999999999999996
+OUTPUT_DIGITS = 12
+
+
+def significant(value: float, digits: int = OUTPUT_DIGITS) -> float:
+    """``value`` rounded to ``digits`` significant digits (0 and non-finite values as they are)."""
+    if not math.isfinite(value) or value == 0:
+        return value
+    return round(value, digits - 1 - math.floor(math.log10(abs(value))))
+
+
+def output_table(table: pd.DataFrame, digits: int = OUTPUT_DIGITS) -> pd.DataFrame:
+    """A copy of a design table for writing and printing: every float column at ``digits``
+    significant digits, so the numbers read as the values they mean (the computation keeps
+    full precision; a deck renders from the unrounded table)."""
+    out = table.copy()
+    for column in out.columns:
+        if not pd.api.types.is_float_dtype(out[column]):
+            continue
+        if str(column).endswith("_coded"):         # coded: at 1e-12 absolute, no -0.0
+            out[column] = [round(float(v), digits) + 0.0 for v in out[column]]
+        else:
+            out[column] = [significant(float(v), digits) + 0.0 for v in out[column]]
+    return out
+
+
+def design_text(table: pd.DataFrame, names: Sequence[str], width: int = 100) -> str:
+    """A design table printed for a person, no line wider than ``width``: factor columns
+    named by letter (A, B, ... with a legend), coded values beside the actual ones
+    (``A_coded``), and the columns wrapped into blocks when they do not fit."""
+    from ..analysis.terms import factor_letters
+    names = [n for n in names if n in table.columns]
+    letters = factor_letters(len(names))
+    legend = [textwrap.shorten(f"  {letter} = {name}", width, placeholder="...")
+              for letter, name in zip(letters, names)]
+    renamed = {}
+    for letter, name in zip(letters, names):
+        renamed[name] = letter
+        renamed[f"{name}_coded"] = f"{letter}_coded"
+    shown = output_table(table).rename(columns=renamed)
+    body = shown.to_string(index=False, line_width=width)
+    lines = [line.rstrip() for line in body.splitlines()]
+    return "\n".join(legend + lines)

@@ -45,9 +45,12 @@ def test_card_numbers_are_the_calibration(calibrated):
         assert entry["calibrated"] and entry["value"] == p["value"]
         assert entry["value_liggghts"] == p.get("value_liggghts", p["value"])
         assert entry["interval_95"] == p["interval_95"] and entry["identified"] == p["identified"]
-    for pair, values in cal["fixed"].items():                # fixed values (LIGGGHTS' convention)
-        for prop, v in values.items():
-            if f"{pair}.{prop}" not in cal["parameters"]:
+    for pair, values in cal["fixed"].items():                # fixed values, rolling in both conventions
+        a, _, b = pair.partition("-")
+        assert values["rolling_friction_edem"] == values["rolling_friction_liggghts"] / (2 if a == b else 1)
+        for key, v in values.items():
+            prop = key.removesuffix("_liggghts")
+            if f"{pair}.{prop}" not in cal["parameters"] and not key.endswith("_edem"):
                 assert card["pairs"][pair][prop]["value_liggghts"] == v and not card["pairs"][pair][prop]["calibrated"]
     assert not card["pairs"]["steel-steel"]["declared"]
     assert card["contact_model"]["pair_style"].startswith("gran model hertz tangential history cohesion sjkr")
@@ -159,3 +162,165 @@ def test_liggghts_reads_the_card(calibrated, tmp_path):
     d11, d12 = lines["rebound"]                      # approach speed 0.2 m/s
     assert d11 / 0.2 == pytest.approx(ss["restitution"]["value_liggghts"], abs=0.01)
     assert d12 / 0.2 == pytest.approx(st["restitution"]["value_liggghts"], abs=0.01)
+
+
+# --- issue 29: the card in a real production deck -------------------------------------------
+
+def _deck_line(deck: str, word: str) -> str:
+    """A deck's `word ...` line with its spacing normalised."""
+    return " ".join(next(ln for ln in deck.splitlines() if ln.split()[:1] == [word]).split())
+
+
+def _card_for(tmp_path, text):
+    from dem_calib.report.material import material_card
+    from dem_calib.stages import CampaignResult
+    campaign = load_campaign(write_campaign(tmp_path, text))
+    return campaign, material_card(CampaignResult(campaign, tmp_path))
+
+
+def test_card_states_the_runs_timestep_and_its_rayleigh_fraction(calibrated):
+    """The timestep is the one the runs' decks used (runs/<key>/in.deck), its fraction of the
+    Rayleigh time is timestep / rayleigh_time of the funnel's smallest grain (1 mm soil,
+    no radius spread), in material.json and as a comment in material.liggghts."""
+    from dem_calib.materials import rayleigh_time
+    from dem_calib.report.material import deck_timestep
+    out, c = calibrated.out, calibrated.campaign
+    card = json.loads((out / "material.json").read_text())
+    t = card["timestep"]
+    keys = list(calibrated.runs.key)
+    used = {deck_timestep((out / "runs" / k / "in.deck").read_text()) for k in keys}
+    assert len(used) == 1 and t["timestep_s"] == used.pop()
+    soil = c.materials["soil"]
+    assert t["radius_m"] == 0.001 and t["material"] == "soil" and t["test"] == "funnel" and t["source"] == "runs"
+    assert t["rayleigh_time_s"] == rayleigh_time(0.001, soil.density, soil.shear_modulus, soil.poisson)
+    assert t["rayleigh_fraction"] == t["timestep_s"] / t["rayleigh_time_s"]
+    assert t["rayleigh_fraction"] == pytest.approx(c.tests["funnel"].timestep_fraction, rel=1e-12)   # 0.3
+    assert t["by_test"][0]["runs"] == len(keys)
+    text = (out / "material.liggghts").read_text()
+    assert (f"# timestep: the calibration's runs used {t['timestep_s']:.6g} s = {t['rayleigh_fraction']:.6g} of the "
+            f"Rayleigh time {t['rayleigh_time_s']:.6g} s of soil grains of radius 0.001 m (test funnel") in text
+
+
+def test_card_timestep_without_runs_is_the_rendered_decks(calibrated, tmp_path):
+    """A card of a campaign with no finished runs takes the timestep its decks would get
+    (rendered, not run): the same number."""
+    from campaign_text import CAMPAIGN
+    _, card = _card_for(tmp_path, CAMPAIGN)
+    ran = json.loads((calibrated.out / "material.json").read_text())["timestep"]
+    assert card["timestep"]["source"] == "rendered" and card["timestep"]["timestep_s"] == ran["timestep_s"]
+    assert card["timestep"]["rayleigh_fraction"] == ran["rayleigh_fraction"]
+
+
+def test_card_contact_lines_are_the_templates_lines(calibrated):
+    """material.liggghts carries the pair_style and pair_coeff lines as commands, equal to
+    what the funnel's template rendered for this campaign (cohesion sjkr with
+    tangential_reduce on), and a commented mesh wall/gran line whose model part is the
+    template's walls' and whose placeholders are marked."""
+    c, cal = calibrated.campaign, calibrated.calibration
+    values = {n: p["value"] for n, p in cal["parameters"].items()}
+    deck = build_run(c, "funnel", values, 0, "fake").files["in.deck"]
+    text = (calibrated.out / "material.liggghts").read_text()
+    card = json.loads((calibrated.out / "material.json").read_text())
+    assert _deck_line(text, "pair_style") == _deck_line(deck, "pair_style")
+    assert _deck_line(deck, "pair_style").endswith("cohesion sjkr rolling_friction epsd2 tangential_reduce on")
+    assert _deck_line(text, "pair_coeff") == _deck_line(deck, "pair_coeff") == "pair_coeff * *"
+    assert "pair_style " + card["contact_model"]["pair_style"] == _deck_line(deck, "pair_style")
+    walls = next(ln for ln in deck.splitlines() if ln.startswith("fix walls all wall/gran"))
+    model = walls.split("fix walls all ", 1)[1].split(" mesh ", 1)[0]
+    assert card["contact_model"]["wall"] == model
+    line = card["contact_model"]["wall_mesh_line"]
+    assert line == f"fix walls all {model} mesh n_meshes <N_MESHES> meshes <MESH_IDS>"
+    assert f"# {line}" in text.splitlines() and "REPLACE <N_MESHES>" in text
+    assert "wall-material types (2 = steel)" in text
+
+
+def test_wall_line_with_cohesion_is_the_collision_templates(tmp_path):
+    """Where a wall pair has cohesion the card's wall model takes `cohesion sjkr` (no
+    tangential_reduce), as the collision template's wall against its plate does; a type map
+    whose written pairs carry no cohesion gets a pair_style without it (no m6 line)."""
+    from campaign_text import CAMPAIGN
+    from dem_calib.report.material import card_liggghts
+    text = (CAMPAIGN.replace("rolling_friction: 0.31}", "rolling_friction: 0.31, cohesion: 2000}")
+            .replace(", cohesion: 50000", "")
+            .replace("  funnel: {template: funnel", "  drop: {template: collision, material: soil, wall: steel}\n"
+                                                      "  funnel: {template: funnel"))
+    campaign, card = _card_for(tmp_path, text)
+    deck = build_run(campaign, "drop", {}, 0, "fake").files["in.deck"]
+    walls = next(ln for ln in deck.splitlines() if "wall/gran" in ln and " mesh " in ln)
+    assert card["contact_model"]["wall"] == walls.split(" all ", 1)[1].split(" mesh ", 1)[0]
+    assert card["contact_model"]["wall"].endswith("cohesion sjkr rolling_friction epsd2")
+    assert "pair_style " + card["contact_model"]["pair_style"] == _deck_line(deck, "pair_style")
+    soil_only = card_liggghts(card, ["soil"])                   # soil-soil has no cohesion here
+    assert "cohesionEnergyDensity" not in soil_only
+    assert _deck_line(soil_only, "pair_style") == "pair_style gran model hertz tangential history rolling_friction epsd2"
+    assert "cohesion sjkr" not in soil_only
+    both = card_liggghts(card, ["soil", "steel"])
+    assert "cohesionEnergyDensity peratomtypepair 2 0 2000 2000 2000" in both
+    assert _deck_line(both, "pair_style").endswith("cohesion sjkr rolling_friction epsd2 tangential_reduce on")
+
+
+def _edem_table(card):
+    import csv
+    import io
+    from dem_calib.report.material import card_edem_csv
+    return list(csv.DictReader(io.StringIO(card_edem_csv(card))))
+
+
+def test_edem_table_converts_back_to_the_card(calibrated, tmp_path):
+    """material_edem.csv: materials (Poisson ratio, shear modulus, density) and declared
+    interactions (restitution, static friction, rolling friction in EDEM's convention);
+    each rolling value converted back (materials.edem_to_liggghts_rolling) is the card's
+    LIGGGHTS value, to the table's 6 digits; the stand-in steel-steel is left out."""
+    from dem_calib.materials import edem_to_liggghts_rolling
+    from dem_calib.report.material import write_card
+    card = json.loads((calibrated.out / "material.json").read_text())
+    rows = _edem_table(card)
+    mats = {r["material"]: r for r in rows if r["kind"] == "material"}
+    assert set(mats) == {"soil", "steel"}
+    for name, r in mats.items():
+        m = card["materials"][name]
+        assert (float(r["poisson"]), float(r["shear_modulus_Pa"]), float(r["density_kg_m3"])) == \
+            (m["poisson"], m["shear_modulus"], m["density"])
+    inter = {f"{r['material']}-{r['other']}": r for r in rows if r["kind"] == "interaction"}
+    assert set(inter) == {"soil-soil", "soil-steel"}
+    for pair, r in inter.items():
+        a, _, b = pair.partition("-")
+        e = card["pairs"][pair]
+        back = edem_to_liggghts_rolling(float(r["rolling_friction_edem"]), particle_particle=(a == b))
+        assert back == pytest.approx(e["rolling_friction"]["value_liggghts"], rel=1e-5)
+        assert float(r["rolling_friction_liggghts"]) == pytest.approx(e["rolling_friction"]["value_liggghts"], rel=1e-5)
+        assert float(r["restitution"]) == pytest.approx(e["restitution"]["value_liggghts"], rel=1e-5)
+        assert float(r["static_friction"]) == pytest.approx(e["static_friction"]["value_liggghts"], rel=1e-5)
+    assert float(inter["soil-soil"]["rolling_friction_edem"]) == \
+        pytest.approx(card["pairs"]["soil-soil"]["rolling_friction"]["value_liggghts"] / 2, rel=1e-5)
+    assert "SJKR" in inter["soil-soil"]["note"] and not inter["soil-steel"]["note"]
+    assert all(len(v) <= 8 for r in rows for k, v in r.items() if k != "note" and v and k not in ("kind",))  # 6 digits
+    calibrated_copy = type(calibrated)(calibrated.campaign, tmp_path, calibrated.stages)
+    written = write_card(calibrated_copy)
+    assert [p.name for p in written] == ["material.json", "material.liggghts", "material_edem.csv"]
+    assert _edem_table(json.loads(written[0].read_text())) == rows
+
+
+def test_rolling_friction_in_both_conventions_everywhere(calibrated, tmp_path):
+    """Every rolling friction of material.json has value_liggghts and value_edem (and, where
+    calibrated, interval_95_liggghts and interval_95_edem) with the campaign's convention
+    named; for an EDEM-convention campaign the user's value is value_edem and LIGGGHTS'
+    particle-particle value is twice it."""
+    from campaign_text import CAMPAIGN
+    card = json.loads((calibrated.out / "material.json").read_text())
+    assert set(card["rolling_friction_conventions"]) == {"liggghts", "edem", "value"}
+    for pair, e in card["pairs"].items():
+        rf = e["rolling_friction"]
+        src = e.get("stand_in_for", pair)
+        factor = 2.0 if src.split("-")[0] == src.split("-")[1] else 1.0
+        assert rf["convention"] == "liggghts" and rf["value"] == rf["value_liggghts"]
+        assert rf["value_edem"] == rf["value_liggghts"] / factor
+        if rf["calibrated"]:
+            assert rf["interval_95_liggghts"] == rf["interval_95"]
+            assert rf["interval_95_edem"] == [x / factor for x in rf["interval_95"]]
+    _, edem = _card_for(tmp_path, CAMPAIGN.replace("name: tiny", "name: tiny\nrolling_friction_convention: edem"))
+    ss, st = edem["pairs"]["soil-soil"]["rolling_friction"], edem["pairs"]["soil-steel"]["rolling_friction"]
+    assert ss["convention"] == "edem" and ss["value"] == ss["value_edem"] == 0.5 and ss["value_liggghts"] == 1.0
+    assert st["value"] == st["value_edem"] == st["value_liggghts"] == 0.31
+    rows = {f"{r['material']}-{r['other']}": r for r in _edem_table(edem) if r["kind"] == "interaction"}
+    assert float(rows["soil-soil"]["rolling_friction_edem"]) == 0.5      # what the user brought from EDEM

@@ -122,6 +122,11 @@ CAMPAIGN_SLIPS = [
      ["campaign.yaml:10: parameters.soil-soil.static_friction.low", "the range includes 0"]),
     ("a reading without a std", CAMPAIGN, [("std: 1.0, n: 20", "n: 20")], 0,
      ["campaign.yaml:15: measurements.0: no std", "1 % of its value (0.38 deg)", "its n (20) is kept"]),
+    ("a restitution only a slip sees", WALL_CAMPAIGN,
+     [("  - {test: collision, response: landing_distance, value: 0.0098}\n", ""),
+      ("  - {test: roll, response: roll_distance, value: 0.158}\n", "")], 0,
+     ["campaign.yaml:9: parameters.soil-steel.restitution: no measured test that sees "
+      "the soil-steel contact answers to restitution, so the calibration keeps its declared value"]),
     ("landing distance in mm", WALL_CAMPAIGN, [("value: 0.0098", "value: 98")], 2,
      ["campaign.yaml:17: measurements.0.value", "did you mean mm (0.098 m)?"]),
 ]

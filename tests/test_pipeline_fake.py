@@ -408,3 +408,28 @@ def test_surfaces_of_one_response_from_several_tests_get_a_file_each():
     assert names[keys[0]] == "1-box_behnken_shear_2p5kpa_shear_strength"
     assert names[keys[3]] == "1-box_behnken_height_angle" and names[keys[4]] == "1-box_behnken_bulk_density"
     assert names[keys[5]] == "1-box_behnken_funnel_n_particles=500_angle_of_repose"
+
+
+def test_a_factor_no_measurement_answers_to_keeps_its_declared_value(tmp_path, capsys):
+    """The fake's angle ignores restitution: over its whole range it moves the heap by
+    nothing, so the verification runs at the declared 0.45 (not the solver's middle of the
+    range), calibration.json says it is not informed, and its interval is the range."""
+    text = CAMPAIGN.replace("soil-soil: {restitution: 0.5,", "soil-soil: {restitution: 0.45,")
+    campaign = load_campaign(write_campaign(tmp_path, text))
+    result = _run(campaign, tmp_path / "out", fake_liggghts_run)
+    params = result.calibration["parameters"]
+    e = params["soil-soil.restitution"]
+    assert e["value"] == pytest.approx(0.45) and e["declared"] == pytest.approx(0.45)
+    assert e["informed"] is False and e["identified"] is False and e["interval_95"] == [0.4, 0.6]
+    assert "moves 0" in e["not_informed_why"]
+    assert params["soil-soil.static_friction"]["informed"] is True
+    runs = result.runs
+    verified = runs[runs.stage.str.contains("verify")]
+    assert len(verified) and np.allclose(verified["soil-soil.restitution"], 0.45)
+    assert "soil-soil.restitution" in result.calibration["unidentified"]
+    from dem_calib.report.material import write_card
+    write_card(result)
+    card = (tmp_path / "out" / "material.liggghts").read_text()
+    line = next(x for x in card.splitlines() if x.startswith("# soil-soil restitution"))
+    assert "0.450" in line and "declared value, not informed by the measurements" in line and "calibrated" not in line
+    assert "soil-soil.restitution is not informed by the measurements (over its range" in capsys.readouterr().err

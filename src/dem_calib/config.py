@@ -106,7 +106,7 @@ def check_campaign(path: str | Path) -> tuple[Campaign | None, list[CampaignErro
             for msg in Campaign.lenient_of(data).problems(lenient=True):
                 add(msg, (), lenient=True)
     else:
-        warnings += [str(locate(loc, msg)) for loc, msg in campaign.unused()]
+        warnings += [str(locate(loc, msg)) for loc, msg in campaign.unused() + campaign.blind()]
     errors += [e for _, e in flagged] + upstream_errors
     return (None if errors else campaign), _in_order(errors, path), _in_order_text(warnings, path)
 

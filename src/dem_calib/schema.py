@@ -478,6 +478,30 @@ class Campaign(Strict):
                             "materials and walls of its tests), so its values do nothing"))
         return out
 
+    def blind(self) -> list[tuple[tuple, str]]:
+        """(loc, warning) of every calibrated parameter whose property no measured test that
+        sees its pair answers to (`BenchTest.blind_to`): the measurements cannot inform it."""
+        targets = [m for m in self.measurements if m.target and not m.held_out]
+        answered: dict[frozenset, set[str]] = {}
+        for name in dict.fromkeys(m.test for m in targets):
+            test = self.tests[name]
+            bench = BENCH_TESTS[test.template]
+            roles = bench.roles(test)
+            for a, b in bench.contact_roles(test):
+                if a in roles and b in roles:
+                    answered.setdefault(frozenset((roles[a], roles[b])), set()).update(
+                        p for p in PROPERTIES if p not in bench.blind_to)
+        out = []
+        for key in self.parameters:
+            pair, _, prop = key.rpartition(".")
+            a, _, b = pair.partition("-")
+            got = answered.get(frozenset((a, b)))
+            if got is not None and prop not in got:
+                out.append((("parameters", key), f"no measured test that sees the {pair} contact answers "
+                            f"to {prop.replace('_', ' ')}, so the calibration keeps its declared value; measure "
+                            "a test that does, or fix it under interactions"))
+        return out
+
     def _measurement_problems(self, prefix: str = "measurements") -> list[str]:
         """Each measurement names a declared test, its settings and one of its responses,
         once; messages start with `prefix` (a level's measurements are under it)."""

@@ -88,8 +88,8 @@ def pair_from(path: Path, pair: str, entry: dict, edem: bool, materials: Any) ->
                 lo, hi = p.get("interval_95") or (None, None)
                 notes.append(f"{there}.{prop} from {source} is not identified by that campaign's measurements"
                              + (f" (95 % interval {lo:.3g}..{hi:.3g})" if lo is not None else ""))
-        elif prop in held:
-            v = held[prop]
+        elif f"{prop}_liggghts" in held or prop in held:   # rolling friction under its convention's key
+            v = held.get(f"{prop}_liggghts", held.get(prop))
         else:
             continue
         if prop == "rolling_friction" and edem:      # calibration.json's value is LIGGGHTS'

@@ -115,6 +115,10 @@ class BenchTest:
     validity: ClassVar[dict[str, str]] = {}
     #: the deck has no random insertion: seed replicates are identical runs
     deterministic: ClassVar[bool] = False
+    #: contact properties its readings do not answer to (a quasi-static slip and
+    #: restitution): a parameter only such tests see is warned of by `validate` and held
+    #: at its declared value by the verification (`stages.verify.uninformed`)
+    blind_to: ClassVar[tuple[str, ...]] = ()
     #: other conditions the advisor tries this test at: setting -> factors on its value
     #: (a lab repeats a test with another tube, lift speed, drum speed or orifice)
     advise_variants: ClassVar[dict[str, tuple[float, ...]]] = {}

@@ -77,6 +77,7 @@ class InclineSlip(BenchTest):
     lab_inputs = {"angle_deg": "slip_angle"}
     Settings = Settings
     deterministic = True
+    blind_to = ("restitution",)         # the sample slides from rest: no impact to damp
     deck_variants = flakes.DECK_VARIANTS
     responses = {"slip_angle": DEG, "static_friction": ONE}
     readings = ("slip_angle", "static_friction")

@@ -129,7 +129,8 @@ def parameter_value(s: ParameterSource, outputs: dict[str, Output], convention: 
     pair, _, prop = s.name.rpartition(".")
     def has(o):
         cal = o.calibration or {}
-        return s.name in cal.get("parameters", {}) or prop in cal.get("fixed", {}).get(pair, {})
+        fixed = cal.get("fixed", {}).get(pair, {})
+        return s.name in cal.get("parameters", {}) or prop in fixed or f"{prop}_liggghts" in fixed
     out = _first(outputs, s.output, has)
     if out is None:
         return _missing(s.output, f"calibration.json {s.name}", outputs)
@@ -138,7 +139,9 @@ def parameter_value(s: ParameterSource, outputs: dict[str, Output], convention: 
     if prop != "rolling_friction":
         value = entry["value"] if entry else out.calibration["fixed"][pair][prop]
         return Value(float(value), source=f"{out.name}: calibration.json {s.name} ({how})")
-    liggghts = float(entry["value_liggghts"] if entry else out.calibration["fixed"][pair][prop])
+    fixed = out.calibration.get("fixed", {}).get(pair, {})
+    liggghts = float(entry["value_liggghts"] if entry else fixed.get("rolling_friction_liggghts",
+                                                                     fixed.get("rolling_friction")))
     return Value(_to_convention(pair, liggghts, convention), liggghts,
                  f"{out.name}: calibration.json {s.name} ({how}; LIGGGHTS {liggghts:.4g})")
 

@@ -9,6 +9,7 @@ import pandas as pd
 from ..analysis.identification import family, surrogate_noise
 from ..analysis.response_surface import ResponseSurface
 from ..benchtests import bench_test
+from ..materials import liggghts_to_edem_rolling
 from ..measurements import calibration_targets, case_label, case_of, family_measurement, measurement_cases
 from ..space import on_bound
 from .base import CampaignResult, Stage, VerifyResult
@@ -25,9 +26,66 @@ class Verify(Stage):
         return None if before.solution is not None else "no fitted design stage before it; nothing to verify"
 
     def run(self, runner, before: CampaignResult) -> VerifyResult:
-        runs, calibration_json = verify(runner, before, self.name, self.config)
+        held = uninformed(runner.campaign, before, self.config)
+        for n, why in held.items():
+            runner.progress.log(f"{self.name}: {n} is not informed by the measurements ({why})")
+        runs, calibration_json = verify(runner, before, self.name, self.config, held)
         fam = identify(runner.campaign, before, runner.progress, self.name, runs)
-        return VerifyResult(self.name, runs, before.space_now, with_family(calibration_json, fam, runner.campaign), fam)
+        return VerifyResult(self.name, runs, before.space_now,
+                            with_family(calibration_json, fam, runner.campaign, held), fam)
+
+
+def fixed_values(campaign) -> dict[str, dict[str, float]]:
+    """calibration.json's `fixed`: the declared contact values by pair, rolling friction
+    under both conventions' keys (rolling_friction_liggghts, rolling_friction_edem)."""
+    out = {}
+    for pair, values in campaign.pair_values().items():
+        a, _, b = pair.partition("-")
+        rolling = values.pop("rolling_friction")
+        out[pair] = values | {"rolling_friction_liggghts": rolling,
+                              "rolling_friction_edem": liggghts_to_edem_rolling(rolling, particle_particle=(a == b))}
+    return out
+
+
+def declared_value(campaign, name: str) -> float:
+    """A calibrated parameter's value as the campaign declares it under `interactions`
+    (the campaign's rolling convention)."""
+    pair, _, prop = name.rpartition(".")
+    return float(campaign.interactions[pair].values()[prop])
+
+
+def uninformed(campaign, result: CampaignResult, stage, steps: int = 11) -> dict[str, str]:
+    """Calibrated factors that no measured target answers to at the solution: moved over
+    its whole range (the others at the solution), the factor changes no target's surface
+    by its tolerance (`target_tolerance`). The verification holds each at its declared
+    value, so the calibration does not report the middle of a range as calibrated:
+    {name: why}."""
+    targets = [m for m in calibration_targets(campaign) if surface_of(result, m) is not None]
+    if result.solution is None or not targets:
+        return {}
+    space, point = result.space, np.asarray(result.solution.point, dtype=float)
+    out = {}
+    for i, n in enumerate(space.names):
+        grid = np.repeat(point[None, :], steps, axis=0)
+        grid[:, i] = np.linspace(-1.0, 1.0, steps)
+        effects = {target_label(m): float(np.ptp(surface_of(result, m).predict(grid))) for m in targets}
+        if all(effects[target_label(m)] < target_tolerance(m, stage) for m in targets):
+            out[n] = "over its range " + ", ".join(
+                f"{label} moves {e:.2g} (tolerance {target_tolerance(m, stage):.2g})"
+                for m, (label, e) in zip(targets, effects.items()))
+    return out
+
+
+def held_point(campaign, space, coded: np.ndarray, held: dict[str, str]) -> np.ndarray:
+    """The coded point with each uninformed factor at its declared value (where that lies
+    in the range searched; else it stays where the solver put it)."""
+    out = coded.copy()
+    for n in held:
+        i = space.names.index(n)
+        c = 2.0 * (declared_value(campaign, n) - space.lows[i]) / (space.highs[i] - space.lows[i]) - 1.0
+        if -1.0 <= c <= 1.0:
+            out[i] = c
+    return out
 
 
 def identify(campaign, result: CampaignResult, progress, name: str, runs: pd.DataFrame | None = None):
@@ -67,16 +125,22 @@ def identify(campaign, result: CampaignResult, progress, name: str, runs: pd.Dat
     return fam
 
 
-def with_family(cal: dict, fam, campaign) -> dict:
+def with_family(cal: dict, fam, campaign, held: dict[str, str] | None = None) -> dict:
     """calibration.json with each calibrated parameter's 95 % interval (in the campaign's
     rolling convention, and LIGGGHTS' beside it), its width as a fraction of the range
     searched and whether it is identified; screened-out parameters are held, not
-    identified by the measurements."""
-    if fam is None:
+    identified by the measurements; a factor no measurement answers to (`uninformed`)
+    is not informed: its interval is the range searched."""
+    held = held or {}
+    if fam is None and not held:
         return cal
+    ranges = cal["space"]["factors"]
     params = {}
     for n, entry in cal["parameters"].items():
-        if n in fam.interval_95:
+        if n in held:
+            entry = entry | {"interval_95": ranges[n], "width_fraction": 1.0, "identified": False,
+                             "cut_by_bound": None}
+        elif fam is not None and n in fam.interval_95:
             lo, hi = fam.interval_95[n]
             entry = entry | {"interval_95": [float(lo), float(hi)], "median": float(fam.median[n]),
                              "width_fraction": float(fam.width_fraction[n]), "identified": bool(fam.identified[n]),
@@ -86,24 +150,32 @@ def with_family(cal: dict, fam, campaign) -> dict:
                 entry["interval_95_liggghts"] = [campaign.to_liggghts_rolling(pair, float(v)) for v in (lo, hi)]
         else:
             entry = entry | {"interval_95": None, "identified": False, "held": True}
+        if n in held and n.endswith("rolling_friction"):
+            entry["interval_95_liggghts"] = [campaign.to_liggghts_rolling(n.rpartition(".")[0], v)
+                                             for v in ranges[n]]
         params[n] = entry
-    summary = {k: v for k, v in fam.to_dict().items() if k != "parameters"}    # those are above
-    return cal | {"parameters": params, "family": summary,
-                  "unidentified": [n for n, p in params.items() if not p["identified"]]}
+    out = cal | {"parameters": params, "unidentified": [n for n, p in params.items() if not p["identified"]]}
+    if fam is not None:
+        out["family"] = {k: v for k, v in fam.to_dict().items() if k != "parameters"}    # those are above
+    return out
 
 
-def verify(runner, result: CampaignResult, name: str, stage) -> tuple[pd.DataFrame, dict]:
+def verify(runner, result: CampaignResult, name: str, stage,
+           held: dict[str, str] | None = None) -> tuple[pd.DataFrame, dict]:
     """Simulate the solution with seed replicates; while a target's mean misses its
     measurement by more than its tolerance, take up to `stage.refine` corrective steps (a
     Gauss-Newton step on the simulator, the surfaces giving the slopes), each verified with
-    fresh seeds. The attempt nearest the measurements is the calibration: (every run of
-    the stage, calibration.json)."""
+    fresh seeds. The `held` factors (`uninformed`) stay at their declared values. The
+    attempt nearest the measurements is the calibration: (every run of the stage,
+    calibration.json)."""
+    held = held or {}
     campaign, progress = runner.campaign, runner.progress
     targets = [m for m in calibration_targets(campaign) if surface_of(result, m) is not None]
     surfaces, space = [surface_of(result, m) for m in targets], result.space
     scales = np.array([target_scale(m) for m in targets])
     tolerances = np.array([target_tolerance(m, stage) for m in targets])
-    coded = np.asarray(result.solution.point, dtype=float)
+    coded = held_point(campaign, space, np.asarray(result.solution.point, dtype=float), held)
+    free = np.array([n not in held for n in space.names])
     frames, history = [], []
 
     def run_at(coded, attempt: int, cases=None) -> pd.DataFrame:
@@ -123,7 +195,7 @@ def verify(runner, result: CampaignResult, name: str, stage) -> tuple[pd.DataFra
                         "misfit": float(np.sum((errors / scales) ** 2))})
         if not np.all(np.isfinite(errors)) or np.all(np.abs(errors) <= tolerances) or attempt == stage.refine:
             break
-        jacobian = np.array([s.gradient(coded) for s in surfaces]) / scales[:, None]
+        jacobian = np.array([s.gradient(coded) for s in surfaces]) / scales[:, None] * free[None, :]
         if not np.any(jacobian):
             break
         step = np.clip(coded - np.linalg.lstsq(jacobian, errors / scales, rcond=None)[0], -1.0, 1.0)
@@ -141,7 +213,7 @@ def verify(runner, result: CampaignResult, name: str, stage) -> tuple[pd.DataFra
         frames.append(run_at(best["coded"], best["attempt"], checked))
     all_runs = pd.concat(frames, ignore_index=True)
     chosen = calibration(campaign, result, all_runs[all_runs.point == best["attempt"]], np.asarray(best["coded"]),
-                         stage) | {"refinement": history, "chosen_attempt": best["attempt"]}
+                         stage, held) | {"refinement": history, "chosen_attempt": best["attempt"]}
     return all_runs, chosen
 
 
@@ -156,8 +228,10 @@ def checked_cases(campaign) -> list[tuple[str, tuple]]:
     return [c for c in measurement_cases(checked) if c not in targets]
 
 
-def calibration(campaign, result: CampaignResult, runs: pd.DataFrame, coded: np.ndarray, verify) -> dict:
+def calibration(campaign, result: CampaignResult, runs: pd.DataFrame, coded: np.ndarray, verify,
+                held: dict[str, str] | None = None) -> dict:
     """calibration.json: parameters, predicted and simulated responses, errors, solution set."""
+    held = held or {}
     sol, space = result.solution, result.space
     coded_of = dict(zip(space.names, (float(c) for c in coded)))
     params = {}
@@ -168,6 +242,9 @@ def calibration(campaign, result: CampaignResult, runs: pd.DataFrame, coded: np.
         if n.endswith("rolling_friction"):
             entry["value_liggghts"] = campaign.to_liggghts_rolling(pair, float(v))
         entry["on_bound"] = on_bound(coded_of.get(n))
+        entry["informed"] = n not in held and n not in space.fixed
+        if n in held:
+            entry |= {"declared": declared_value(campaign, n), "not_informed_why": held[n]}
         params[n] = entry
     checks = []
     for m in campaign.measurements:
@@ -193,7 +270,7 @@ def calibration(campaign, result: CampaignResult, runs: pd.DataFrame, coded: np.
     predicted = float(surface.predict(coded[None, :])[0]) if surface is not None else None
     interval = [float(b[0]) for b in surface.prediction_interval(coded[None, :])] if surface is not None else None
     return {"campaign": campaign.name, "parameters": params,
-            "fixed": campaign.pair_values(), "space": space.describe(),
+            "fixed": fixed_values(campaign), "space": space.describe(),
             "screening": {k: t.to_dict("records") for k, t in result.screening.items()},
             "ascent": {k: t.to_dict("records") for k, t in result.ascent.items()},
             "rolling_friction_convention": campaign.rolling_friction_convention,
@@ -217,5 +294,5 @@ def findings(checks: list[dict], params: dict, misses: dict[str, str]) -> list[d
            for c in checks if c["met"] is False and not c["held_out"]]
     out += [{"finding": "unreachable", "target": label, "reason": why} for label, why in misses.items()]
     out += [{"finding": "on_bound", "parameter": n, "bound": p["on_bound"], "value": p["value"]}
-            for n, p in params.items() if p.get("on_bound") and not p["screened_out"]]
+            for n, p in params.items() if p.get("on_bound") and not p["screened_out"] and p.get("informed", True)]
     return out

@@ -56,10 +56,11 @@ def test_bad_campaign_exits_2(tmp_path):
 
 def test_the_design_reads_as_typed_and_fits_a_terminal(tmp_path):
     """The written and printed numbers are the values meant (0.2, not 0.19999999999999996),
-    and no printed line is wider than 100 characters (factors named by letter)."""
+    and no printed line but a path is wider than 100 characters (factors named by letter)."""
     result = _design(tmp_path, CAMPAIGN.replace("{low: 0.2, high: 0.9}", "{low: 0.1, high: 0.3}"))
     assert result.exit_code == 0, result.output
     text = (tmp_path / "out" / "design_1-box_behnken.csv").read_text()
     assert "0.2," in text and "9999" not in text and "0000001" not in text
-    assert max(map(len, result.output.splitlines())) <= 100, result.output
+    lines = [x for x in result.output.splitlines() if str(tmp_path) not in x]   # a path is not wrapped
+    assert max(map(len, lines)) <= 100, result.output
     assert "C = soil-soil.rolling_friction" in result.output

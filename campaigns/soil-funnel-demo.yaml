@@ -12,9 +12,13 @@
 # - Ranges are widened from Table 4 (static 0.70-0.80, rolling 0.20-0.32) to 0.6-1.0 and
 #   0.20-0.45, where LIGGGHTS heaps reach the measured angle.
 # - The calibrated reading is the fixed-base cone angle atan(H / R98) (ISO 4324 style) of a
-#   heap that fills its 60 mm plate: its seed-to-seed spread is 0.4 degrees against 1.9 for
-#   the sector slope fit on this small heap, so 21 runs can calibrate it to 1 degree. Both
-#   readings are in runs.csv; soil-funnel.yaml calibrates the slope on a larger heap.
+#   heap that fills its 60 mm plate, quieter than the sector slope fit on this small heap
+#   (1.9 degrees seed to seed). Its own spread varies over the factor space: 5 seeds at one
+#   point spread 0.4 degrees, but one demo run's centre points read 43.1 / 44.8 / 45.1 and its
+#   verification seeds 40.7-45.5 (sd 1.5): its Box-Behnken surface was not significant
+#   (model p 0.054, predicted R2 -0.37), and the answer rested on the verification runs
+#   (page 1 of report.pdf says which). Both readings are in runs.csv; soil-funnel.yaml
+#   calibrates the slope on a larger heap.
 name: soil-funnel-demo
 description: Soil-soil contact by Box-Behnken on the funnel heap (demo size)
 rolling_friction_convention: edem

@@ -8,7 +8,7 @@ import pandas as pd
 
 from ..analysis.identification import family, surrogate_noise
 from ..analysis.response_surface import ResponseSurface
-from ..benchtests import bench_test
+from ..benchtests import bench_test, response_unit
 from ..materials import liggghts_to_edem_rolling
 from ..measurements import calibration_targets, case_label, case_of, family_measurement, measurement_cases
 from ..space import on_bound
@@ -30,7 +30,7 @@ class Verify(Stage):
         for n, why in held.items():
             runner.progress.log(f"{self.name}: {n} is not informed by the measurements ({why})")
         runs, calibration_json = verify(runner, before, self.name, self.config, held)
-        fam = identify(runner.campaign, before, runner.progress, self.name, runs)
+        fam = identify(runner.campaign, before, runner.progress, self.name, runs, held)
         return VerifyResult(self.name, runs, before.space_now,
                             with_family(calibration_json, fam, runner.campaign, held), fam)
 
@@ -71,9 +71,15 @@ def uninformed(campaign, result: CampaignResult, stage, steps: int = 11) -> dict
         effects = {target_label(m): float(np.ptp(surface_of(result, m).predict(grid))) for m in targets}
         if all(effects[target_label(m)] < target_tolerance(m, stage) for m in targets):
             out[n] = "over its range " + ", ".join(
-                f"{label} moves {e:.2g} (tolerance {target_tolerance(m, stage):.2g})"
+                f"{label} moves {_said(e, m, campaign)} (tolerance {_said(target_tolerance(m, stage), m, campaign)})"
                 for m, (label, e) in zip(targets, effects.items()))
     return out
+
+
+def _said(value: float, m, campaign) -> str:
+    """A change of measurement `m`'s reading with its unit, to two significant digits."""
+    unit = response_unit(campaign, m.test, m.response)
+    return f"{value:.2g}" + ("" if unit in ("1", "count") else f" {unit}")
 
 
 def held_point(campaign, space, coded: np.ndarray, held: dict[str, str]) -> np.ndarray:
@@ -88,7 +94,8 @@ def held_point(campaign, space, coded: np.ndarray, held: dict[str, str]) -> np.n
     return out
 
 
-def identify(campaign, result: CampaignResult, progress, name: str, runs: pd.DataFrame | None = None):
+def identify(campaign, result: CampaignResult, progress, name: str, runs: pd.DataFrame | None = None,
+             held: dict[str, str] | None = None):
     """The family of parameter sets consistent with every calibration target on its
     latest surface (`analysis.identification.family`, the readings by `family_measurement`),
     or None when no target has one. With the verification's `runs` the family takes the
@@ -118,7 +125,9 @@ def identify(campaign, result: CampaignResult, progress, name: str, runs: pd.Dat
     except ValueError as exc:              # a saturated surface and an exact measurement
         progress.log(f"{name}: no parameter intervals: {exc}")
         return None
+    held = held or {}
     progress.log(f"{name}: 95 % intervals " + "; ".join(
+        f"{n} declared {declared_value(campaign, n):.3g} (not informed)" if n in held else
         f"{n} {lo:.3g}..{hi:.3g}" + ("" if fam.identified[n] else " (NOT identified)")
         + (f" (cut by its {fam.cut_by_bound[n]} bound)" if fam.cut_by_bound.get(n) else "")
         for n, (lo, hi) in fam.interval_95.items()))

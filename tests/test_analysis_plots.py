@@ -93,3 +93,33 @@ def test_the_lab_angle_is_drawn_on_the_heap_where_its_reading_is_taken():
     atoms = pd.DataFrame({"x": x, "y": y, "z": z, "radius": 0.001})
     fig = plot_heap_side(heap, atoms, measured=("height_angle", 40.0))
     assert len(fig.axes[0].lines) == 2 and fig.axes[0].get_aspect() == 1.0
+
+
+def _legend_labels(ax) -> list[str]:
+    legend = ax.get_legend()
+    return [] if legend is None else [t.get_text() for t in legend.get_texts()]
+
+
+def test_a_contour_slice_lists_only_the_runs_drawn_on_it(surface):
+    held = surface_plots.contour_plot(surface, "A", "B", at=[0, 0, 0.3]).axes[0]     # no run has C = 0.3
+    assert not any("design runs" in label for label in _legend_labels(held))
+    assert "no design run lies on this slice" in held.get_title()
+    on = int(np.isclose(surface.coded.to_numpy()[:, 2], 0).sum())
+    centre = surface_plots.contour_plot(surface, "A", "B", at=[0, 0, 0]).axes[0]
+    assert _legend_labels(centre) == [f"design runs on this slice ({on})"]
+    assert len(centre.collections[-1].get_offsets()) == on
+
+
+def test_the_measured_contours_label_stands_clear_of_the_star_and_the_runs(surface):
+    """The calibrated point lies on the measured contour (as it does after a calibration):
+    the label goes elsewhere on that contour, not under the star or a run's marker."""
+    chosen = np.array([0.2, 0.0, 0.0])
+    target = float(surface.predict(chosen[None])[0])
+    fig = surface_plots.contour_plot(surface, "A", "B", target=target, chosen=chosen)
+    fig.canvas.draw()
+    ax = fig.axes[0]
+    [label] = [t for t in ax.texts if t.get_text().startswith("measured")]
+    box = label.get_window_extent().padded(8 * fig.dpi / 72)            # the star's radius, 7 pt, and a point
+    markers = np.vstack([c.get_offsets() for c in ax.collections[-2:]])   # the runs on the slice, the star
+    assert len(markers) > 1
+    assert not any(box.contains(*ax.transData.transform(m)) for m in markers)

@@ -88,14 +88,15 @@ def _conditions(cond: dict) -> str:
     return ", ".join(f"{k} {v:g}" if isinstance(v, (int, float)) else f"{k} {v}" for k, v in (cond or {}).items())
 
 
-def write_report(result) -> Path:
+def write_report(result, page_size: str = "A4") -> Path:
     """Write report.pdf into the campaign's output folder (and every page and figure as
-    PNG into figures/) and return its path."""
+    PNG into figures/) and return its path. Every page is `page_size` ('A4' portrait or
+    'Letter'), the figures scaled into it (layout.fit_to_page)."""
     out = Path(result.out)
     path = out / "report.pdf"
     runs = result.runs
     with atomic(path) as tmp, PdfPages(tmp) as pdf:
-        book = Book(pdf, out / "figures")
+        book = Book(pdf, out / "figures", page_size)
         _answer_page(book, result)
         if result.calibration.get("verification"):
             book.save(verification_plot(result.calibration["verification"], lambda t, r: response_unit(
@@ -133,7 +134,7 @@ def write_report(result) -> Path:
             checks = (("predicted_vs_actual", lambda: predicted_vs_actual(surface, response)),
                       ("normal_probability", lambda: normal_probability_plot(surface)),
                       ("residuals_vs_run_order", lambda: residuals_vs_run_order(surface))) if polynomial else ()
-            for kind, fig in (*contours, *((f"surface_3d_plot_{x}_{y}", surface_3d_plot(surface, x, y))
+            for kind, fig in (*contours, *((f"surface_3d_plot_{x}_{y}", surface_3d_plot(surface, x, y, response=label))
                                            for x, y in pairs), *((k, f()) for k, f in checks)):
                 book.save(fig, f"{tag}_{kind}")
         if result.loop:
@@ -196,6 +197,8 @@ def _answer_page(book: Book, result) -> None:
     if cal:
         _verification_table(sheet, c, cal)
         _met(sheet, c, cal)
+    _rests_on(sheet, result)
+    if cal:
         _solution_sentences(sheet, c, cal)
     _runs_summary(sheet, runs, result.failed)
     warnings = list(dict.fromkeys((cal or {}).get("surface_warnings") or []))    # one per text
@@ -209,8 +212,130 @@ def _answer_page(book: Book, result) -> None:
         for w in inputs:
             sheet.para(w, bullet="-", size=7.5)
     sheet.para("The material card (material.json, material.liggghts) holds these values for a production deck; "
-               "calibration.json holds everything above unrounded.", size=7.5)
+               "calibration.json, unrounded.", size=7.5)
     sheet.close()
+
+
+#: the ANOVA rows that are not terms of the model
+_NOT_TERMS = ("Model", "Residual", "Lack of fit", "Pure error", "Cor total")
+
+
+def _p_text(p) -> str:
+    """A p value rounded to what it means: '< 0.0001', else two significant digits (0.00085,
+    0.054, 0.60)."""
+    if missing(p):
+        return "-"
+    return "< 0.0001" if p < 1e-4 else (f"{p:.5f}" if p < 1e-3 else significant(float(p), 2))
+
+
+def _term_text(term: str, factors: dict) -> str:
+    """'B (soil-soil mu_s)', 'BC (mu_s x mu_r)', 'B^2 (soil-soil mu_s squared)'."""
+    letters = term.replace("^2", "")
+    names = [_short(factors[k]) for k in letters if k in factors]
+    if len(names) != len(letters):
+        return term
+    if term.endswith("^2"):
+        return f"{term} ({names[0]} squared)"
+    if len(names) == 1:
+        return f"{term} ({names[0]})"
+    return f"{term} (" + " x ".join(n.split(" ")[-1] for n in names) + ")"
+
+
+def surface_support(result) -> list[dict]:
+    """Per fitted surface of a measured reading, what the answer rests on: stage, case,
+    response, unit, model_p and pred_r2 (of the surface, or of the polynomial beside a
+    Gaussian process; None without one), alpha, `terms` (significant (term, p), smallest p
+    first), `nearest` (the term of smallest p), `silent` (the factor letters no significant
+    term involves), `factors` (letter -> name), `weak` (model p > alpha or predicted R2 < 0)
+    and `check` (its verification entry of calibration.json, or None)."""
+    c, cal = result.campaign, result.calibration or {}
+    checks = {(case_label((v["test"], tuple(sorted((v.get("conditions") or {}).items())))), v["response"]): v
+              for v in cal.get("verification") or []}
+    out = []
+    for (stage, case, response), surface in result.surfaces.items():
+        if _measured(c, case, response) is None:
+            continue
+        poly = surface if hasattr(surface, "anova") else result.polynomials.get((stage, case, response))
+        row = {"stage": stage, "case": case, "response": response, "polynomial": poly is surface,
+               "unit": response_unit(c, case.partition("[")[0], response), "model_p": None, "pred_r2": None,
+               "alpha": getattr(poly, "alpha", 0.05), "terms": [], "nearest": None, "silent": [], "factors": {},
+               "weak": False, "check": checks.get((case, response))}
+        if poly is not None:
+            a = poly.anova.set_index("term")
+            p = a["p"].get("Model")
+            terms = sorted(((t, float(q)) for t, q in a["p"].items() if t not in _NOT_TERMS and not missing(q)),
+                           key=lambda tq: tq[1])
+            used = {k for t, q in terms if q < row["alpha"] for k in t.replace("^2", "")}
+            row.update(model_p=None if missing(p) else float(p), pred_r2=poly.pred_r2,
+                       terms=[(t, q) for t, q in terms if q < row["alpha"]], nearest=terms[0] if terms else None,
+                       silent=[k for k in poly.factors if k not in used], factors=dict(poly.factors))
+            row["weak"] = (row["model_p"] is not None and row["model_p"] > row["alpha"]) or \
+                (row["pred_r2"] is not None and row["pred_r2"] < 0)
+        out.append(row)
+    return out
+
+
+def _rests_on(sheet: Sheet, result) -> None:
+    """'What the answer rests on': per surface of a measured reading its model p,
+    predicted R2, significant terms and the factors none involves; for a weak surface, a
+    sentence that the calibration rests on its verification runs (their number, range,
+    mean and seed sd in the reading's unit)."""
+    rows = surface_support(result)
+    if not rows:
+        return
+    sheet.heading("What the answer rests on")
+    table = []
+    for r in rows:
+        name = f"{r['case']} {r['response']} ({r['stage']}" + ("" if r["polynomial"] else ", its polynomial") + ")"
+        if not r["factors"]:
+            table.append([name, "-", "-", "a Gaussian process: no ANOVA", "-"])
+            continue
+        f, alpha = r["factors"], r["alpha"]
+        p = _p_text(r["model_p"]) + (f" (> {alpha:g})" if r["model_p"] is not None and r["model_p"] > alpha else "")
+        r2 = "undefined" if r["pred_r2"] is None else f"{r['pred_r2']:.2f}" + (" (< 0)" if r["pred_r2"] < 0 else "")
+        terms = "; ".join(f"{_term_text(t, f)} p {_p_text(q)}" for t, q in r["terms"]) or \
+            f"none at alpha {alpha:g}" + (f" (smallest p: {_term_text(r['nearest'][0], f)}, "
+                                          f"{_p_text(r['nearest'][1])})" if r["nearest"] else "")
+        table.append([name, p, r2, terms, ", ".join(_term_text(k, f) for k in r["silent"]) or "none"])
+    sheet.table(["surface of a measured reading", "model p", "predicted R2", "significant terms",
+                 "factors no significant term involves"], table, [0.2, 0.12, 0.1, 0.27, 0.2], size=7,
+                align=["left", "right", "right", "left", "left"])
+    for r in (r for r in rows if r["weak"]):
+        sheet.para(_weak_sentence(r), size=7.5)
+
+
+def _weak_sentence(r: dict) -> str:
+    """Why a surface (a `surface_support` row) is weak, and what the calibration rests on
+    instead: its verification runs, their number and spread in the reading's unit."""
+    why = []
+    if r["model_p"] is not None and r["model_p"] > r["alpha"]:
+        why.append(f"model p {_p_text(r['model_p'])} > {r['alpha']:g}: its factors' effects are not told from "
+                   "the seed noise")
+    if r["pred_r2"] is not None and r["pred_r2"] < 0:
+        why.append(f"predicted R2 {r['pred_r2']:.2f} < 0: it predicts a new run worse than the runs' mean does")
+    text = f"The {r['case']} {r['response']} surface ({r['stage']}) is weak ({'; '.join(why)}), so the " \
+           "calibration rests on its verification runs"
+    v, unit = r["check"], r["unit"]
+    if v is None or missing(v.get("simulated_mean")):
+        return text + ", and none ran for this reading: nothing supports the calibrated values for it."
+    n, sd, tol = int(v.get("n") or 0), v.get("simulated_std"), v.get("tolerance")
+    seeds = [s for s in v.get("simulated") or [] if not missing(s)]
+    spread = f"{fmt(min(seeds), unit)} to {fmt(max(seeds), unit, True)}, " if len(seeds) > 1 else ""
+    text += (f": {n} seed{'s' if n != 1 else ''} at the calibrated values read {spread}mean "
+             f"{fmt(v['simulated_mean'], unit, True)}"
+             + ("" if missing(sd) or n < 2 else f", sd {fmt_difference(sd, unit, True)}")
+             + f", against {fmt_pm(v['measured'], v.get('measured_std'), unit, True)} measured")
+    if n < 2:
+        return text + "; one run shows no seed spread."
+    if missing(sd):
+        return text + "."
+    se = float(sd) / np.sqrt(n)
+    text += f". The mean's standard error is {fmt_difference(se, unit, True)}"
+    if missing(tol):
+        return text + "."
+    tol_text = fmt_difference(tol, unit, True)
+    return text + (f", wider than the {tol_text} tolerance: these runs alone cannot show the calibration "
+                   "within it; more replicates would." if se > float(tol) else f", within the {tol_text} tolerance.")
 
 
 def _cut(p: dict) -> str:
@@ -219,8 +344,24 @@ def _cut(p: dict) -> str:
     return f", cut by the {bound} bound: widen the range" if bound else ""
 
 
+#: how page 1 words a parameter the measurements do not inform (calibration.json "informed": false)
+DECLARED = "declared value, not informed by the measurements"
+
+
+def _status(p: dict) -> str:
+    """A parameter entry's standing: held, declared (not informed), identified or not."""
+    if p.get("informed") is False:
+        return DECLARED
+    if p.get("screened_out") or p.get("held"):
+        return "held (screened out)" if p.get("screened_out") else "held: no interval"
+    return ("identified" if p.get("identified", True) else "NOT identified") + _cut(p)
+
+
 def _parameter_table(sheet: Sheet, c, cal: dict, edem: bool) -> None:
-    sheet.heading("Calibrated parameters")
+    """The parameters: calibrated value (or the declared one where the measurements do not
+    inform it, with why), 95 % interval, range searched, and whether identified."""
+    declared = {n: p for n, p in cal["parameters"].items() if p.get("informed") is False}
+    sheet.heading("Calibrated and declared parameters" if declared else "Calibrated parameters")
     factors = cal.get("space", {}).get("factors", {})
     header = ["pair", "property", "unit", "value"] + (["LIGGGHTS"] if edem else []) + \
              ["95 % interval", "range searched", "identified by the measurements"]
@@ -228,27 +369,27 @@ def _parameter_table(sheet: Sheet, c, cal: dict, edem: bool) -> None:
     for n, p in cal["parameters"].items():
         pair, _, prop = n.rpartition(".")
         unit = unit_of(n)
-        if p.get("screened_out") or p.get("held"):
-            status = "held (screened out)" if p.get("screened_out") else "held: no interval"
-        else:
-            status = ("identified" if p.get("identified", True) else "NOT identified") + _cut(p)
-        lo_hi = factors.get(n)
-        row = [pair, prop.replace("_", " "), "-" if unit == "1" else unit, fmt(p["value"], unit)]
+        value = p.get("declared", p["value"]) if n in declared else p["value"]
+        row = [pair, prop.replace("_", " "), "-" if unit == "1" else unit, fmt(value, unit)]
         if edem:
             row.append(fmt(p.get("value_liggghts"), unit) if "value_liggghts" in p else "same")
-        row += [fmt_interval(p.get("interval_95"), unit), fmt_interval(lo_hi, unit), status]
+        row += [fmt_interval(p.get("interval_95"), unit), fmt_interval(factors.get(n), unit), _status(p)]
         rows.append(row)
-    widths = [0.11, 0.15, 0.05, 0.08] + ([0.09] if edem else []) + [0.14, 0.13, 0.2]
+    widths = [0.1, 0.13, 0.05, 0.07] + ([0.09] if edem else []) + [0.14, 0.13, 0.27]
     sheet.table(header, rows, widths, align=["left", "left", "left"] + ["right"] * (len(header) - 4) + ["left"])
+    for n, p in declared.items():
+        why = p.get("not_informed_why")
+        sheet.para(f"{n} keeps its declared value, {fmt(p.get('declared', p['value']), unit_of(n), True)}, as no "
+                   "measured reading answers to it" + (f": {why}" if why else "") + ".", size=7.5)
     diagnostics = (cal.get("family") or {}).get("diagnostics") or {}
     noise, error = diagnostics.get("noise_std") or {}, diagnostics.get("model_std") or {}
     if noise or error:
         def unit(label):
             case, _, response = label.rpartition(".")
             return response_unit(c, case.split("[")[0], response)
-        said = [f"{label} seed noise {fmt(noise[label], unit(label), True)}" * (label in noise)
-                + (", " if label in noise and label in error else "")
-                + f"surface error {fmt_difference(error[label], unit(label), True)}" * (label in error)
+        said = [label + " " + ", ".join(
+                    ([f"seed noise {fmt(noise[label], unit(label), True)}"] if label in noise else [])
+                    + ([f"surface error {fmt_difference(error[label], unit(label), True)}"] if label in error else []))
                 for label in dict.fromkeys([*noise, *error])]
         sheet.para("The intervals take each reading's seed noise as measured (the verification's replicates "
                    "and the design's replicated points, pooled) where its fit's residual is smaller, and its "
@@ -262,7 +403,7 @@ def _parameter_table(sheet: Sheet, c, cal: dict, edem: bool) -> None:
 
 def _fixed_table(sheet: Sheet, c, cal: dict, edem: bool) -> None:
     sheet.heading("Fixed contact values")
-    calibrated = set((cal or {}).get("parameters", {}))
+    calibrated = {n for n, p in ((cal or {}).get("parameters") or {}).items() if p.get("informed") is not False}
     props = ["restitution", "static_friction", "rolling_friction", "cohesion"]
     header = ["pair", "restitution", "static friction", "rolling friction"] + \
              (["rolling friction (LIGGGHTS)"] if edem else []) + ["cohesion (J/m3)"]
@@ -301,8 +442,8 @@ def _verification_table(sheet: Sheet, c, cal: dict) -> None:
         rows.append([name, fmt_pm(v["measured"], v.get("measured_std"), unit, True),
                      fmt_pm(v.get("simulated_mean"), v.get("simulated_std"), unit, True), str(v["n"]), err,
                      fmt_difference(v.get("tolerance"), unit, True), met])
-    sheet.table(header, rows, [0.23, 0.12, 0.16, 0.04, 0.16, 0.10, 0.05],
-                align=["left", "right", "right", "right", "right", "right", "left"])
+    sheet.table(header, rows, [0.23, 0.12, 0.16, 0.04, 0.15, 0.11, 0.06],
+                align=["left", "right", "right", "right", "right", "right", "right"])
     if any(v.get("target") is False and not v.get("held_out") for v in cal["verification"]):
         sheet.para("[checked]: simulated at the calibrated values, not solved for (target: false).", size=7.5)
 
@@ -454,9 +595,7 @@ def _anova_page(book: Book, title: str, surface, unit: str) -> None:
     sheet = Sheet(book, title, title)
     sheet.para(f"ANOVA for the {model_label} model (coded factors: "
                + ", ".join(f"{k} = {v}" for k, v in surface.factors.items()) + ").", size=8)
-    order = ["Model"] + [t for t in a.index if t not in ("Model", "Residual", "Lack of fit", "Pure error",
-                                                         "Cor total")] + \
-            ["Residual", "Lack of fit", "Pure error", "Cor total"]
+    order = ["Model"] + [t for t in a.index if t not in _NOT_TERMS] + list(_NOT_TERMS[1:])
     rows, bold = [], set()
     alpha = getattr(surface, "alpha", 0.05)
     for t in order:
@@ -475,7 +614,7 @@ def _anova_page(book: Book, title: str, surface, unit: str) -> None:
         label = {"Lack of fit": "Lack of Fit", "Pure error": "Pure Error", "Cor total": "Cor Total"}.get(t, t)
         if t in surface.factors:                         # Design-Expert's 'A-restitution'
             label = f"  {t}-{_short(surface.factors[t])}"
-        elif t not in ("Model", "Residual", "Lack of fit", "Pure error", "Cor total"):
+        elif t not in _NOT_TERMS:
             label = f"  {label}"
         if t in ("Model", "Residual", "Cor total"):
             bold.add(len(rows))
@@ -531,7 +670,7 @@ def _loop_pages(book: Book, loop: dict) -> None:
     if intervals:
         lines += ["", "95 % intervals after (the extended model's family):"]
         lines += [f"  {k:30s} {fmt_interval(p['interval_95'], unit_of(k))}  "
-                  + ("identified" if p["identified"] else "NOT identified") + _cut(p) for k, p in intervals.items()]
+                  + _status(p) for k, p in intervals.items()]
     for when in ("before", "after"):
         e = loop[f"error_{when}"]
         lines += ["", f"error {when}: RMS {e['rms_percent']:.2f}% (scaled {e['rms_z']:.2f}) on the calibration set"

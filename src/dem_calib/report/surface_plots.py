@@ -10,9 +10,12 @@ import numpy as np
 import pandas as pd
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
+from matplotlib.path import Path
 from scipy import stats
 
 from dem_calib.analysis import ResponseSurface
+
+from .numbers import fmt, unit_of
 
 
 def _figure(**kwargs) -> Figure:
@@ -47,15 +50,57 @@ def _slice(surface, i, j, at, resolution):
     return u, v, surface.predict(points).reshape(u.shape), on
 
 
+def _label_spots(ax, contours, taken: list, half, margin: float = 0.06, always: bool = False):
+    """Per level of `contours`, a label spot on its line, at least `margin` in from the
+    axes' edges: of the points where a label box of half-size `half` (axes fractions)
+    stays a box's width clear of every `taken` box ((centre, half-size) pairs in axes
+    fractions: the markers, the labels placed so far), the one nearest the line's middle;
+    else the clearest point, which a level gets only if it overlaps nothing, or `always`.
+    Returns (levels, spots in data coordinates) for clabel(manual=...); the chosen boxes
+    join `taken`."""
+    to_axes = ax.transData + ax.transAxes.inverted()
+    half = np.asarray(half, dtype=float)
+    levels, spots = [], []
+    for level, path in zip(contours.levels, contours.get_paths()):
+        vertices = path.vertices if path.codes is None else path.vertices[path.codes != Path.CLOSEPOLY]
+        points = to_axes.transform(vertices) if len(vertices) else np.empty((0, 2))
+        points = points[np.all((points > margin) & (points < 1 - margin), axis=1)]
+        if not len(points):
+            continue
+        clearance = np.full(len(points), 2.0)
+        if taken:
+            centres = np.array([c for c, _ in taken])
+            reach = half + np.array([h for _, h in taken])
+            clearance = np.minimum(2.0, np.min(np.max(np.abs(points[:, None] - centres[None]) / reach[None],
+                                                      axis=2), axis=1))
+        middle = np.linalg.norm(points - points.mean(axis=0), axis=1)
+        k = int(np.lexsort((middle, -clearance))[0])                   # clearest, then nearest mid-line
+        if clearance[k] < 1.0 and not always:                          # 1: the boxes touch
+            continue
+        taken.append((points[k], half))
+        levels.append(level)
+        spots.append(tuple(to_axes.inverted().transform(points[k])))
+    return levels, spots
+
+
+def _half_box(ax, text: str, size: float) -> tuple[float, float]:
+    """Half the size (axes fractions) of the square a label of `text` at font `size` (pt)
+    covers at any rotation (labels follow their line): its half length either way."""
+    box, half = ax.get_window_extent(), 0.5 * max(len(text) * 0.6, 1.3) * size * ax.figure.dpi / 72.0
+    return (half / box.width, half / box.height)
+
+
 def contour_plot(surface: ResponseSurface, x: str, y: str, at=None, levels: int = 12,
                  resolution: int = 60, response: str = "response", space=None, target: float | None = None,
                  chosen=None) -> Figure:
     """Contours of the prediction over factors x and y (others at coded ``at``, else at
-    ``chosen``, else the centre), with the design runs that lie on this slice. With
-    ``space`` (the design's FactorSpace) the axes are in actual units; ``target`` draws the
-    measured value's contour in bold and ``chosen`` (coded) marks the calibrated point."""
+    ``chosen``, else the centre), with the design runs that lie on this slice (the title
+    says so when none does). With ``space`` (the design's FactorSpace) the axes are in
+    actual units; ``target`` draws the measured value's contour in bold and ``chosen``
+    (coded) marks the calibrated point. Contour labels are placed clear of the markers."""
     i, j = _index(surface, x), _index(surface, y)
-    u, v, z, on = _slice(surface, i, j, chosen if at is None else at, resolution)
+    held = chosen if at is None else at
+    u, v, z, on = _slice(surface, i, j, held, resolution)
 
     def actual(coded, k):
         if space is None:
@@ -63,24 +108,48 @@ def contour_plot(surface: ResponseSurface, x: str, y: str, at=None, levels: int 
         return space.lows[k] + (np.asarray(coded, dtype=float) + 1.0) / 2.0 * (space.highs[k] - space.lows[k])
 
     ux, vx = actual(u, i), actual(v, j)
-    fig = _figure()
+    fig = _figure(figsize=(5.5, 5.0))
     ax = fig.add_subplot()
+    ax.set(xlim=(ux.min(), ux.max()), ylim=(vx.min(), vx.max()))
     filled = ax.contourf(ux, vx, z, levels=levels, cmap="viridis")
-    ax.clabel(ax.contour(ux, vx, z, levels=levels, colors="k", linewidths=0.5), fontsize=7)
+    lines = ax.contour(ux, vx, z, levels=levels, colors="k", linewidths=0.5)
     fig.colorbar(filled, ax=ax, label=response)
+    runs = surface.coded.to_numpy()[on]
+    rx, ry = actual(runs[:, i], i), actual(runs[:, j], j)
+    star = None if chosen is None else (actual(chosen[i], i), actual(chosen[j], j))
+    to_axes = ax.transData + ax.transAxes.inverted()
+    dot = np.asarray(_half_box(ax, "o", 7))                        # a marker's half size, about 4 pt
+    taken = [(p, dot) for p in to_axes.transform(np.column_stack([rx, ry]))] if len(runs) else []
+    taken += [] if star is None else [(to_axes.transform([star])[0], 2 * dot)]
     if target is not None and z.min() <= target <= z.max():
-        ax.clabel(ax.contour(ux, vx, z, levels=[target], colors="white", linewidths=2.2), fmt="measured %.4g",
-                  fontsize=7)
-    design = surface.coded.to_numpy()[on]
-    ax.scatter(actual(design[:, i], i), actual(design[:, j], j), c="red", edgecolors="k", zorder=3,
-               clip_on=False, label="design runs")
-    if chosen is not None:
-        ax.scatter([actual(chosen[i], i)], [actual(chosen[j], j)], marker="*", s=180, c="white",
-                   edgecolors="k", zorder=4, clip_on=False, label="calibrated point")
+        measured = ax.contour(ux, vx, z, levels=[target], colors="white", linewidths=2.2)
+        text = f"measured {target:.4g}"
+        lv, spots = _label_spots(ax, measured, taken, _half_box(ax, text, 7), always=True)
+        if spots:
+            ax.clabel(measured, levels=lv, manual=spots, fmt=lambda _: text, fontsize=7)
+    lv, spots = _label_spots(ax, lines, taken, _half_box(ax, "00.00", 7))
+    if spots:
+        ax.clabel(lines, levels=lv, manual=spots, fontsize=7)
+    if len(runs):
+        ax.scatter(rx, ry, c="red", edgecolors="k", zorder=3, clip_on=False,
+                   label=f"design runs on this slice ({len(runs)})")
+    if star is not None:
+        ax.scatter(*star, marker="*", s=180, c="white", edgecolors="k", zorder=4, clip_on=False,
+                   label="calibrated point")
     label = (lambda k: f"{list(surface.factors)[k]}: {surface.names[k]}") if space is not None else \
         (lambda k: _label(surface, k))
-    ax.set(xlabel=label(i), ylabel=label(j), xlim=(ux.min(), ux.max()), ylim=(vx.min(), vx.max()))
-    ax.legend(loc="upper right", fontsize=7)
+    ax.set(xlabel=label(i), ylabel=label(j))
+    others = [k for k in range(len(surface.names)) if k not in (i, j)]
+    if others:
+        base = np.zeros(len(surface.names)) if held is None else np.asarray(held, dtype=float)
+        where = "the calibrated point" if at is None and chosen is not None else \
+            ("the centre" if held is None else "the values given")
+        values = ", ".join(f"{surface.names[k]} {fmt(actual(base[k], k), unit_of(surface.names[k]), True)}"
+                           if space is not None else f"{surface.names[k]} {base[k]:.2f} (coded)" for k in others)
+        ax.set_title(f"held at {where}: {values}" + ("" if len(runs) else "\nno design run lies on this slice"),
+                     fontsize=8, wrap=True)
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.13), fontsize=7, ncols=2, frameon=False)
     return fig
 
 

@@ -12,7 +12,7 @@ def verification_plot(checks: list[dict], unit_of: Callable[[str, str], str]) ->
     """One panel per verified measurement: the measured value with its +-std band (grey)
     and tolerance (dashed), the simulated seeds (dots) and their mean +- std (black)."""
     n = len(checks)
-    fig = Figure(figsize=(min(8.27, 2.2 * n + 0.6), 3.2))
+    fig = Figure(figsize=(min(7.2, 2.6 * n + 1.2), 4.2))   # scaled onto the page by layout
     for k, c in enumerate(checks):
         ax = fig.add_subplot(1, n, k + 1)
         measured, std, tol = c["measured"], c.get("measured_std"), c.get("tolerance")
@@ -32,9 +32,9 @@ def verification_plot(checks: list[dict], unit_of: Callable[[str, str], str]) ->
         unit = unit_of(c["test"], c["response"])
         ax.set(xlim=(-0.6, 0.8), xticks=[], ylabel=f"{c['response']} ({unit})" if unit not in ("1", "") else c["response"])
         met = {True: "met", False: "NOT met", None: "checked only"}[c.get("met")]
-        ax.set_title(f"{c['test']}\n{met}" + (" [held out]" if c.get("held_out") else ""), fontsize=8)
-        ax.tick_params(labelsize=7)
-        ax.yaxis.label.set_size(7)
-    fig.axes[0].legend(fontsize=6, loc="best")
+        ax.set_title(f"{c['test']}\n{met}" + (" [held out]" if c.get("held_out") else ""), fontsize=9)
+        ax.tick_params(labelsize=8)
+        ax.yaxis.label.set_size(8)
+    fig.axes[0].legend(fontsize=7, loc="best")
     fig.tight_layout()
     return fig

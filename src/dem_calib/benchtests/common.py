@@ -130,6 +130,34 @@ def property_lines(youngs, poisson, restitution, friction, rolling, cohesion_ed,
     return lines
 
 
+def wall_types(inputs, walls: tuple[str, ...]) -> dict:
+    """Deck context of grains (type 1) meeting walls of several materials: `walls` are
+    roles, each a mesh's material; a role without a material, or with one an earlier role
+    already has, shares that role's type. Gives `ntypes`, `type_of` (role -> atom type),
+    per-type `youngs` and `poisson`, and the pair values as flattened N x N lists
+    (`pair_restitution`, `pair_friction`, `pair_rolling`, `pair_cohesion_ed`; LIGGGHTS'
+    rolling convention), with the modulus flags and `cohesion`. Wall-wall entries never
+    act: the grains' values against the lower type stand in (as `contact` does for two
+    types, whose lists this reproduces)."""
+    names = {r: inputs.names[r] for r in walls if inputs.names.get(r)}
+    order = list(dict.fromkeys(names.values()))
+    type_of = {r: 2 + order.index(names.get(r, names[walls[0]])) for r in walls}
+    roles = {m: next(r for r in walls if names.get(r) == m) for m in order}
+    mats = [inputs.material] + [inputs.materials[roles[m]] for m in order]
+    values = [inputs.pair("material", "material")] + [inputs.pair("material", roles[m]) for m in order]
+    n = len(mats)
+
+    def flat(key):
+        return [values[0][key] if i == j == 0 else values[max(i, j) if min(i, j) == 0 else min(i, j)][key]
+                for i in range(n) for j in range(n)]
+    youngs = [youngs_modulus(m.shear_modulus, m.poisson) for m in mats]
+    cohesion = flat("cohesion")
+    return {"ntypes": n, "type_of": type_of, "youngs": youngs, "poisson": [m.poisson for m in mats],
+            "pair_restitution": flat("restitution"), "pair_friction": flat("static_friction"),
+            "pair_rolling": flat("rolling_friction"), "pair_cohesion_ed": cohesion,
+            "cohesion": any(c > 0 for c in cohesion), **modulus_flags(youngs)}
+
+
 def contact(material, wall, pp: dict, pw: dict, ww: dict | None = None) -> Contact:
     """The contact table from the particle and wall materials and pair values (LIGGGHTS
     rolling convention). `ww` (wall-wall) never acts; pp's values stand in for it."""

@@ -1,6 +1,7 @@
 """Funnel angle of repose: soil poured through a funnel onto a fixed circular plate.
 
-The funnel is a cone frustum above the plate; the heap that builds on the plate is read
+The funnel is a cone frustum above the plate, of the plate's material (`wall`) or its own
+(`funnel_wall`: then a third atom type, whose pair with the grains acts in the funnel); the heap that builds on the plate is read
 by `responses.angle_of_repose.heap_angle` (free-surface fit in azimuthal sectors). Grains
 that roll off the plate fall to a catch floor and are not part of the heap.
 """
@@ -18,7 +19,8 @@ from ..materials import rayleigh_time, sphere_mass
 from ..responses.angle_of_repose import TooFewGrains, heap_angle
 from ..responses.dump import read_dump
 from .base import COUNT, DEG, M, S, SHORT_INSERTION, BenchTest, DeckInputs, TestSettings
-from .common import RADIUS_SPREAD, InvalidReading, RunFailed, check_heap, mark_values, marks, size_classes
+from .common import (RADIUS_SPREAD, InvalidReading, RunFailed, check_heap, mark_values, marks, size_classes,
+                     wall_types)
 
 PACKING_AT_INSERTION = 0.3  # solid fraction insert/pack reaches in the fill region
 
@@ -38,7 +40,9 @@ class Settings(TestSettings):
     max_time: float = Field(default=6.0, gt=0)
     n_sectors: int = Field(default=8, ge=2, le=36)
     radius_spread: float = RADIUS_SPREAD
-    KEYLESS_DEFAULTS: ClassVar[dict] = {"radius_spread": 0.0}
+    funnel_wall: str | None = Field(default=None, description="the funnel's material (acrylic, say); "
+                                    "the plate's (`wall`) when not given")
+    KEYLESS_DEFAULTS: ClassVar[dict] = {"radius_spread": 0.0, "funnel_wall": None}
 
 
 def _outlet_height(s: Settings) -> float:
@@ -49,6 +53,7 @@ class Funnel(BenchTest):
     """Grains drain from a funnel onto a plate; the heap's angle, height and reach."""
     name = "funnel"
     Settings = Settings
+    extra_roles = ("funnel_wall",)
     advise_variants = {"plate_radius": (1.5,)}
     responses = {"angle_of_repose": DEG, "angle_spread": DEG, "heap_height": M, "r98": M,
                  "height_angle": DEG, "particles_on_plate": COUNT, "settle_time": S}
@@ -79,7 +84,7 @@ class Funnel(BenchTest):
                        / PACKING_AT_INSERTION)
         # all_in keeps centres one radius inside every face: the region is 2 r_max taller than the packing
         fill_top = fill_bottom + 2.0 * r_max + fill_volume / (math.pi * (fill_radius - r_max) ** 2)
-        ctx = contact.context() | sizes.context(seeds[1]) | {
+        ctx = contact.context() | wall_types(inputs, ("wall", "funnel_wall")) | sizes.context(seeds[1]) | {
             "rolling_model": s.rolling_model,
             "box_half": 1.8 * max(s.plate_radius, s.funnel_top_radius), "floor_z": -0.02,
             "box_top": fill_top + 4.0 * r_max, "skin": r_max, "timestep": dt,
@@ -96,6 +101,10 @@ class Funnel(BenchTest):
                  "funnel.stl": meshes.to_stl(meshes.frustum(s.outlet_radius, s.funnel_top_radius,
                                                             outlet_h, outlet_h + cone_h), "funnel")}
         return ctx, files
+
+    def contact_roles(self, s: Settings) -> list[tuple[str, str]]:
+        """The grains among themselves, on the plate and in the funnel."""
+        return [("material", "material"), ("material", "wall")] + [("material", "funnel_wall")] * bool(s.funnel_wall)
 
     def heap(self, run_dir: Path, s: Settings):
         """The heap readings (HeapAngle) of a finished run, for the parser and the report."""

@@ -350,11 +350,12 @@ def cut_by_bound(lo: float, hi: float, low: float, high: float) -> str | None:
     return "low" if lo - low < margin else ("high" if high - hi < margin else None)
 
 
-def pair_plot(fam: Family, chosen=None, truth=None):
+def pair_plot(fam: Family, chosen=None, truth=None, declared=None):
     """Corner plot of the family (actual units, one panel per parameter pair, the 95 %
     interval dashed on each histogram) with the ``chosen`` point (red) and an optional
     ``truth`` (blue) marked; each is {name: actual value} or a sequence in ``names``
-    order. The box of the design is the axis range. Returns the matplotlib Figure."""
+    order. ``declared``: {name: value} of parameters no measurement informs, titled as
+    held at that value. The box of the design is the axis range. Returns the Figure."""
     import corner
     from matplotlib.figure import Figure
     from matplotlib.lines import Line2D
@@ -370,6 +371,9 @@ def pair_plot(fam: Family, chosen=None, truth=None):
     axes = np.array(fig.axes).reshape(k, k)
     for i, n in enumerate(fam.names):
         lo, hi = fam.interval_95[n]
+        if n in (declared or {}):
+            axes[i, i].set_title(f"not informed: declared\n{declared[n]:.3g} held", fontsize=9)
+            continue
         state = "identified" if fam.identified[n] else "NOT identified"
         axes[i, i].set_title(f"{state}\n95%: [{lo:.3g}, {hi:.3g}]", fontsize=9)
     handles = [Line2D([], [], color="0.3", label=f"family ({len(data)} draws)")]

@@ -104,7 +104,8 @@ def write_report(result, page_size: str = "A4") -> Path:
         if result.family is not None:
             cal = result.calibration
             chosen = {n: cal["parameters"][n]["value"] for n in result.family.names}
-            book.save(pair_plot(result.family, chosen=chosen), "family_pairs")
+            declared = {n: p["declared"] for n, p in cal["parameters"].items() if p.get("informed") is False}
+            book.save(pair_plot(result.family, chosen=chosen, declared=declared), "family_pairs")
         if len(runs):
             _runs_table(book, result)
         for stage, effects in result.screening.items():

@@ -278,3 +278,25 @@ def test_a_lab_reduction_gives_readings_of_its_test_and_belongs_to_one_test(name
         assert lab_bench(test.lab_reduction) is test, name
         others = [t.name for t in REGISTRY.values() if t.lab_reduction == test.lab_reduction]
         assert others == [name], others
+
+
+#: defaults that warn of their own geometry, reported rather than the check loosened (strict:
+#: a default that stops warning makes its entry fail, to be taken out)
+WARNING_DEFAULTS = {"uniaxial_compression": "its 16 mm column is 8 grain diameters across, under ASTM D2166's 10"}
+
+
+@pytest.mark.parametrize("name", [pytest.param(n, marks=pytest.mark.xfail(strict=True, reason=WARNING_DEFAULTS[n]))
+                                  if n in WARNING_DEFAULTS else n for n in TESTS])
+def test_defaults_have_a_geometry_that_gives_their_readings(name):
+    """The defaults are meant to work: for a 1 mm-radius soil no bench test's estimate
+    before a run (`geometry_warnings`) says its geometry cannot give its readings."""
+    test = bench_test(name)
+    assert test.geometry_warnings(defaults(name), SOIL) == []
+
+
+@pytest.mark.parametrize("name, label", DECKS)
+def test_geometry_warnings_name_settings_of_the_test(name, label):
+    """Each warning is (a setting of the test, a message): `validate` puts it at that line."""
+    test = bench_test(name)
+    found = test.geometry_warnings(variant(name, label), SOIL)
+    assert all(field in test.Settings.model_fields and isinstance(msg, str) and msg for field, msg in found), found

@@ -127,6 +127,9 @@ CAMPAIGN_SLIPS = [
       ("  - {test: roll, response: roll_distance, value: 0.158}\n", "")], 0,
      ["campaign.yaml:9: parameters.soil-steel.restitution: no measured test that sees "
       "the soil-steel contact answers to restitution, so the calibration keeps its declared value"]),
+    ("a funnel plate too small for a heap", CAMPAIGN, [("plate_radius: 0.02", "plate_radius: 0.01")], 0,
+     ["warning: ", "campaign.yaml:13: tests.funnel.plate_radius: a heap on the 10 mm plate stands at most 2.9 grain "
+      "diameters high at a 30-degree angle of repose", "use a plate radius of at least 17.3 mm"]),
     ("landing distance in mm", WALL_CAMPAIGN, [("value: 0.0098", "value: 98")], 2,
      ["campaign.yaml:17: measurements.0.value", "did you mean mm (0.098 m)?"]),
 ]

@@ -16,6 +16,7 @@ from typing import Any
 
 from pydantic import BaseModel, ValidationError
 
+from .benchtests.geometry import geometry_findings
 from .measurements import read_measurement_rows
 from .plausible import campaign_findings
 from .schema import PATTERN_WORDS, PROBLEMS_SEP, Campaign
@@ -106,7 +107,8 @@ def check_campaign(path: str | Path) -> tuple[Campaign | None, list[CampaignErro
             for msg in Campaign.lenient_of(data).problems(lenient=True):
                 add(msg, (), lenient=True)
     else:
-        warnings += [str(locate(loc, msg)) for loc, msg in campaign.unused() + campaign.blind()]
+        warnings += [str(locate(loc, msg)) for loc, msg in campaign.unused() + campaign.blind()
+                     + geometry_findings(campaign)]
     errors += [e for _, e in flagged] + upstream_errors
     return (None if errors else campaign), _in_order(errors, path), _in_order_text(warnings, path)
 

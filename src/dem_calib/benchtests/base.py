@@ -4,7 +4,8 @@ A bench test is a template plus a parser, as ASE's file-I/O calculators are: it 
 to write into a run directory (`build`, rendered by `files`) and what to read back from a
 finished one (`parse`). It never launches anything; how LIGGGHTS runs on this machine is
 the launcher's business (`execution.launcher`). A subclass with a `name` registers itself;
-`tests/test_bench_conformance.py` checks every registered test against this contract.
+`tests/test_bench_conformance.py` checks every registered test against this contract,
+and that its defaults give no `geometry_warnings` for a 1 mm-radius soil.
 
 Adding a bench test: its module here (a `TestSettings` subclass and a `BenchTest`
 subclass), its template `templates/<name>.j2`, a campaign that uses it and its real-binary
@@ -163,6 +164,16 @@ class BenchTest:
             if getattr(s, r, None) is not None:
                 out += [(r, r), (r, "material"), (r, "wall")]
         return out
+
+    def geometry_warnings(self, s: TestSettings, material) -> list[tuple[str, str]]:
+        """Before any run: the readings its geometry likely cannot give, estimated from the
+        settings and the material (`schema.Material`, with a grain radius) — a heap a few
+        grains high, a bed that slips, an orifice that jams. (setting, message) pairs, each
+        message with its numbers and what to change; none by default. `validate` warns of
+        them at the setting's line (`geometry.geometry_findings`; the shared thresholds are
+        in `geometry`); what `build` refuses stays its ValueError, and what a finished run
+        shows is `validity`'s."""
+        return []
 
     def build(self, s: TestSettings, inputs: DeckInputs) -> tuple[dict, dict[str, str]]:
         """The deck's template context (numbers and allowed words only) and its mesh files;

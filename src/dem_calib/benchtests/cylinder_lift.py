@@ -44,6 +44,7 @@ from ..responses.dump import read_dump
 from . import flake as flakes
 from .base import COUNT, DEG, M, ONE, S, SHORT_INSERTION, BenchTest, DeckInputs, TestSettings
 from .common import RADIUS_SPREAD, InvalidReading, RunFailed, check_heap, mark_values, marks, size_classes
+from .geometry import EDGE_DIAMETERS, MIN_HEAP_DIAMETERS, PLAUSIBLE_REPOSE_DEG, heap_estimate, mm
 
 
 PACKING_AT_INSERTION = 0.3   # solid fraction insert/pack reaches in the fill region
@@ -52,6 +53,9 @@ FLATTEST_HEAP_DEG = 10.0     # the default plate holds a cone this flat of the c
 STANDING = (0.8, 1.3)        # heap height over column height above, runout below: not slumped
 FLAKE_PACKING_AT_INSERTION = 0.2   # of the flakes' box volume (side^2 x 2r), measured: all inserted
 FLAKE_PACKING_SETTLED = 0.45       # of the box volume in the settled column (0.53 measured)
+#: a column lower than this fraction of its radius slumps only at its rim when lifted: the
+#: heap keeps its flat top (Lube et al. 2004, axisymmetric collapses), which the slope fit takes in
+MIN_COLUMN_ASPECT = 0.74
 
 
 class Settings(TestSettings):
@@ -175,6 +179,39 @@ class CylinderLift(BenchTest):
         "sectors": ("a slope is fitted in at least half of the n_sectors azimuthal sectors; use more grains or "
                     "set fewer n_sectors"),
     }
+
+    def geometry_warnings(self, s: Settings, material) -> list[tuple[str, str]]:
+        """The settled column (`_column_volume`) in the tube and the cone it slumps into at
+        the flattest PLAUSIBLE_REPOSE_DEG: a column under MIN_COLUMN_ASPECT of the tube's
+        radius keeps its flat top, a cone under MIN_HEAP_DIAMETERS grains (flake sides) high
+        is a layer with no slope to read, and one whose toe comes within EDGE_DIAMETERS of
+        the plate's edge is truncated (`heap_truncated`)."""
+        r = material.radius
+        size, sizes = (2.0 * r, "grain diameters") if s.flake is None else (s.flake.side, "flake sides")
+        what = f"{s.n_particles} {'grains' if s.flake is None else 'flakes'} of {mm(r)} mm radius"
+        volume, flattest, out = _column_volume(s, r), PLAUSIBLE_REPOSE_DEG[0], []
+        column = volume / (math.pi * s.cylinder_radius ** 2)
+        if column < MIN_COLUMN_ASPECT * s.cylinder_radius:
+            need = s.n_particles * MIN_COLUMN_ASPECT * s.cylinder_radius / column
+            out.append(("cylinder_radius", f"{what} settle into a column {mm(column)} mm high in the "
+                        f"{mm(s.cylinder_radius)} mm-radius tube, {column / s.cylinder_radius:.2f} of its radius, "
+                        f"under the {MIN_COLUMN_ASPECT:g} below which a lifted column slumps only at its rim and "
+                        f"the heap keeps a flat top: use a narrower tube or at least {need:.0f} "
+                        f"{'grains' if s.flake is None else 'flakes'}"))
+        cone = heap_estimate(volume, flattest, None, 1.0, 1.0)
+        if cone.height < MIN_HEAP_DIAMETERS * size:
+            need = s.n_particles * (MIN_HEAP_DIAMETERS * size / cone.height) ** 3
+            out.append(("n_particles", f"{what} slump into a heap about {cone.height / size:.1f} {sizes} high at a "
+                        f"{flattest:g}-degree angle of repose, under the {MIN_HEAP_DIAMETERS:g} a slope can be read "
+                        f"from: use at least {need:.0f} {'grains' if s.flake is None else 'flakes'}"))
+        plate = plate_radius(s, r)
+        if cone.base_radius > plate - EDGE_DIAMETERS * 2.0 * r:
+            out.append(("plate_radius", f"the heap of {what} reaches {mm(cone.base_radius)} mm out at a "
+                        f"{flattest:g}-degree angle of repose, within {EDGE_DIAMETERS:g} grain diameters of the "
+                        f"{mm(plate)} mm plate's edge: it would be truncated (heap_truncated); use a plate radius "
+                        f"of at least {mm(cone.base_radius + EDGE_DIAMETERS * 2.0 * r)} mm, or leave it out (the "
+                        f"default holds a {FLATTEST_HEAP_DEG:g}-degree heap)"))
+        return out
 
     def heap(self, run_dir: Path, s: Settings):
         """The heap readings (HeapAngle) of a finished run, for the parser and the report."""

@@ -51,6 +51,7 @@ from ..decks import meshes
 from ..materials import rayleigh_time
 from .base import KG_M3, M, ONE, PA, SHORT_INSERTION, DeckInputs
 from .common import InvalidReading, RunFailed, marks, read_samples, running_mean, size_classes
+from .geometry import mm
 from .lid import (LID_CLEARANCE, PACKING_AT_INSERTION, LidSettings, LidTest, consolidated, grain_count,
                   lid_context, lid_grid)
 
@@ -61,6 +62,10 @@ HELD_BAND = 0.10               # the lid's mean stress over the travel within th
 LEVELLED = 0.10                # the last fifth of the travel's stress ratio over the fifth before's, at most
 LAST = 0.2                     # the residual's share of the travel
 SMOOTH = 5                     # samples in the running mean the strength is read from
+#: ASTM D3080's least box width and sample thickness, in the largest grain's diameters (the
+#: deck refuses less): fewer grains across the box let single chains carry the shear
+BOX_DIAMETERS = 10.0
+SAMPLE_DIAMETERS = 6.0
 
 
 class Settings(LidSettings):
@@ -105,16 +110,30 @@ class DirectShear(LidTest):
         "sample_height": ("the consolidated sample stands at least two grain diameters above the shear plane; "
                           "raise sample_height")}
 
+    def geometry_warnings(self, s: Settings, material) -> list[tuple[str, str]]:
+        """ASTM D3080's box of BOX_DIAMETERS and sample of SAMPLE_DIAMETERS of the largest
+        grains (which the deck refuses, with no line to point at)."""
+        d_max = 2.0 * material.radius * (1.0 + s.radius_spread)
+        out = []
+        for field, value, least, what in (("box_width", s.box_width, BOX_DIAMETERS, "wide"),
+                                          ("sample_height", s.sample_height, SAMPLE_DIAMETERS, "high")):
+            if value < least * d_max:
+                out.append((field, f"the {mm(value)} mm {'box' if field == 'box_width' else 'sample'} is "
+                            f"{value / d_max:.1f} of the largest grains ({mm(d_max)} mm) {what}, under ASTM D3080's "
+                            f"{least:g}: the deck refuses it; use {field} of at least {mm(least * d_max)} mm"))
+        return out
+
     def build(self, s: Settings, inputs: DeckInputs) -> tuple[dict, dict[str, str]]:
         """Deck context and mesh files for one shear run."""
         material, contact, seeds = inputs.material, self.contact(s, inputs), inputs.seeds
         r = material.radius
         sizes = size_classes(r, s.radius_spread)
         r_max, r_min = max(sizes.radii), min(sizes.radii)
-        if s.box_width < 10.0 * 2.0 * r_max:
-            raise ValueError(f"a {s.box_width} m box is under 10 of the largest grains wide (ASTM D3080)")
-        if s.sample_height < 6.0 * 2.0 * r_max:
-            raise ValueError(f"a {s.sample_height} m sample is under 6 of the largest grains high")
+        if s.box_width < BOX_DIAMETERS * 2.0 * r_max:
+            raise ValueError(f"a {s.box_width} m box is under {BOX_DIAMETERS:g} of the largest grains wide "
+                             "(ASTM D3080)")
+        if s.sample_height < SAMPLE_DIAMETERS * 2.0 * r_max:
+            raise ValueError(f"a {s.sample_height} m sample is under {SAMPLE_DIAMETERS:g} of the largest grains high")
         speed = s.shear_speed or quasi_static_speed(s.normal_stress, material.density)
         if inertial_number(speed, s.normal_stress, material.density) > MAX_INERTIAL:
             raise ValueError(f"shear_speed {speed} m/s is not quasi-static at {s.normal_stress} Pa: inertial number "

@@ -47,6 +47,7 @@ from ..materials import rayleigh_time, sphere_mass
 from ..responses.dump import read_dump
 from .base import KG_M3, KG_S, M, ONE, S, SHORT_INSERTION, BenchTest, DeckInputs, TestSettings
 from .common import RADIUS_SPREAD, InvalidReading, RunFailed, mark_values, marks, read_samples, size_classes
+from .geometry import MIN_ORIFICE_DIAMETERS, POURED_PACKING, mm
 
 PACKING_AT_INSERTION = 0.3   # solid fraction insert/pack reaches in the fill region
 FIT_WINDOW = (0.2, 0.8)      # of the finally discharged mass: the steady part of the flow
@@ -182,6 +183,35 @@ class Discharge(BenchTest):
                                 f"{FIT_WINDOW[0]:.0%} and {FIT_WINDOW[1]:.0%} of the discharged mass, the rates of its "
                                 f"four quarters spread by at most {STEADY_SPREAD:.0%} of its rate; shorten "
                                 "sample_time, or widen the orifice if the flow stalls in the window")}
+
+    def geometry_warnings(self, s: Settings, material) -> list[tuple[str, str]]:
+        """An orifice under MIN_ORIFICE_DIAMETERS grain diameters jams; at Beverloo's rate
+        (`beverloo_rate`, the bed at POURED_PACKING) a bed that drains its fit window in
+        under MIN_WINDOW_SAMPLES samples has no steady window (`steady_flow`), and one that
+        takes longer than max_time to drain is still flowing at it."""
+        r, out = material.radius, []
+        d = 2.0 * r
+        if s.orifice_diameter < MIN_ORIFICE_DIAMETERS * d:
+            out.append(("orifice_diameter", f"the {mm(s.orifice_diameter)} mm orifice is "
+                        f"{s.orifice_diameter / d:.1f} grain diameters wide (grains of {mm(r)} mm radius), under the "
+                        f"{MIN_ORIFICE_DIAMETERS:g} a flow needs to run without arches: it may jam (jammed); use an "
+                        f"orifice of at least {mm(MIN_ORIFICE_DIAMETERS * d)} mm"))
+        rate = beverloo_rate(material.density * POURED_PACKING, s.orifice_diameter, d)
+        if rate <= 0:
+            return out
+        mass = s.n_particles * sphere_mass(r, material.density) * size_classes(r, s.radius_spread).mean_volume_factor
+        window = (FIT_WINDOW[1] - FIT_WINDOW[0]) * mass / rate
+        if window / s.sample_time < MIN_WINDOW_SAMPLES:
+            out.append(("sample_time", f"at Beverloo's {rate * 1e3:.3g} g/s the {mass * 1e3:.3g} g bed drains its fit "
+                        f"window ({FIT_WINDOW[0]:.0%} to {FIT_WINDOW[1]:.0%} of its mass) in about {window:.3g} s, "
+                        f"{window / s.sample_time:.1f} samples of {s.sample_time:g} s, under the {MIN_WINDOW_SAMPLES} "
+                        f"a flow rate is fitted to: set sample_time to at most "
+                        f"{window / MIN_WINDOW_SAMPLES:.2g} s, or pour more grains"))
+        if mass / rate > s.max_time:
+            out.append(("max_time", f"at Beverloo's {rate * 1e3:.3g} g/s the {mass * 1e3:.3g} g bed takes about "
+                        f"{mass / rate:.3g} s to drain, over max_time ({s.max_time:g} s): the run would end still "
+                        f"flowing (still_flowing); raise max_time well above {mass / rate:.2g} s"))
+        return out
 
     def build(self, s: Settings, inputs: DeckInputs) -> tuple[dict, dict[str, str]]:
         """Deck context and mesh files for one discharge run."""

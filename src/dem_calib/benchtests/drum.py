@@ -39,6 +39,7 @@ from ..materials import rayleigh_time, sphere_mass
 from ..responses.dump import read_dump
 from .base import COUNT, DEG, ONE, SHORT_INSERTION, BenchTest, DeckInputs, TestSettings
 from .common import RADIUS_SPREAD, InvalidReading, RunFailed, mark_values, marks, size_classes
+from .geometry import mm
 
 PACKING_SETTLED = 0.5     # bulk solid fraction of the rolling bed (measured: see README)
 MAX_INSERTION_PACKING = 0.3   # insert/pack fills the whole drum; above this it places fewer
@@ -49,6 +50,12 @@ SLIDING = 0.5             # wall grains slower than this fraction of the wall: t
 #: 0.05 and 0.4), 4.2 after a transient of 0.05 revolutions (the bed still turning with
 #: the drum, its surface rising 9 degrees a frame before its first avalanche)
 STEADY_KE = 2.0
+#: a bed under this fraction of the drum is a thin crescent that slips on the wall as a
+#: block more than it rolls (the slipping regime of low fills, Mellmann 2001)
+MIN_FILL = 0.2
+#: in a drum under this many grain diameters across, the bed's few grains of depth and the
+#: wall's curvature set the dynamic angle along with the contacts (the size effect fades above)
+MIN_DRUM_DIAMETERS = 30.0
 
 
 class Settings(TestSettings):
@@ -203,6 +210,25 @@ class Drum(BenchTest):
     validity = {"steady": (f"the bed rolls steadily through the frames (its kinetic energy when they start and "
                            f"when they end within a factor {STEADY_KE:g}); raise revolutions, the transient "
                            "before the frames")}
+
+    def geometry_warnings(self, s: Settings, material) -> list[tuple[str, str]]:
+        """A fill under MIN_FILL (the schema refuses one over half the drum) and a drum
+        under MIN_DRUM_DIAMETERS grain diameters across."""
+        d, out = 2.0 * material.radius, []
+        if s.fill_fraction < MIN_FILL:
+            try:
+                grains = f" ({fill(s, material).n_particles} grains)"
+            except ValueError:                  # a drum the deck refuses: build says why
+                grains = ""
+            out.append(("fill_fraction", f"the bed fills {s.fill_fraction:.0%} of the drum{grains}, under the "
+                        f"{MIN_FILL:.0%} below which a bed slips on the wall as a block rather than rolling: set "
+                        f"fill_fraction between {MIN_FILL:g} and 0.5"))
+        if 2.0 * s.drum_radius < MIN_DRUM_DIAMETERS * d:
+            out.append(("drum_radius", f"the {mm(2.0 * s.drum_radius)} mm drum is {2.0 * s.drum_radius / d:.0f} grain "
+                        f"diameters across (grains of {mm(material.radius)} mm radius), under the "
+                        f"{MIN_DRUM_DIAMETERS:g} above which its size no longer sets the dynamic angle: use a drum "
+                        f"radius of at least {mm(MIN_DRUM_DIAMETERS * d / 2.0)} mm"))
+        return out
 
     def build(self, s: Settings, inputs: DeckInputs) -> tuple[dict, dict[str, str]]:
         """Deck context and mesh files for one drum run."""

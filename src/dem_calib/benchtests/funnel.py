@@ -19,6 +19,8 @@ from ..materials import rayleigh_time, sphere_mass
 from ..responses.angle_of_repose import TooFewGrains, heap_angle
 from ..responses.dump import read_dump
 from .base import COUNT, DEG, M, S, SHORT_INSERTION, BenchTest, DeckInputs, TestSettings
+from .geometry import (MIN_HEAP_DIAMETERS, MIN_ORIFICE_DIAMETERS, PLAUSIBLE_REPOSE_DEG, POURED_PACKING, cone_grains,
+                       grains_for_height, heap_estimate, mm)
 from .common import (RADIUS_SPREAD, InvalidReading, RunFailed, check_heap, mark_values, marks, size_classes,
                      wall_types)
 
@@ -65,6 +67,41 @@ class Funnel(BenchTest):
         "sectors": ("a slope is fitted in at least half of the n_sectors azimuthal sectors; pour more grains or "
                     "set fewer n_sectors"),
     }
+
+    def geometry_warnings(self, s: Settings, material) -> list[tuple[str, str]]:
+        """The heap of `n_particles` grains (POURED_PACKING) on the plate, a cone at the
+        flattest PLAUSIBLE_REPOSE_DEG: under MIN_HEAP_DIAMETERS high it is a layer with no
+        slope to read (too small a plate, or too few grains). (A heap that stops short of
+        the plate's edge is a free heap, read as one: the advisor proposes larger plates.)
+        An outlet under MIN_ORIFICE_DIAMETERS may jam."""
+        r = material.radius
+        d, out = 2.0 * r, []
+        grain = (4.0 / 3.0) * math.pi * r ** 3 * size_classes(r, s.radius_spread).mean_volume_factor
+        bulk = s.n_particles * grain / POURED_PACKING
+        flattest, steepest = PLAUSIBLE_REPOSE_DEG
+        if 2.0 * s.outlet_radius < MIN_ORIFICE_DIAMETERS * d:
+            out.append(("outlet_radius", f"the funnel's {mm(2.0 * s.outlet_radius)} mm outlet is "
+                        f"{2.0 * s.outlet_radius / d:.1f} grain diameters wide (grains of {mm(r)} mm radius), under "
+                        f"the {MIN_ORIFICE_DIAMETERS:g} a flow needs to run without arches: it may jam "
+                        f"(funnel_jammed); use an outlet radius of at least {mm(MIN_ORIFICE_DIAMETERS * r)} mm"))
+        low = heap_estimate(bulk, flattest, s.plate_radius, grain, POURED_PACKING)
+        if low.height < MIN_HEAP_DIAMETERS * d:
+            if low.full:                      # the plate's cone is the heap: a larger plate
+                plate = MIN_HEAP_DIAMETERS * d / math.tan(math.radians(flattest))
+                out.append(("plate_radius", f"a heap on the {mm(s.plate_radius)} mm plate stands at most "
+                            f"{low.height / d:.1f} grain diameters high at a {flattest:g}-degree angle of repose "
+                            f"(the plate's cone holds {low.capacity:.0f} of the {s.n_particles} grains of "
+                            f"{mm(r)} mm radius), under the {MIN_HEAP_DIAMETERS:g} a slope can be read from: use a "
+                            f"plate radius of at least {mm(plate)} mm, with at least "
+                            f"{cone_grains(plate, steepest, grain, POURED_PACKING):.0f} grains to cover it"))
+            else:
+                need = grains_for_height(MIN_HEAP_DIAMETERS * d, flattest, grain, POURED_PACKING)
+                out.append(("n_particles", f"{s.n_particles} grains of {mm(r)} mm radius make a heap about "
+                            f"{low.height / d:.1f} grain diameters high at a {flattest:g}-degree angle of repose, "
+                            f"under the {MIN_HEAP_DIAMETERS:g} a slope can be read from: pour at least {need:.0f} "
+                            "grains"))
+            return out
+        return out
 
     def build(self, s: Settings, inputs: DeckInputs) -> tuple[dict, dict[str, str]]:
         """Deck context and mesh files for one funnel run. With a radius spread the timestep

@@ -47,6 +47,7 @@ from ..materials import rayleigh_time, sphere_mass
 from ..responses.dump import read_dump
 from .base import M, N, BenchTest, DeckInputs, TestSettings
 from .common import InvalidReading, RunFailed, mark_values, marks, read_samples
+from .geometry import mm
 
 
 G = 9.81
@@ -129,6 +130,15 @@ class Peel(BenchTest):
     validity = {"steady_force": (f"the force against the pull levels off: over the pull's second half it changes "
                                  f"by under {STEADY_CHANGE:.0%} of its mean, in at least {MIN_PULL_SAMPLES} samples "
                                  "over the pull; lengthen pull_distance (or shorten sample_distance)")}
+
+    def geometry_warnings(self, s: Settings, material) -> list[tuple[str, str]]:
+        """A pull of fewer than MIN_PULL_SAMPLES force samples, which `steady_force` refuses."""
+        samples = max(1, math.ceil(s.pull_distance / s.sample_distance))
+        if samples >= MIN_PULL_SAMPLES:
+            return []
+        return [("sample_distance", f"a pull of {mm(s.pull_distance)} mm in samples of {mm(s.sample_distance)} mm "
+                 f"gives {samples} force samples, under the {MIN_PULL_SAMPLES} that show whether the force levels "
+                 f"off (steady_force): set sample_distance to at most {mm(s.pull_distance / MIN_PULL_SAMPLES)} mm")]
 
     def build(self, s: Settings, inputs: DeckInputs) -> tuple[dict, dict[str, str]]:
         """Deck context and the strip mesh for one peel."""

@@ -34,12 +34,19 @@ from ..decks import meshes
 from ..materials import rayleigh_time
 from .base import KG_M3, M, ONE, PA, SHORT_INSERTION, DeckInputs
 from .common import InvalidReading, RunFailed, mark_values, marks, read_samples, running_mean, size_classes
+from .geometry import mm
 from .lid import (LID_CLEARANCE, PACKING_AT_INSERTION, RAMP_TIME, LidSettings, LidTest, consolidated, grain_count,
                   lid_context, lid_grid)
 
 COLLAPSED = 0.2                # a column that loses this fraction of its height without its mould has fallen
 SMOOTH = 5                     # samples in the running mean the strength is read from
 LAST = 0.2                     # the peak must lie before the last fifth of the compression
+#: ASTM D2166: the column at least this many of the largest grains across, so that its
+#: failure plane crosses many grains rather than a few chains of them
+COLUMN_DIAMETERS = 10.0
+#: ASTM D2166: height over diameter; shorter, the failure plane meets the platens (their
+#: friction raises the strength); taller, the column buckles
+ASPECT = (2.0, 2.5)
 
 
 class Settings(LidSettings):
@@ -80,6 +87,26 @@ class UniaxialCompression(LidTest):
         "not_standing": "the column still moved stand_time after the mould was removed, until max_time"}
     validity = {"compressed_to_failure": ("the axial stress peaks before the last fifth of the compression; "
                                           "raise max_strain")}
+
+    def geometry_warnings(self, s: Settings, material) -> list[tuple[str, str]]:
+        """ASTM D2166's column of COLUMN_DIAMETERS of the largest grains across, ASPECT
+        times as high as it is wide."""
+        d_max = 2.0 * material.radius * (1.0 + s.radius_spread)
+        out = []
+        if s.column_diameter < COLUMN_DIAMETERS * d_max:
+            out.append(("column_diameter", f"the {mm(s.column_diameter)} mm column is {s.column_diameter / d_max:.1f} "
+                        f"of the largest grains ({mm(d_max)} mm) across, under ASTM D2166's {COLUMN_DIAMETERS:g}: its "
+                        f"failure crosses a few grain chains; use a column diameter of at least "
+                        f"{mm(COLUMN_DIAMETERS * d_max)} mm"))
+        aspect = s.column_height / s.column_diameter
+        if not ASPECT[0] - 1e-9 <= aspect <= ASPECT[1] + 1e-9:
+            out.append(("column_height", f"the {mm(s.column_height)} mm column is {aspect:.2f} times as high as its "
+                        f"{mm(s.column_diameter)} mm diameter, outside ASTM D2166's {ASPECT[0]:g} to {ASPECT[1]:g}: "
+                        + ("the failure plane meets the platens, whose friction raises the strength"
+                           if aspect < ASPECT[0] else "the column may buckle rather than shear")
+                        + f"; use a column height of {mm(ASPECT[0] * s.column_diameter)} to "
+                        f"{mm(ASPECT[1] * s.column_diameter)} mm"))
+        return out
 
     def build(self, s: Settings, inputs: DeckInputs) -> tuple[dict, dict[str, str]]:
         """Deck context and mesh files for one compression run."""

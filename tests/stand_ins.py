@@ -1,7 +1,8 @@
 """STAND-IN executables for fault tests only: scripts that a campaign names as its
 `engine.executable` in place of LIGGGHTS, each misbehaving in one way (hang, segfault,
 garbage, a truncated dump, an ERROR line, killed from outside once). The well-behaved
-one writes what the FAKE LIGGGHTS of `fake_liggghts.py` writes.
+ones write what the FAKE LIGGGHTS of `fake_liggghts.py` writes, `slow` after writing
+thermo lines for a second and a half.
 
 The product never uses these; the real binary has its own tests.
 """
@@ -9,7 +10,7 @@ The product never uses these; the real binary has its own tests.
 import sys
 from pathlib import Path
 
-BEHAVIOURS = ("fake", "hang", "segfault", "garbage", "partial", "error", "killed_once", "hang_once")
+BEHAVIOURS = ("fake", "slow", "hang", "segfault", "garbage", "partial", "error", "killed_once", "hang_once")
 
 _SCRIPT = '''#!{python}
 import os, signal, sys, time
@@ -24,6 +25,13 @@ if first:
     mark.touch()
 if behaviour == "hang" or (behaviour == "hang_once" and first):
     time.sleep(600)
+if behaviour == "slow":                 # thermo lines as LIGGGHTS writes them, for a while
+    with open(run_dir / "log.liggghts", "w") as log:
+        log.write("thermo_style    custom step atoms ke v_t\\n    Step    Atoms         KinEng              t \\n")
+        for step in range(0, 3000, 1000):
+            log.write(f"{{step:8d}}     1500  1.0e-05  {{step * 1e-5:.6f}}\\n")
+            log.flush()
+            time.sleep(0.5)
 if behaviour == "segfault":
     os.kill(os.getpid(), signal.SIGSEGV)
 if behaviour == "killed_once" and first:

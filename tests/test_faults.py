@@ -115,7 +115,8 @@ def test_a_damaged_result_is_run_again_and_said(campaign, finished, damage):
     calls = []
     again, log = _calibrate(campaign, out, _counting(calls))
     assert calls == [key]                                  # that run alone, nothing else
-    assert f"{key} done (run again: result.json" in log
+    said = [line for line in log.splitlines() if line.endswith(f"(run {key[:8]})")]
+    assert len(said) == 1 and ": done (run again: result.json" in said[0], said
     # every design point is in the fit again, with the reading it had
     pd.testing.assert_series_equal(again.runs.set_index("key").resp_angle_of_repose.sort_index(),
                                    first.runs.set_index("key").resp_angle_of_repose.sort_index())

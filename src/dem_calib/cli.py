@@ -670,6 +670,8 @@ def advise(folder, jobs):
               help="Folder for the run and result.json (default: out/<campaign name>-<test>-<seed>).")
 def simulate(campaign, test, sets, seed, out):
     """Run one bench test of CAMPAIGN once; write OUT/result.json."""
+    from .progress import Progress
+    from .runner import readings
     from .simulate import check_seed, simulate_once, split_sets
     c = _load(campaign)
     pairs = {}
@@ -688,15 +690,12 @@ def simulate(campaign, test, sets, seed, out):
     out = _default_out(out, f"{c.name}-{test}-{seed}")
     out.mkdir(parents=True, exist_ok=True)
     try:
-        result = simulate_once(c, test, values, settings, seed, out)
+        result = simulate_once(c, test, values, settings, seed, out, Progress())
     except ValueError as exc:                    # the bench test's geometry is impossible
         raise CampaignError(campaign, None, f"tests: {test}", str(exc)) from None
-    from .benchtests import bench_test
-    from .report.numbers import fmt
-    units = bench_test(c.tests[test].template).responses
     lines = [f"{test} seed {seed}: {result['status']}"
              + (f" ({result['failure']}: {result['reason']})" if result.get("reason") else "")]
-    lines += [f"  {k} = {fmt(v, units.get(k, '1'), True)}" for k, v in (result.get("responses") or {}).items()]
+    lines += [f"  {r}" for group in readings(c, test, result.get("responses") or {}) for r in group]
     _say(result, "\n".join(lines + [f"wrote {out / 'result.json'}"]))
     if result["status"] != "done":
         sys.exit(1)

@@ -111,7 +111,7 @@ class Runner:
         with self.progress.stage(label, len(specs)) as advance:
             for spec, record in self.executor.map(list(specs.values()), self.out, self.launcher,
                                                   self.campaign.engine.timeout_s):
-                advance(_describe(spec, record))
+                advance(describe_run(self.campaign, jobs[by_key[spec.key][0]], spec, record))
                 done |= {i: (spec, record) for i in by_key[spec.key]}
                 journal[record["state"]] += 1
                 if record.get("reused"):
@@ -123,10 +123,32 @@ class Runner:
         return done
 
 
-def _describe(spec, record) -> str:
-    resp = record.get("responses", {})
-    what = ", ".join(f"{k}={v:.3g}" for k, v in list(resp.items())[:2]) if resp else record.get("reason")
-    again = " (reused)" if record.get("reused") else ""
+def describe_run(campaign: Campaign, job: Job, spec, record: dict) -> str:
+    """A finished run, for the log: its case, point and replicate, state, and readings
+    (the measured ones before a ';') or why it failed, the run key last and short:
+    'funnel[plate_radius=0.025] point 3 replicate 0: done, height_angle=43.0 deg;
+    angle_of_repose=40.4 deg, heap_height=0.0123 m (run 1a2b3c4d)'."""
+    state = record["state"]
     if record.get("redone"):
-        again = f" (run again: {record['redone']})"
-    return f"{spec.test} {spec.key} {record['state']}{again}: {what}"
+        state += f" (run again: {record['redone']})"
+    elif record.get("reused"):
+        state += " (reused)"
+    if record["state"] == "done":
+        said = "; ".join(", ".join(group) for group in readings(campaign, spec.test, record.get("responses") or {})
+                         if group)
+    else:
+        said = f"{record.get('kind')}: {record.get('reason')}"
+    return (f"{case_label(job.case)} point {job.row.get('point')} replicate {job.row.get('replicate', 0)}: "
+            f"{state}{', ' + said if said else ''} (run {spec.key[:8]})")
+
+
+def readings(campaign: Campaign, test: str, responses: dict) -> tuple[list[str], list[str]]:
+    """A run's responses rounded by their units ('height_angle=43.0 deg'): those the
+    campaign measures for `test` (its calibration targets first, then checked and held-out
+    readings), and the others."""
+    from .benchtests import response_unit
+    from .report.numbers import fmt
+    measured = [m.response for m in calibration_targets(campaign) + list(campaign.measurements) if m.test == test]
+    first = [r for r in dict.fromkeys(measured) if r in responses]
+    return tuple([f"{r}={fmt(responses[r], response_unit(campaign, test, r), True) or 'none'}" for r in names]
+                 for names in (first, [r for r in responses if r not in first]))

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 
 from pydantic import ValidationError
@@ -9,11 +10,12 @@ from pydantic import ValidationError
 from . import __version__, plausible
 from .manifest import begin, write_manifest
 from .materials import prime_seed
+from .progress import Progress
 from .schema import Campaign, PROPERTIES
 
 from .source import CampaignError
 from .build import build_run
-from .execution.launcher import Launcher
+from .execution.launcher import Launcher, Outcome, thermo_state
 from .execution.run import execute
 from .execution.store import write_json
 
@@ -84,20 +86,38 @@ def split_sets(campaign: Campaign, test: str, sets: dict[str, str], source: str)
                     judge(key, quantity, number)
     try:
         test_model = campaign.tests[test]
-        type(test_model).model_validate(test_model.model_dump() | settings)
+        typed = type(test_model).model_validate(test_model.model_dump() | settings)
     except ValidationError as exc:
         err = exc.errors()[0]
         raise CampaignError(source, None, "--set " + ".".join(map(str, err["loc"])), err["msg"]) from None
-    return values, settings
+    # as the schema types them ('1500' -> 1500); a setting at its keyless default is not dumped
+    dumped = typed.model_dump(mode="json")
+    return values, {k: dumped.get(k, getattr(typed, k)) for k in settings}
+
+
+@dataclass(frozen=True)
+class Watched:
+    """A launcher whose runs say, while LIGGGHTS runs, how long they have run and where
+    the deck is (`thermo_state`)."""
+    launcher: Launcher
+    progress: Progress
+    title: str
+
+    def run(self, run_dir: Path, timeout_s: float) -> Outcome:
+        with self.progress.running(self.title, lambda: thermo_state(run_dir)):
+            return self.launcher.run(run_dir, timeout_s)
 
 
 def simulate_once(campaign: Campaign, test: str, values: dict, settings: dict, seed_index: int,
-                  out: Path) -> dict:
-    """Run `test` once at `values` with `settings` overrides; write and return result.json."""
+                  out: Path, progress: Progress | None = None) -> dict:
+    """Run `test` once at `values` with `settings` overrides; write and return result.json.
+    With `progress`, the run's progress is shown while LIGGGHTS runs."""
     launcher = Launcher(campaign.engine.executable, campaign.engine.mpi_ranks)
     spec = build_run(campaign, test, values, seed_index, launcher.version,
                      settings_override=settings or None)
     begin(out)
+    if progress is not None:
+        launcher = Watched(launcher, progress, f"simulate {test} seed {seed_index}")
     record = execute(spec, out, launcher, campaign.engine.timeout_s)
     result = {"test": test, "key": spec.key, "seed": spec.seed, "values": values, "settings": settings,
               "responses": record["responses"], "status": record["state"],

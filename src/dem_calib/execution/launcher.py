@@ -7,6 +7,7 @@ takes its cores from the machine's shared slots (`cores`); its timeout starts wh
 
 from __future__ import annotations
 
+import math
 import os
 import re
 import shutil
@@ -164,6 +165,45 @@ def liggghts_version(executable: str) -> str:
                          stdin=subprocess.DEVNULL).stdout
     m = re.search(r"Version (.+?)\)", out)
     return m.group(1) if m else "unknown"
+
+
+#: how much of a running log `thermo_state` reads (its end)
+THERMO_TAIL_B = 64 * 1024
+
+
+def thermo_state(run_dir: Path) -> str:
+    """Where a running deck is, from the last thermo line its log holds: 'step 41000,
+    simulated 0.412 s' (the time when the thermo output has a column `t`, as every
+    template's `v_t`); '' before the first. LIGGGHTS writes its log in blocks, so this
+    lags the run a little."""
+    path = Path(run_dir) / LOG
+    if not path.exists():
+        return ""
+    with open(path, "rb") as f:
+        f.seek(max(0, path.stat().st_size - THERMO_TAIL_B))
+        text = f.read().decode(errors="replace")
+    lines = text.splitlines()[:None if text.endswith("\n") else -1]     # not a line half written
+    header, last = None, None
+    for line in lines:
+        words = line.split()
+        if words and words[0] == "Step":
+            header = words
+        elif words and all(_number(w) for w in words) and (header is None or len(words) == len(header)):
+            last = words
+    if last is None:
+        return ""
+    said = f"step {int(float(last[0]))}"
+    if header is not None and "t" in header:
+        from ..report.numbers import fmt
+        said += f", simulated {fmt(float(last[header.index('t')]), 's', True)}"
+    return said
+
+
+def _number(word: str) -> bool:
+    try:
+        return math.isfinite(float(word))
+    except ValueError:
+        return False
 
 
 def for_want_of_space(run_dir: Path, failure: tuple[str, str]) -> tuple[str, str]:

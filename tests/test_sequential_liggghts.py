@@ -1,7 +1,8 @@
 """The sequential stage on the real binary (about a minute): the slip of a soil raft on a
 plate of its own grains, measured at a stated truth (soil-soil mu 0.5: 26.76 deg, as in
 tests/test_identify_liggghts.py), calibrated by Gaussian-process batches. It verifies in
-fewer runs than the Box-Behnken route (13 + verification), pins the static friction, and
+fewer runs than the Box-Behnken route (13 + verification), pins the static friction, holds
+the restitution and rolling friction a slip does not answer to at their declared values, and
 a driver killed part way (SIGKILL) resumes without rerunning a finished run and proposes
 the same points as a run that was never killed."""
 
@@ -45,7 +46,10 @@ def test_sequential_slip_verifies_in_fewer_runs_and_resumes_after_sigkill(tmp_pa
     assert whole.returncode == 0, whole.stderr
     runs = pd.read_csv(tmp_path / "whole" / "runs.csv")
     sequence, verify = runs[runs.stage == "1-sequential"], runs[runs.stage == "2-verify"]
-    assert runs.key.nunique() < 13 + 2 and verify.reused.all()
+    assert runs.key.nunique() < 13 + 2
+    # a slip does not answer to restitution or rolling friction: the verification runs at
+    # their declared values (0.5 and 0.2), so it cannot reuse the stage's last replicates
+    assert np.allclose(verify["soil-soil.restitution"], 0.5) and np.allclose(verify["soil-soil.rolling_friction"], 0.2)
     cal = pd.read_json(tmp_path / "whole" / "calibration.json", typ="series")
     mu = cal["parameters"]["soil-soil.static_friction"]
     lo, hi = mu["interval_95"]

@@ -300,3 +300,22 @@ def test_geometry_warnings_name_settings_of_the_test(name, label):
     test = bench_test(name)
     found = test.geometry_warnings(variant(name, label), SOIL)
     assert all(field in test.Settings.model_fields and isinstance(msg, str) and msg for field, msg in found), found
+
+
+@pytest.mark.parametrize("name, role, mesh", [("funnel", "funnel_wall", "funnel"), ("cylinder_lift", "tube_wall", "tube")])
+def test_a_mesh_of_its_own_material_gets_a_third_type_and_its_pair(name, role, mesh):
+    """The funnel's or tube's own material: `create_box 3`, the mesh of type 3, and the
+    grains' pair with it in row 1, column 3 of every matrix (the plate's pair in column 2)."""
+    test = bench_test(name)
+    s = test.Settings.model_validate(defaults(name).model_dump() | {role: "film", "wall": "steel"})
+    materials = {"soil": SOIL, "steel": STEEL, "film": FILM}
+    pairs = {f"{a}-{b}": dict(PAIR) for a in materials for b in materials}
+    pairs["soil-film"] = dict(PAIR, static_friction=0.91, restitution=0.33)
+    names = test.roles(s)
+    deck = test.files(s, DeckInputs(names, {r: materials[m] for r, m in names.items()}, pairs,
+                                    (10007, 10009, 10037)))["in.deck"]
+    lint(deck)
+    assert "create_box      3 domain" in deck and f"file {mesh}.stl type 3" in deck
+    friction = next(x for x in deck.splitlines() if "coefficientFriction" in x).split()[6:]
+    assert len(friction) == 10 and [float(v) for v in friction[1:]] == [0.5, 0.5, 0.91, 0.5, 0.5, 0.5, 0.91, 0.5, 0.91]
+    assert ("material", role) in test.contact_roles(s)

@@ -1,7 +1,8 @@
 """Cylinder lift: static angle of repose of material slumping out of a lifted tube.
 
-Grains are packed into a vertical tube (`cylinder_radius`, mesh) standing on a circular
-plate and settle into a column; the tube then rises at `lift_speed` (m/s, `fix move/mesh
+Grains are packed into a vertical tube (`cylinder_radius`, mesh; of the plate's material or
+its own, `tube_wall`: a third atom type) standing on a circular plate and settle into a
+column; the tube then rises at `lift_speed` (m/s, `fix move/mesh
 linear`) until its lower edge is `clearance` above the column, and the column slumps into a
 heap. Grains that roll off the plate fall to a catch floor. The heap is read by the
 funnel's extractor (`responses.angle_of_repose.heap_angle`, centred on the tube axis):
@@ -43,7 +44,8 @@ from ..responses.angle_of_repose import TooFewGrains, heap_angle, runout
 from ..responses.dump import read_dump
 from . import flake as flakes
 from .base import COUNT, DEG, M, ONE, S, SHORT_INSERTION, BenchTest, DeckInputs, TestSettings
-from .common import RADIUS_SPREAD, InvalidReading, RunFailed, check_heap, mark_values, marks, size_classes
+from .common import (RADIUS_SPREAD, InvalidReading, RunFailed, check_heap, mark_values, marks, size_classes,
+                     wall_types)
 from .geometry import EDGE_DIAMETERS, MIN_HEAP_DIAMETERS, PLAUSIBLE_REPOSE_DEG, heap_estimate, mm
 
 
@@ -74,7 +76,9 @@ class Settings(TestSettings):
     n_sectors: int = Field(default=8, ge=2, le=36)
     flake: flakes.Flake | None = Field(default=None, description="film flakes instead of spheres")
     radius_spread: float = RADIUS_SPREAD
-    KEYLESS_DEFAULTS: ClassVar[dict] = {"flake": None, "radius_spread": 0.0}
+    tube_wall: str | None = Field(default=None, description="the tube's material (acrylic, say); the "
+                                  "plate's (`wall`) when not given")
+    KEYLESS_DEFAULTS: ClassVar[dict] = {"flake": None, "radius_spread": 0.0, "tube_wall": None}
 
     @model_validator(mode="after")
     def _flakes_have_one_size(self):
@@ -166,6 +170,7 @@ class CylinderLift(BenchTest):
     """A column in a tube slumps into a heap as the tube is lifted."""
     name = "cylinder_lift"
     Settings = Settings
+    extra_roles = ("tube_wall",)
     advise_variants = {"lift_speed": (0.2,), "cylinder_radius": (1.5,)}
     deck_variants = {k: v | {"cylinder_radius": 0.015, "n_particles": 200} for k, v in flakes.DECK_VARIANTS.items()}
     responses = {"angle_of_repose": DEG, "angle_spread": DEG, "height_angle": DEG, "heap_height": M, "r98": M,
@@ -222,6 +227,10 @@ class CylinderLift(BenchTest):
                           base_radius=plate_radius(s, r), n_sectors=s.n_sectors,
                           axis=(0.0, 0.0))
 
+    def contact_roles(self, s: Settings) -> list[tuple[str, str]]:
+        """The grains among themselves, on the plate and in the tube."""
+        return [("material", "material"), ("material", "wall")] + [("material", "tube_wall")] * bool(s.tube_wall)
+
     def build(self, s: Settings, inputs: DeckInputs) -> tuple[dict, dict[str, str]]:
         """Deck context and mesh files for one cylinder lift."""
         material, contact, seeds = inputs.material, inputs.contact(), inputs.seeds
@@ -241,7 +250,11 @@ class CylinderLift(BenchTest):
         clearance = s.clearance if s.clearance is not None else shape.clearance
         catch = 1.15 * plate
         chunk = max(1, int(0.05 / dt))
-        ctx = contact.context() | size_classes(r, s.radius_spread).context(seeds[1]) | shape.context | {
+        walls = wall_types(inputs, ("wall", "tube_wall"))
+        if shape.context.get("sheets") and walls["ntypes"] > 2:
+            raise ValueError("flexible sheets read their two atom types from their data file: the tube "
+                             "takes the plate's material (leave tube_wall out)")
+        ctx = contact.context() | walls | size_classes(r, s.radius_spread).context(seeds[1]) | shape.context | {
             "rolling_model": s.rolling_model,
             "box_half": 1.1 * catch, "floor_z": -0.02,
             # the tube rises by at most its own height plus the clearance

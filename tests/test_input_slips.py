@@ -9,6 +9,7 @@ from click.testing import CliRunner
 
 from campaign_text import CAMPAIGN, write_campaign
 from dem_calib.cli import main
+from dem_calib.schema import Material
 from wall_campaign import WALL_CAMPAIGN
 
 HEADER = "test,response,value,std,n\n"
@@ -296,3 +297,13 @@ def test_a_youngs_modulus_is_the_campaign_of_its_shear_modulus(tmp_path):
     assert e.materials["steel"].shear_modulus == pytest.approx(7.9e10)
     assert e.materials["steel"].youngs_modulus == pytest.approx(2.054e11)
     assert campaign_sha256(e.model_dump(mode="json")) == campaign_sha256(g.model_dump(mode="json"))
+
+
+def test_a_youngs_modulus_reaches_the_deck_as_given():
+    """E = 2.0e11 Pa is written into decks as 2.0e11, not as 2 G (1 + nu) of the G it
+    gives (200000000000.06003)."""
+    from dem_calib.benchtests.common import contact
+    steel = Material(density=7850, poisson=0.3, youngs_modulus=2.0e11)
+    soil = Material(density=1610, poisson=0.36, shear_modulus=1.0e6, radius=0.001)
+    pair = {"restitution": 0.5, "static_friction": 0.5, "rolling_friction": 0.2, "cohesion": 0.0}
+    assert contact(soil, steel, pair, pair).youngs[1] == 2.0e11

@@ -423,6 +423,9 @@ def test_a_factor_no_measurement_answers_to_keeps_its_declared_value(tmp_path, c
     assert e["informed"] is False and e["identified"] is False and e["interval_95"] == [0.4, 0.6]
     assert "moves 0" in e["not_informed_why"]
     assert params["soil-soil.static_friction"]["informed"] is True
+    rolling = params["soil-soil.rolling_friction"]        # both conventions, labelled (particle-particle: half)
+    assert rolling["value_edem"] == pytest.approx(rolling["value_liggghts"] / 2) == pytest.approx(rolling["value"] / 2)
+    assert rolling["interval_95_edem"] == pytest.approx([v / 2 for v in rolling["interval_95_liggghts"]])
     runs = result.runs
     verified = runs[runs.stage.str.contains("verify")]
     assert len(verified) and np.allclose(verified["soil-soil.restitution"], 0.45)

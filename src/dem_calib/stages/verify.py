@@ -35,6 +35,22 @@ class Verify(Stage):
                             with_family(calibration_json, fam, runner.campaign, held), fam)
 
 
+def rolling_conventions(campaign, name: str, entry: dict) -> dict:
+    """A rolling friction's calibration.json entry with its value and interval under both
+    conventions' keys (value_liggghts, value_edem, interval_95_liggghts, interval_95_edem);
+    `value` and `interval_95` stay in the campaign's convention. Other entries as given."""
+    if not name.endswith("rolling_friction"):
+        return entry
+    pair = name.rpartition(".")[0]
+    a, _, b = pair.partition("-")
+    lig = lambda v: campaign.to_liggghts_rolling(pair, float(v))                          # noqa: E731
+    edem = lambda v: liggghts_to_edem_rolling(lig(v), particle_particle=(a == b))         # noqa: E731
+    iv = entry.get("interval_95")
+    return entry | {"value_liggghts": lig(entry["value"]), "value_edem": edem(entry["value"]),
+                    "interval_95_liggghts": [lig(v) for v in iv] if iv else None,
+                    "interval_95_edem": [edem(v) for v in iv] if iv else None}
+
+
 def fixed_values(campaign) -> dict[str, dict[str, float]]:
     """calibration.json's `fixed`: the declared contact values by pair, rolling friction
     under both conventions' keys (rolling_friction_liggghts, rolling_friction_edem)."""
@@ -154,15 +170,9 @@ def with_family(cal: dict, fam, campaign, held: dict[str, str] | None = None) ->
             entry = entry | {"interval_95": [float(lo), float(hi)], "median": float(fam.median[n]),
                              "width_fraction": float(fam.width_fraction[n]), "identified": bool(fam.identified[n]),
                              "cut_by_bound": fam.cut_by_bound.get(n)}
-            if n.endswith("rolling_friction"):
-                pair = n.rpartition(".")[0]
-                entry["interval_95_liggghts"] = [campaign.to_liggghts_rolling(pair, float(v)) for v in (lo, hi)]
         else:
             entry = entry | {"interval_95": None, "identified": False, "held": True}
-        if n in held and n.endswith("rolling_friction"):
-            entry["interval_95_liggghts"] = [campaign.to_liggghts_rolling(n.rpartition(".")[0], v)
-                                             for v in ranges[n]]
-        params[n] = entry
+        params[n] = rolling_conventions(campaign, n, entry)
     out = cal | {"parameters": params, "unidentified": [n for n, p in params.items() if not p["identified"]]}
     if fam is not None:
         out["family"] = {k: v for k, v in fam.to_dict().items() if k != "parameters"}    # those are above
@@ -245,16 +255,13 @@ def calibration(campaign, result: CampaignResult, runs: pd.DataFrame, coded: np.
     coded_of = dict(zip(space.names, (float(c) for c in coded)))
     params = {}
     for n, v in space.values(coded).items():
-        pair = n.rpartition(".")[0]
         entry = {"value": float(v), "coded": coded_of.get(n), "screened_out": n in space.fixed,
                  "convention": campaign.rolling_friction_convention if n.endswith("rolling_friction") else None}
-        if n.endswith("rolling_friction"):
-            entry["value_liggghts"] = campaign.to_liggghts_rolling(pair, float(v))
         entry["on_bound"] = on_bound(coded_of.get(n))
-        entry["informed"] = n not in held and n not in space.fixed
+        entry["informed"] = n not in held
         if n in held:
             entry |= {"declared": declared_value(campaign, n), "not_informed_why": held[n]}
-        params[n] = entry
+        params[n] = rolling_conventions(campaign, n, entry)
     checks = []
     for m in campaign.measurements:
         got = runs[(runs.case == case_label(case_of(m))) & (runs.status == "done")]

@@ -29,6 +29,15 @@ def lab_bench(reduction: str):
     return next((t for t in REGISTRY.values() if t.lab_reduction == reduction), None)
 
 
+def repeat_stats(values) -> dict:
+    """mean, std (sample) and n of a reading's repeats. Repeats that are all one value (one
+    value given for every repeat, or readings below the instrument's resolution) are one
+    reading of unknown spread: std None, n 1, so that no row claims an exact reading."""
+    v = np.asarray(values, dtype=float)
+    std = float(v.std(ddof=1)) if v.size > 1 else 0.0
+    return {"mean": float(v.mean()), "std": std or None, "n": int(v.size) if std else 1}
+
+
 @dataclass(frozen=True)
 class Reduction:
     """One test's reduction. results: name -> (values per repeat); notes: what the numbers
@@ -40,13 +49,8 @@ class Reduction:
     warnings: tuple[str, ...] = field(default=())
 
     def summary(self) -> dict[str, dict[str, float]]:
-        """name -> {mean, std (sample; None for one repeat: unknown), n}."""
-        out = {}
-        for name, values in self.results.items():
-            v = np.asarray(values, dtype=float)
-            out[name] = {"mean": float(v.mean()), "std": float(v.std(ddof=1)) if v.size > 1 else None,
-                         "n": int(v.size)}
-        return out
+        """name -> {mean, std, n} of each result (`repeat_stats`)."""
+        return {name: repeat_stats(values) for name, values in self.results.items()}
 
     def rows(self) -> list[dict]:
         """Measurement rows (test, response, value, std, n) for a campaign's CSV: the
@@ -58,9 +62,7 @@ class Reduction:
         table = dict(self.summary())
         for name, response in bench.lab_inputs.items():
             if name in self.inputs:
-                v = np.asarray(self.inputs[name], dtype=float)
-                table[response] = {"mean": float(v.mean()), "std": float(v.std(ddof=1)) if v.size > 1 else None,
-                                   "n": int(v.size)}
+                table[response] = repeat_stats(self.inputs[name])
         return [{"test": bench.name, "response": k, "value": s["mean"], "std": s["std"], "n": s["n"]}
                 for k, s in table.items() if k in responses]
 

@@ -302,12 +302,14 @@ def test_geometry_warnings_name_settings_of_the_test(name, label):
     assert all(field in test.Settings.model_fields and isinstance(msg, str) and msg for field, msg in found), found
 
 
-@pytest.mark.parametrize("name, role, mesh", [("funnel", "funnel_wall", "funnel"), ("cylinder_lift", "tube_wall", "tube")])
-def test_a_mesh_of_its_own_material_gets_a_third_type_and_its_pair(name, role, mesh):
-    """The funnel's or tube's own material: `create_box 3`, the mesh of type 3, and the
-    grains' pair with it in row 1, column 3 of every matrix (the plate's pair in column 2)."""
+@pytest.mark.parametrize("name, role, mesh, extra", [("funnel", "funnel_wall", "funnel", {}),
+                                                     ("cylinder_lift", "tube_wall", "tube", {}),
+                                                     ("drum", "cap_wall", "cap0", {"ends": "walled"})])
+def test_a_mesh_of_its_own_material_gets_a_third_type_and_its_pair(name, role, mesh, extra):
+    """The funnel's, tube's or end caps' own material: `create_box 3`, the mesh of type 3,
+    and the grains' pair with it in row 1, column 3 of every matrix (the wall's in column 2)."""
     test = bench_test(name)
-    s = test.Settings.model_validate(defaults(name).model_dump() | {role: "film", "wall": "steel"})
+    s = test.Settings.model_validate(defaults(name).model_dump() | extra | {role: "film", "wall": "steel"})
     materials = {"soil": SOIL, "steel": STEEL, "film": FILM}
     pairs = {f"{a}-{b}": dict(PAIR) for a in materials for b in materials}
     pairs["soil-film"] = dict(PAIR, static_friction=0.91, restitution=0.33)

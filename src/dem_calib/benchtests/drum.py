@@ -15,8 +15,9 @@ grains in bins along the surface over its middle part, a straight line), and:
 - `frames`, `particles` (counts).
 
 `ends: periodic` makes the box periodic along the axis (no end walls: an infinitely long
-drum); `walled` closes it with two flat end caps of the wall material that turn with the
-drum (every mesh in one `wall/gran`). The default rolling regime is slow: Froude number
+drum); `walled` closes it with two flat end caps that turn with the drum (every mesh in
+one `wall/gran`), of the wall material or their own (`cap_wall`, glass say: a third atom
+type). The default rolling regime is slow: Froude number
 omega^2 R / g = 1.0e-2 at 15 rpm in a 40 mm drum.
 
 Failures: a short fill, a bed still moving when the drum starts (`not_settled`), grains
@@ -29,7 +30,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Literal
+from typing import ClassVar, Literal
 
 import numpy as np
 from pydantic import Field, model_validator
@@ -38,7 +39,7 @@ from ..decks import meshes
 from ..materials import rayleigh_time, sphere_mass
 from ..responses.dump import read_dump
 from .base import COUNT, DEG, ONE, SHORT_INSERTION, BenchTest, DeckInputs, TestSettings
-from .common import RADIUS_SPREAD, InvalidReading, RunFailed, mark_values, marks, size_classes
+from .common import RADIUS_SPREAD, InvalidReading, RunFailed, mark_values, marks, size_classes, wall_types
 from .geometry import mm
 
 PACKING_SETTLED = 0.5     # bulk solid fraction of the rolling bed (measured: see README)
@@ -76,6 +77,9 @@ class Settings(TestSettings):
     frames: int = Field(default=10, ge=2, le=200)
     fit_fraction: float = Field(default=0.6, gt=0.2, le=0.9, description="middle part of the surface chord fitted")
     radius_spread: float = RADIUS_SPREAD
+    cap_wall: str | None = Field(default=None, description="the end caps' material (glass, say; `walled` "
+                                 "only); the drum's (`wall`) when not given")
+    KEYLESS_DEFAULTS: ClassVar[dict] = {"cap_wall": None}
 
     @model_validator(mode="after")
     def _times(self):
@@ -200,6 +204,7 @@ class Drum(BenchTest):
     name = "drum"
     advise_library = "pair"
     Settings = Settings
+    extra_roles = ("cap_wall",)
     advise_variants = {"rpm": (3.0,)}
     responses = {"dynamic_angle": DEG, "dynamic_angle_spread": DEG, "fill_fraction_actual": ONE,
                  "wall_speed_ratio": ONE, "frames": COUNT, "particles": COUNT}
@@ -230,6 +235,10 @@ class Drum(BenchTest):
                         f"radius of at least {mm(MIN_DRUM_DIAMETERS * d / 2.0)} mm"))
         return out
 
+    def contact_roles(self, s: Settings) -> list[tuple[str, str]]:
+        """The grains among themselves, on the drum and on its end caps."""
+        return [("material", "material"), ("material", "wall")] + [("material", "cap_wall")] * bool(s.cap_wall)
+
     def build(self, s: Settings, inputs: DeckInputs) -> tuple[dict, dict[str, str]]:
         """Deck context and mesh files for one drum run."""
         material, contact, seeds = inputs.material, inputs.contact(), inputs.seeds
@@ -243,7 +252,9 @@ class Drum(BenchTest):
         r_max = max(sizes.radii)
         half = s.drum_radius + 6.0 * r_max
         walled = s.ends == "walled"
-        ctx = contact.context() | sizes.context(seeds[1]) | {
+        if s.cap_wall and not walled:
+            raise ValueError("cap_wall is the material of the end caps: set ends: walled, or leave it out")
+        ctx = contact.context() | wall_types(inputs, ("wall", "cap_wall")) | sizes.context(seeds[1]) | {
             "rolling_model": s.rolling_model, "walled": walled,
             "box_half": half, "y_lo": -4.0 * r_max if walled else 0.0,
             "y_hi": s.drum_length + 4.0 * r_max if walled else s.drum_length,

@@ -13,8 +13,9 @@
 # ratio is not LIGGGHTS' restitution. The tests are named after their templates, so that
 # measure's rows paste as printed. These decks use no random numbers: one centre point, no
 # seed replicates. 13 Box-Behnken points x 3 tests, then the verification and its corrective
-# steps: 42-48 runs of about a second each. Not timed here yet: campaigns/soil-steel-wall.yaml,
-# the same design for the reference soil, takes about 30 s on 2 cores.
+# steps. Measured here (LIGGGHTS 3.8.0, 2 cores): 42 runs in 66 s, met; restitution 0.431
+# (95 % 0.424-0.438), static friction 0.529 (0.520-0.537), rolling friction 0.180
+# (0.175-0.186), each identified.
 name: own-material-steel
 description: Sand-steel restitution, static and rolling friction from the slip, roll and drop readings
 materials:                   # SI: kg/m3, -, Pa (youngs_modulus or shear_modulus), m

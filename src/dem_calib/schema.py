@@ -478,19 +478,24 @@ class Campaign(Strict):
                             "materials and walls of its tests), so its values do nothing"))
         return out
 
-    def blind(self) -> list[tuple[tuple, str]]:
-        """(loc, warning) of every calibrated parameter whose property no measured test that
-        sees its pair answers to (`BenchTest.blind_to`): the measurements cannot inform it."""
+    def _measured_contacts(self):
+        """(bench test, its settings, pair as a frozenset, pair name) of every contact the
+        decks of the measured targets' tests read."""
         targets = [m for m in self.measurements if m.target and not m.held_out]
-        answered: dict[frozenset, set[str]] = {}
         for name in dict.fromkeys(m.test for m in targets):
             test = self.tests[name]
             bench = BENCH_TESTS[test.template]
             roles = bench.roles(test)
             for a, b in bench.contact_roles(test):
                 if a in roles and b in roles:
-                    answered.setdefault(frozenset((roles[a], roles[b])), set()).update(
-                        p for p in PROPERTIES if p not in bench.blind_to)
+                    yield bench, test, frozenset((roles[a], roles[b])), f"{roles[a]}-{roles[b]}"
+
+    def blind(self) -> list[tuple[tuple, str]]:
+        """(loc, warning) of every calibrated parameter whose property no measured test that
+        sees its pair answers to (`BenchTest.blind_to`): the measurements cannot inform it."""
+        answered: dict[frozenset, set[str]] = {}
+        for bench, _, pair, _ in self._measured_contacts():
+            answered.setdefault(pair, set()).update(p for p in PROPERTIES if p not in bench.blind_to)
         out = []
         for key in self.parameters:
             pair, _, prop = key.rpartition(".")
@@ -599,16 +604,11 @@ class Campaign(Strict):
         seen: set[frozenset] = set()
         spinning: set[frozenset] = set()
         names: list[str] = []
-        for name in dict.fromkeys(m.test for m in targets):
-            test = self.tests[name]
-            bench = BENCH_TESTS[test.template]
-            roles = bench.roles(test)
-            for a, b in bench.contact_roles(test):
-                if a in roles and b in roles:
-                    seen.add(frozenset((roles[a], roles[b])))
-                    names.append(f"{roles[a]}-{roles[b]}")
-                    if bench.spins(test):
-                        spinning.add(frozenset((roles[a], roles[b])))
+        for bench, test, pair, name in self._measured_contacts():
+            seen.add(pair)
+            names.append(name)
+            if bench.spins(test):
+                spinning.add(pair)
         out = []
         for key in self.parameters:
             pair = key.rpartition(".")[0]

@@ -15,7 +15,7 @@ from dem_calib.execution.local import LocalExecutor
 from dem_calib.pipeline import run_campaign
 from dem_calib.progress import Progress
 from dem_calib.report.material import campaign_hash, card_lines
-from dem_calib.report.numbers import fmt, fmt_difference, fmt_p, fmt_pm, significant
+from dem_calib.numbers import fmt, fmt_difference, fmt_p, fmt_pm, significant
 from dem_calib.report.pdf import write_report
 from dem_calib.report.tables import write_tables
 from fake_liggghts import FakeLauncher

@@ -5,7 +5,7 @@ refusal of one absolute tolerance over readings in two units is in test_input_sl
 import pytest
 
 from dem_calib.measurements import Measurement
-from dem_calib.report.numbers import fmt_difference
+from dem_calib.numbers import fmt_difference
 from dem_calib.schema import VerifyStage
 from dem_calib.stages.common import target_tolerance
 

@@ -568,7 +568,7 @@ def _run_and_report(c, out: Path, jobs, executor, retry_failed: bool = False) ->
     from .pipeline import calibrate
     from .progress import Progress
     from .report.closing import advice_sentences, exit_reasons
-    from .report.numbers import fmt_pm
+    from .numbers import fmt_pm
     from .benchtests import response_unit
     signal.signal(signal.SIGTERM, _interrupt)
     progress = Progress()

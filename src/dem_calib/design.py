@@ -9,12 +9,14 @@ verification solves the fitted surface).
 from __future__ import annotations
 
 import textwrap
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 import pandas as pd
 
-from .doe.table import design_text, output_table
+from .analysis.terms import factor_letters
+from .doe.table import output_table
 from .space import FactorSpace
 from .stages import stages_of
 from .stages.common import design_runs
@@ -73,3 +75,21 @@ def designs_text(designs: list[StageDesign], names, written: list[Path], width: 
     text = "\n".join(wrap.fill(f"{d.stage}: {d.note}") + ("" if d.table is None else "\n"
                      + design_text(d.table, names, width)) for d in designs)
     return text + ("\n" + wrap.fill("wrote " + ", ".join(str(p) for p in written)) if written else "")
+
+
+def design_text(table: pd.DataFrame, names: Sequence[str], width: int = 100) -> str:
+    """A design table printed for a person, no line wider than ``width``: factor columns
+    named by letter (A, B, ... with a legend), coded values beside the actual ones
+    (``A_coded``), and the columns wrapped into blocks when they do not fit."""
+    names = [n for n in names if n in table.columns]
+    letters = factor_letters(len(names))
+    legend = [textwrap.shorten(f"  {letter} = {name}", width, placeholder="...")
+              for letter, name in zip(letters, names)]
+    renamed = {}
+    for letter, name in zip(letters, names):
+        renamed[name] = letter
+        renamed[f"{name}_coded"] = f"{letter}_coded"
+    shown = output_table(table).rename(columns=renamed)
+    body = shown.to_string(index=False, line_width=width)
+    lines = [line.rstrip() for line in body.splitlines()]
+    return "\n".join(legend + lines)

@@ -14,7 +14,9 @@ from .schema import Campaign
 from .build import build_run
 from .execution.launcher import Launcher
 from .execution.store import RunStore
+from .benchtests import response_unit
 from .measurements import calibration_targets, case_label, measurement_cases
+from .numbers import fmt
 from .progress import Progress
 from .space import FactorSpace
 
@@ -146,8 +148,6 @@ def readings(campaign: Campaign, test: str, responses: dict) -> tuple[list[str],
     """A run's responses rounded by their units ('height_angle=43.0 deg'): those the
     campaign measures for `test` (its calibration targets first, then checked and held-out
     readings), and the others."""
-    from .benchtests import response_unit
-    from .report.numbers import fmt
     measured = [m.response for m in calibration_targets(campaign) + list(campaign.measurements) if m.test == test]
     first = [r for r in dict.fromkeys(measured) if r in responses]
     return tuple([f"{r}={fmt(responses[r], response_unit(campaign, test, r), True) or 'none'}" for r in names]

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import textwrap
 from collections.abc import Sequence
 
 import numpy as np
@@ -56,22 +55,3 @@ def output_table(table: pd.DataFrame, digits: int = OUTPUT_DIGITS) -> pd.DataFra
         else:
             out[column] = [significant(float(v), digits) + 0.0 for v in out[column]]
     return out
-
-
-def design_text(table: pd.DataFrame, names: Sequence[str], width: int = 100) -> str:
-    """A design table printed for a person, no line wider than ``width``: factor columns
-    named by letter (A, B, ... with a legend), coded values beside the actual ones
-    (``A_coded``), and the columns wrapped into blocks when they do not fit."""
-    from ..analysis.terms import factor_letters
-    names = [n for n in names if n in table.columns]
-    letters = factor_letters(len(names))
-    legend = [textwrap.shorten(f"  {letter} = {name}", width, placeholder="...")
-              for letter, name in zip(letters, names)]
-    renamed = {}
-    for letter, name in zip(letters, names):
-        renamed[name] = letter
-        renamed[f"{name}_coded"] = f"{letter}_coded"
-    shown = output_table(table).rename(columns=renamed)
-    body = shown.to_string(index=False, line_width=width)
-    lines = [line.rstrip() for line in body.splitlines()]
-    return "\n".join(legend + lines)

@@ -194,7 +194,7 @@ def thermo_state(run_dir: Path) -> str:
         return ""
     said = f"step {int(float(last[0]))}"
     if header is not None and "t" in header:
-        from ..report.numbers import fmt
+        from ..numbers import fmt
         said += f", simulated {fmt(float(last[header.index('t')]), 's', True)}"
     return said
 

@@ -9,7 +9,7 @@ from collections import Counter
 from ..analysis.advice import PROMISE_FACTOR
 from ..benchtests import response_unit
 from ..execution.launcher import TRANSIENT_FAILURES
-from .numbers import fmt, fmt_difference, fmt_pm, unit_of
+from ..numbers import fmt, fmt_difference, fmt_pm, unit_of
 
 #: what a user can do about a failed run, by how its kind is retried
 WHAT_TO_DO = {True: "the next `dem-calib run` tries it again",

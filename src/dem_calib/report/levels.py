@@ -18,7 +18,7 @@ from ..execution.store import read_json  # noqa: E402
 from ..manifest import atomic, write_manifest  # noqa: E402
 from .layout import A4  # noqa: E402
 from .material import campaign_hash  # noqa: E402
-from .numbers import fmt, fmt_interval, unit_of  # noqa: E402
+from ..numbers import fmt, fmt_interval, unit_of  # noqa: E402
 
 
 def level_rows(campaign, out: Path) -> pd.DataFrame:

@@ -25,7 +25,7 @@ from ..execution.store import write_json, write_text
 from ..machine import MACHINE_FIELDS
 from ..manifest import campaign_sha256
 from ..materials import liggghts_to_edem_rolling, rayleigh_time
-from .numbers import fmt, fmt_interval, unit_of
+from ..numbers import fmt, fmt_interval, unit_of
 
 PROPERTIES = ("restitution", "static_friction", "rolling_friction", "cohesion")
 

@@ -27,7 +27,7 @@ from .surface_plots import (contour_plot, normal_probability_plot, pareto_chart,
 
 from .closing import advice_sentences, met_findings  # noqa: E402
 from .layout import A4, Book, Sheet  # noqa: E402
-from .numbers import (PROPERTY_SYMBOLS, fmt, fmt_difference, fmt_interval, fmt_p, fmt_pm, fmt_stat,  # noqa: E402
+from ..numbers import (PROPERTY_SYMBOLS, fmt, fmt_difference, fmt_interval, fmt_p, fmt_pm, fmt_stat,  # noqa: E402
                       missing, significant, unit_of)
 
 

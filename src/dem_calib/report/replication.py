@@ -26,7 +26,7 @@ from ..manifest import problems
 from ..materials import edem_to_liggghts_rolling
 from ..study import (ANOVA_COLUMNS, FitSource, NoSource, ParameterSource, PublishedAnova, Row, SimulatedSource, Study,
                      VerificationSource, load_study, printed_number, table_path)
-from .numbers import fmt, missing
+from ..numbers import fmt, missing
 from .pdf import _table_page, _text_page
 
 COLUMNS = ["group", "quantity", "section", "unit", "study", "printed", "dem_calib", "dem_calib_liggghts",

@@ -15,7 +15,7 @@ from scipy import stats
 
 from dem_calib.analysis import ResponseSurface
 
-from .numbers import fmt, unit_of
+from ..numbers import fmt, unit_of
 
 
 def _figure(**kwargs) -> Figure:

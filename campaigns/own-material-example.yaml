@@ -11,9 +11,11 @@
 # and ranks them by how much they would narrow it.
 # Runs: 11 heaps (face-centred central composite, 3 centre points), 4 verification heaps, then
 # the advisor's 2 candidates at 4 members of the family x 2 seeds (8 heaps, 8 slips of about a
-# second): 23 heaps of 4,000 grains. Not timed here yet: estimated at about 10 minutes on 2
-# cores from the demo's heaps (soil-funnel-demo.yaml, the same heap: 21 in 6.3 minutes),
-# whose timestep is 1.5 times this sand's (its grains' modulus is lower).
+# second): 23 heaps of 4,000 grains. Measured here (LIGGGHTS 3.8.0, 2 cores): 31 runs in
+# 16.5 minutes; verified 32.0 +- 0.3 deg (n = 4), met; static friction 0.677 (95 %
+# 0.483-0.891, not identified), rolling friction 0.414 (0.338-0.495); the advisor names the
+# slip on sand grains first (52 times its seed noise along the family; static friction's
+# interval 0.407 -> 0.013 wide).
 name: own-material-example
 description: Sand-sand static and rolling friction from the heap on a steel plate, and what to measure next
 rolling_friction_convention: liggghts   # the default; edem doubles particle-particle rolling friction

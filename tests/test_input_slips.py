@@ -300,10 +300,12 @@ def test_a_youngs_modulus_is_the_campaign_of_its_shear_modulus(tmp_path):
 
 
 def test_a_youngs_modulus_reaches_the_deck_as_given():
-    """E = 2.0e11 Pa is written into decks as 2.0e11, not as 2 G (1 + nu) of the G it
-    gives (200000000000.06003)."""
+    """E = 2.0e11 Pa is written into decks as 2.0e11 (its G = E / 2.6 unrounded gives it
+    back), also after a campaign's dump and reload."""
     from dem_calib.benchtests.common import contact
     steel = Material(density=7850, poisson=0.3, youngs_modulus=2.0e11)
     soil = Material(density=1610, poisson=0.36, shear_modulus=1.0e6, radius=0.001)
     pair = {"restitution": 0.5, "static_friction": 0.5, "rolling_friction": 0.2, "cohesion": 0.0}
     assert contact(soil, steel, pair, pair).youngs[1] == 2.0e11
+    again = Material.model_validate(steel.model_dump())
+    assert contact(soil, again, pair, pair).youngs[1] == 2.0e11

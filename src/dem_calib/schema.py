@@ -28,8 +28,9 @@ PATTERN_WORDS = {NAME_PATTERN: "letters, digits, '_', '.', '-' only (no spaces)"
 class Material(Strict):
     """Intrinsic properties (SI). `radius` for particle materials only. The stiffness is
     `youngs_modulus` or `shear_modulus`, exactly one; the other follows from
-    E = 2 G (1 + nu) (G to 12 digits), and both are attributes. A dump holds `shear_modulus`
-    only, so a campaign that gives G and one that gives the E of that G are the same campaign."""
+    E = 2 G (1 + nu), and both are attributes. A dump holds `shear_modulus` only (decks take E
+    from it, so a stored campaign renders the decks it ran), and a campaign that gives G and
+    one that gives the E of that G are the same campaign."""
     density: float = Field(gt=0, description="kg/m3")
     poisson: float = Field(gt=0, lt=0.5)
     shear_modulus: float = Field(default=None, gt=0, description="Pa")    # type: ignore[assignment]
@@ -44,8 +45,7 @@ class Material(Strict):
                              "from E = 2 G (1 + nu)" if given else
                              "a stiffness is required: give youngs_modulus or shear_modulus (Pa)")
         if given == ["youngs_modulus"]:
-            g = self.youngs_modulus / (2.0 * (1.0 + self.poisson))
-            object.__setattr__(self, "shear_modulus", float(f"{g:.12g}"))   # no float noise in the hash
+            object.__setattr__(self, "shear_modulus", self.youngs_modulus / (2.0 * (1.0 + self.poisson)))
         else:
             object.__setattr__(self, "youngs_modulus", youngs_modulus(self.shear_modulus, self.poisson))
         return self

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 from pydantic import Field
 
-from ..materials import HARD_LIMIT_PA, SOFT_LIMIT_PA, next_prime
+from ..materials import HARD_LIMIT_PA, SOFT_LIMIT_PA, next_prime, youngs_modulus
 
 
 #: the size-distribution setting of the sphere tests (see `size_classes`)
@@ -150,7 +150,7 @@ def wall_types(inputs, walls: tuple[str, ...]) -> dict:
     def flat(key):
         return [values[0][key] if i == j == 0 else values[max(i, j) if min(i, j) == 0 else min(i, j)][key]
                 for i in range(n) for j in range(n)]
-    youngs = [m.youngs_modulus for m in mats]
+    youngs = [youngs_modulus(m.shear_modulus, m.poisson) for m in mats]
     cohesion = flat("cohesion")
     return {"ntypes": n, "type_of": type_of, "youngs": youngs, "poisson": [m.poisson for m in mats],
             "pair_restitution": flat("restitution"), "pair_friction": flat("static_friction"),
@@ -164,7 +164,8 @@ def contact(material, wall, pp: dict, pw: dict, ww: dict | None = None) -> Conta
     ww = ww or pw
     pick = lambda key: (pp[key], pw[key], ww[key])
     return Contact(
-        youngs=(material.youngs_modulus, wall.youngs_modulus),     # as given, or 2 G (1 + nu)
+        youngs=(youngs_modulus(material.shear_modulus, material.poisson),     # from G: as a dumped campaign has it
+                youngs_modulus(wall.shear_modulus, wall.poisson)),
         poisson=(material.poisson, wall.poisson),
         restitution=pick("restitution"), friction=pick("static_friction"),
         rolling=pick("rolling_friction"), cohesion_ed=pick("cohesion"))

@@ -24,7 +24,7 @@ from ..build import build_run, pair_values
 from ..execution.store import write_json, write_text
 from ..machine import MACHINE_FIELDS
 from ..manifest import campaign_sha256
-from ..materials import liggghts_to_edem_rolling, rayleigh_time
+from ..materials import liggghts_to_edem_rolling, rayleigh_time, youngs_modulus
 from ..numbers import fmt, fmt_interval, unit_of
 
 PROPERTIES = ("restitution", "static_friction", "rolling_friction", "cohesion")
@@ -260,7 +260,7 @@ def material_card(result) -> dict:
     mats = {}
     for name, m in c.materials.items():
         d = m.model_dump()
-        mats[name] = {"atom_type": types[name], "youngs_modulus": m.youngs_modulus,
+        mats[name] = {"atom_type": types[name], "youngs_modulus": youngs_modulus(m.shear_modulus, m.poisson),
                       "poisson": m.poisson, "shear_modulus": m.shear_modulus, "density": m.density,
                       **({"radius": d["radius"]} if d.get("radius") else {})}
     cohesion = any(pairs[p]["cohesion"]["value_liggghts"] > 0 for p in pairs)

@@ -29,6 +29,7 @@ from dem_calib.config import load_campaign
 from dem_calib.execution.launcher import Outcome
 from dem_calib.report.outputs import write_report as REAL_WRITE_REPORT
 from fake_liggghts import FakeLauncher, fake_liggghts_run
+from test_wall_tests import _rebound
 
 REPO = Path(__file__).resolve().parents[1]
 TITLE = "## Calibrate your own material"
@@ -126,27 +127,11 @@ def _roll(run_dir: Path, s: dict, deck: str) -> None:
 
 
 def _drop(run_dir: Path, s: dict, deck: str) -> None:
-    """A fall onto the 45-degree plate through the origin at the speed of the drop, 0.2 ms
-    in contact (the normal velocity turned to e times itself, the tangential one to a
-    fraction that falls with the friction), then a ballistic flight."""
+    """A fall onto the 45-degree plate at the speed of the drop (`test_wall_tests._rebound`),
+    its restitution the deck's and its tangential ratio falling with the deck's friction."""
     assert s["plate_angle_deg"] == 45.0, "the fake drop is on a 45-degree plate"
-    e, mu, r = _pair(deck, "coefficientRestitution"), _pair(deck, "coefficientFriction"), 0.001
-    kt, dt, contact = 0.75 - 0.5 * mu, 2e-6, 2e-4
-    a = math.radians(45.0)
-    n, tng, g = np.array([math.sin(a), math.cos(a)]), np.array([math.cos(a), -math.sin(a)]), np.array([0.0, -G])
-    c, v = np.array([0.0, r / math.cos(a) + 2e-3]), np.array([0.0, -math.sqrt(2 * G * s["drop_height"])])
-    rows, t, t_touch = [], 0.0, None
-    while t < 4e-3:
-        rows.append([t, c[0], c[1], v[0], 0.0, v[1], 0.0])
-        if t_touch is None and c @ n < r:
-            t_touch, vn, vt = t, -(v @ n), v @ tng
-        if t_touch is not None and t - t_touch < contact:
-            f = min(1.0, (t - t_touch + dt) / contact)
-            v = ((1 - f) + f * kt) * vt * tng + ((1 - f) * -vn + f * e * vn) * n
-        else:
-            v = v + g * dt
-        c, t = c + v * dt, t + dt
-    _write(run_dir, rows, "t x z vx vy vz omegay", [f"particle radius {r}", "final time 0.004 atoms 1"])
+    e, mu = _pair(deck, "coefficientRestitution"), _pair(deck, "coefficientFriction")
+    _rebound(run_dir, e=e, kt=0.75 - 0.5 * mu, speed=math.sqrt(2 * G * s["drop_height"]))
 
 
 WALL_FAKES = {"incline_slip": _slip, "incline_roll": _roll, "collision": _drop}

@@ -131,6 +131,10 @@ CAMPAIGN_SLIPS = [
     ("a funnel plate too small for a heap", CAMPAIGN, [("plate_radius: 0.02", "plate_radius: 0.01")], 0,
      ["warning: ", "campaign.yaml:13: tests.funnel.plate_radius: a heap on the 10 mm plate stands at most 2.9 grain "
       "diameters high at a 30-degree angle of repose", "use a plate radius of at least 17.3 mm"]),
+    ("a funnel of its own material without its pair", CAMPAIGN,
+     [("  steel: {", "  acrylic: {density: 1190, poisson: 0.35, shear_modulus: 1.2e9}\n  steel: {"),
+      ("wall: steel, plate_radius", "wall: steel, funnel_wall: acrylic, plate_radius")], 2,
+     ["campaign.yaml:14: tests.funnel: no interaction declared between soil and acrylic (add soil-acrylic"]),
     ("landing distance in mm", WALL_CAMPAIGN, [("value: 0.0098", "value: 98")], 2,
      ["campaign.yaml:17: measurements.0.value", "did you mean mm (0.098 m)?"]),
 ]

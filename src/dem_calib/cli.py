@@ -214,8 +214,9 @@ def _check_decks(c, source) -> None:
         for test in {m.test for m in c.measurements}:
             try:
                 build_run(c, test, space.values([corner] * len(space.names)), 0, "validate")
-            except ValueError as exc:
-                raise CampaignError(source, None, f"tests: {test}", str(exc)) from None
+            except ValueError as exc:           # at the test's line of the file
+                from .source import field_error, read_yaml
+                raise field_error(source, read_yaml(source)[0], ("tests", test), str(exc)) from None
 
 
 def _warn(c) -> None:

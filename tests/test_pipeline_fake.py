@@ -411,9 +411,10 @@ def test_surfaces_of_one_response_from_several_tests_get_a_file_each():
 
 
 def test_a_factor_no_measurement_answers_to_keeps_its_declared_value(tmp_path, capsys):
-    """The fake's angle ignores restitution: over its whole range it moves the heap by
-    nothing, so the verification runs at the declared 0.45 (not the solver's middle of the
-    range), calibration.json says it is not informed, and its interval is the range."""
+    """The fake's angle ignores restitution: over its whole range its surface moves the heap
+    by less than the 1-degree tolerance (the seeds' noise), so the verification runs at the
+    declared 0.45 (not the solver's middle of the range), calibration.json says it is not
+    informed, and its interval is the range."""
     text = CAMPAIGN.replace("soil-soil: {restitution: 0.5,", "soil-soil: {restitution: 0.45,")
     campaign = load_campaign(write_campaign(tmp_path, text))
     result = _run(campaign, tmp_path / "out", fake_liggghts_run)
@@ -421,7 +422,9 @@ def test_a_factor_no_measurement_answers_to_keeps_its_declared_value(tmp_path, c
     e = params["soil-soil.restitution"]
     assert e["value"] == pytest.approx(0.45) and e["declared"] == pytest.approx(0.45)
     assert e["informed"] is False and e["identified"] is False and e["interval_95"] == [0.4, 0.6]
-    assert "moves 0" in e["not_informed_why"]
+    moved = re.fullmatch(r"over its range funnel.angle_of_repose moves (\d\.\d) deg \(tolerance 1.0 deg\)",
+                         e["not_informed_why"])                  # the fake's restitution: only the seeds' noise
+    assert moved and float(moved.group(1)) < 1.0, e["not_informed_why"]
     assert params["soil-soil.static_friction"]["informed"] is True
     rolling = params["soil-soil.rolling_friction"]        # both conventions, labelled (particle-particle: half)
     assert rolling["value_edem"] == pytest.approx(rolling["value_liggghts"] / 2) == pytest.approx(rolling["value"] / 2)

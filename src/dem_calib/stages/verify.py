@@ -10,6 +10,7 @@ from ..analysis.identification import family, surrogate_noise
 from ..analysis.response_surface import ResponseSurface
 from ..benchtests import bench_test, response_unit
 from ..materials import liggghts_to_edem_rolling
+from ..numbers import fmt_difference
 from ..measurements import calibration_targets, case_label, case_of, family_measurement, measurement_cases
 from ..space import on_bound
 from .base import CampaignResult, Stage, VerifyResult
@@ -86,16 +87,19 @@ def uninformed(campaign, result: CampaignResult, stage, steps: int = 11) -> dict
         grid[:, i] = np.linspace(-1.0, 1.0, steps)
         effects = {target_label(m): float(np.ptp(surface_of(result, m).predict(grid))) for m in targets}
         if all(effects[target_label(m)] < target_tolerance(m, stage) for m in targets):
-            out[n] = "over its range " + ", ".join(
-                f"{label} moves {_said(e, m, campaign)} (tolerance {_said(target_tolerance(m, stage), m, campaign)})"
-                for m, (label, e) in zip(targets, effects.items()))
+            out[n] = "over its range " + ", ".join(_moves(label, e, target_tolerance(m, stage), m, campaign)
+                                                   for m, (label, e) in zip(targets, effects.items()))
     return out
 
 
-def _said(value: float, m, campaign) -> str:
-    """A change of measurement `m`'s reading with its unit, to two significant digits."""
+def _moves(label: str, effect: float, tolerance: float, m, campaign) -> str:
+    """'slip.slip_angle moves 0.2 deg (tolerance 0.5 deg)', as errors are printed
+    (`numbers.fmt_difference`); under a hundredth of the tolerance, said so."""
     unit = response_unit(campaign, m.test, m.response)
-    return f"{value:.2g}" + ("" if unit in ("1", "count") else f" {unit}")
+    tol = fmt_difference(tolerance, unit, True)
+    if effect < 0.01 * tolerance:
+        return f"{label} moves less than a hundredth of its tolerance ({tol})"
+    return f"{label} moves {fmt_difference(effect, unit, True)} (tolerance {tol})"
 
 
 def held_point(campaign, space, coded: np.ndarray, held: dict[str, str]) -> np.ndarray:

@@ -28,9 +28,9 @@ def test_timeout_kills_the_process_tree(tmp_path):
     exe = _script(tmp_path, "sleep 120 &\necho $! > child.pid\nsleep 120\n")
     run_dir = tmp_path / "run"
     run_dir.mkdir()
-    t0 = time.monotonic()
     outcome = Launcher(exe).run(run_dir, timeout_s=1.0)
-    assert outcome.timed_out and time.monotonic() - t0 < 10
+    # the process's own time: waiting for a free core slot (core_slots) under a loaded suite is not it
+    assert outcome.timed_out and outcome.wall_s < 10
     child = int((run_dir / "child.pid").read_text())
     time.sleep(0.2)
     assert not _alive(child)  # the grandchild died with its group

@@ -11,6 +11,7 @@ import pytest
 from campaign_text import write_campaign
 from dem_calib.build import build_run
 from dem_calib.config import load_campaign
+from dem_calib.source import CampaignError
 from dem_calib.execution.local import LocalExecutor
 from dem_calib.pipeline import run_campaign
 from dem_calib.progress import Progress
@@ -324,3 +325,39 @@ def test_rolling_friction_in_both_conventions_everywhere(calibrated, tmp_path):
     assert st["value"] == st["value_edem"] == st["value_liggghts"] == 0.31
     rows = {f"{r['material']}-{r['other']}": r for r in _edem_table(edem) if r["kind"] == "interaction"}
     assert float(rows["soil-soil"]["rolling_friction_edem"]) == 0.5      # what the user brought from EDEM
+
+
+def test_tangential_reduce_off_reaches_decks_and_the_card(tmp_path):
+    """A campaign whose tests say `tangential_reduce: false` renders SJKR without
+    `tangential_reduce on` (LIGGGHTS' default, off), and its card's pair_style is that
+    deck's; the default keeps `on` and the run key of a test that does not say it."""
+    from campaign_text import CAMPAIGN
+    from dem_calib.report.material import card_liggghts
+    off = CAMPAIGN.replace("n_particles: 1500}", "n_particles: 1500, tangential_reduce: false}")
+    campaign, card = _card_for(tmp_path, off)
+    deck = build_run(campaign, "funnel", {}, 0, "fake").files["in.deck"]
+    assert _deck_line(deck, "pair_style") == "pair_style gran model hertz tangential history cohesion sjkr " \
+                                             "rolling_friction epsd2"
+    assert "pair_style " + card["contact_model"]["pair_style"] == _deck_line(deck, "pair_style")
+    assert card["contact_model"]["tangential_reduce"] is False
+    assert _deck_line(card_liggghts(card), "pair_style") == _deck_line(deck, "pair_style")
+    default = load_campaign(write_campaign(tmp_path, CAMPAIGN, "default.yaml"))
+    said_on = load_campaign(write_campaign(tmp_path, CAMPAIGN.replace(
+        "n_particles: 1500}", "n_particles: 1500, tangential_reduce: true}"), "on.yaml"))
+    key = build_run(default, "funnel", {}, 0, "fake").key
+    assert build_run(said_on, "funnel", {}, 0, "fake").key == key != build_run(campaign, "funnel", {}, 0, "fake").key
+    assert _deck_line(build_run(default, "funnel", {}, 0, "fake").files["in.deck"], "pair_style").endswith(
+        "tangential_reduce on")
+
+
+def test_tests_with_two_tangential_reduce_values_are_refused_at_the_line(tmp_path):
+    """One contact model per campaign: a second test with another tangential_reduce is
+    refused, naming it, its line and the field (exit 2 from the CLI)."""
+    from campaign_text import CAMPAIGN
+    text = CAMPAIGN.replace("n_particles: 1500}\n", "n_particles: 1500}\n"
+                            "  lift: {template: cylinder_lift, material: soil, wall: steel, tangential_reduce: false}\n")
+    with pytest.raises(CampaignError) as err:
+        load_campaign(write_campaign(tmp_path, text))
+    message = str(err.value)
+    assert "lift" in message and "tangential_reduce" in message and "funnel" in message
+    assert "campaign.yaml:14: tests.lift: tangential_reduce: false differs from funnel's" in message, message

@@ -455,6 +455,13 @@ class Campaign(Strict):
             for role, m in BENCH_TESTS[test.template].roles(test).items():
                 if m not in self.materials:
                     problems.append(f"tests: {name}: {role} {m!r} is not a declared material")
+        reduce = {name: getattr(test, "tangential_reduce", True) for name, test in self.tests.items()}
+        first = next(iter(reduce), None)
+        odd = [n for n, v in reduce.items() if v != reduce[first]]
+        if odd:
+            problems.append(f"tests: {odd[0]}: tangential_reduce: {str(reduce[odd[0]]).lower()} differs from "
+                            f"{first}'s: one contact model serves every test of a campaign (its card holds one); "
+                            "give every test the same tangential_reduce")
         return problems + self._candidates_known() + self._levels_apart()
 
     def unused(self) -> list[tuple[tuple, str]]:

@@ -48,15 +48,21 @@ class TestSettings(BaseModel):
     material: str
     wall: str = "steel"
     rolling_model: Literal["epsd2", "cdt"] = Field(default="epsd2", description="rolling resistance model")
+    tangential_reduce: bool = Field(default=True, description=(
+        "with SJKR cohesion, LIGGGHTS' `tangential_reduce`: true (on) takes the Coulomb limit from the "
+        "normal force net of the cohesive pull, so cohesion adds no friction; false (off, LIGGGHTS' own "
+        "default) from the elastic force, so friction holds the cohesive load too, as Mohr-Coulomb's c "
+        "supposes (a shear box then reads cohesion)"))
     #: settings added after runs were first keyed, with the value that means "as before":
     #: at that value they are left out of the dump, so of the run key, and campaigns from
-    #: before keep their finished runs
+    #: before keep their finished runs (a test's own, beside SHARED_KEYLESS)
     KEYLESS_DEFAULTS: ClassVar[dict] = {}
+    SHARED_KEYLESS: ClassVar[dict] = {"tangential_reduce": True}
 
     @model_serializer(mode="wrap")
     def _earlier_runs_keep_their_keys(self, handler):
         out = handler(self)
-        for name, value in self.KEYLESS_DEFAULTS.items():
+        for name, value in (self.SHARED_KEYLESS | self.KEYLESS_DEFAULTS).items():
             if out.get(name, value) == value:
                 out.pop(name, None)
         return out
@@ -220,7 +226,7 @@ class BenchTest:
     def files(self, s: TestSettings, inputs: DeckInputs) -> dict[str, str]:
         """Every input file of a run: the rendered, linted deck and the meshes."""
         context, meshes = self.build(s, inputs)
-        return {"in.deck": render(self.name, context)} | meshes
+        return {"in.deck": render(self.name, {"tangential_reduce": s.tangential_reduce} | context)} | meshes
 
     def all_failures(self) -> dict[str, str]:
         return COMMON_FAILURES | self.failures

@@ -69,13 +69,19 @@ def _rolling_models(campaign) -> list[str]:
     return models or ["epsd2"]
 
 
-def pair_style_args(cohesion: bool, rolling_model: str) -> str:
+def pair_style_args(cohesion: bool, rolling_model: str, tangential_reduce: bool = True) -> str:
     """The `pair_style` arguments as every bench-test template writes them
     (templates/*.j2): `gran model hertz tangential history [cohesion sjkr] rolling_friction
-    <model> [tangential_reduce on]`; `tangential_reduce on` with cohesion keeps SJKR with
-    epsd2 from injecting energy (DESIGN section 5)."""
+    <model> [tangential_reduce on]`; `tangential_reduce on` (the tests' default) with
+    cohesion keeps SJKR with epsd2 from injecting energy (DESIGN section 5); a campaign's
+    tests may turn it off (LIGGGHTS' default), so that friction holds the cohesive load."""
     return ("gran model hertz tangential history " + ("cohesion sjkr " if cohesion else "")
-            + f"rolling_friction {rolling_model}" + (" tangential_reduce on" if cohesion else ""))
+            + f"rolling_friction {rolling_model}" + (" tangential_reduce on" if cohesion and tangential_reduce else ""))
+
+
+def tangential_reduce(campaign) -> bool:
+    """The campaign's `tangential_reduce` (one for all its tests: the schema refuses two)."""
+    return all(getattr(s, "tangential_reduce", True) for s in campaign.tests.values())
 
 
 def wall_model_args(cohesion: bool, rolling_model: str) -> str:
@@ -266,6 +272,7 @@ def material_card(result) -> dict:
     cohesion = any(pairs[p]["cohesion"]["value_liggghts"] > 0 for p in pairs)
     wall_cohesion = _wall_cohesion(pairs)
     models = _rolling_models(c)
+    reduce = tangential_reduce(c)
     wall = wall_model_args(wall_cohesion, models[0])
     evidence = [{k: v.get(k) for k in ("test", "response", "conditions", "measured", "measured_std", "simulated_mean",
                                        "simulated_std", "n", "error", "error_percent", "tolerance", "met", "held_out")}
@@ -275,9 +282,9 @@ def material_card(result) -> dict:
             "rolling_friction_convention": c.rolling_friction_convention,
             "rolling_friction_conventions": CONVENTIONS,
             "timestep": _timestep(result),
-            "contact_model": {"pair_style": pair_style_args(cohesion, models[0]), "pair_coeff": "* *",
+            "contact_model": {"pair_style": pair_style_args(cohesion, models[0], reduce), "pair_coeff": "* *",
                               "rolling_model": models[0], "rolling_models_of_tests": models,
-                              "cohesion_model": "sjkr" if cohesion else None, "tangential_reduce": cohesion,
+                              "cohesion_model": "sjkr" if cohesion else None, "tangential_reduce": cohesion and reduce,
                               "wall": wall, "wall_cohesion": wall_cohesion, "wall_mesh_line": wall_mesh_line(wall),
                               "wall_placeholders": list(MESH_PLACEHOLDERS)},
             "atom_types": types, "materials": mats,
@@ -417,7 +424,7 @@ def card_liggghts(card: dict, types: list[str] | None = None) -> str:
         out.append("hard_particles  yes")
     out += properties
     out += ["# the contact model the calibration ran (a later pair_style in the deck replaces it):",
-            f"pair_style      {pair_style_args(cohesion, rolling_model)}",
+            f"pair_style      {pair_style_args(cohesion, rolling_model, model.get('tangential_reduce', True))}",
             "pair_coeff      * *",
             f"# walls: mesh walls of wall-material types ({_wall_types(card, types)}) take this model. LIGGGHTS allows "
             "one wall/gran of style mesh: REPLACE <N_MESHES> with the number of your fix mesh/surface meshes and "

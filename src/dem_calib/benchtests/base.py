@@ -226,7 +226,7 @@ class BenchTest:
     def files(self, s: TestSettings, inputs: DeckInputs) -> dict[str, str]:
         """Every input file of a run: the rendered, linted deck and the meshes."""
         context, meshes = self.build(s, inputs)
-        return {"in.deck": render(self.name, {"tangential_reduce": s.tangential_reduce} | context)} | meshes
+        return {"in.deck": render(self.name, context)} | meshes
 
     def all_failures(self) -> dict[str, str]:
         return COMMON_FAILURES | self.failures

@@ -150,7 +150,7 @@ class Collision(BenchTest):
             shape, files = flakes.single_flake(s.flake, material, (0.0, 0.0, z_touch + fall), s.plate_angle_deg, box,
                                                (0.0, 0.0, -start_speed))
         ctx = contact.context() | shape | {
-            "rolling_model": s.rolling_model,
+            "rolling_model": s.rolling_model, "tangential_reduce": s.tangential_reduce,
             "box_x": box[0:2], "box_y": box[2:4], "box_z": box[4:6],
             "skin": r, "timestep": dt, "radius": r, "density": material.density,
             "start": [0.0, z_touch + fall], "start_speed": start_speed,

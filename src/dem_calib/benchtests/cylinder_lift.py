@@ -255,7 +255,7 @@ class CylinderLift(BenchTest):
             raise ValueError("flexible sheets read their two atom types from their data file: the tube "
                              "takes the plate's material (leave tube_wall out)")
         ctx = contact.context() | walls | size_classes(r, s.radius_spread).context(seeds[1]) | shape.context | {
-            "rolling_model": s.rolling_model,
+            "rolling_model": s.rolling_model, "tangential_reduce": s.tangential_reduce,
             "box_half": 1.1 * catch, "floor_z": -0.02,
             # the tube rises by at most its own height plus the clearance
             "box_top": 2.0 * tube_h + clearance + 4.0 * r, "skin": r, "timestep": dt,

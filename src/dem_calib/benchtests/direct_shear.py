@@ -155,7 +155,7 @@ class DirectShear(LidTest):
         lid = lid_grid(a, r, LID_CLEARANCE * r)
         shear_steps = max(1, int(round(travel / speed / dt)))
         ctx = contact.context() | sizes.context(seeds[1]) | lid_context(s, material, s.normal_stress * area, lid, n, dt) | {
-            "rolling_model": s.rolling_model,
+            "rolling_model": s.rolling_model, "tangential_reduce": s.tangential_reduce,
             "box_x": a + rim + travel + 2.0 * r_max, "box_y": a + rim + 2.0 * r_max, "box_top": ring_top + 2.0 * r_max,
             "skin": r_max, "timestep": dt, "n_particles": n, "seed": seeds[0], "seed_distribution": seeds[2],
             "fill_half": fill_half, "fill_bottom": fill_bottom, "fill_top": fill_top,

@@ -239,7 +239,7 @@ class Discharge(BenchTest):
         grain_mass = sphere_mass(r, material.density) * sizes.mean_volume_factor
         chunk = max(1, int(0.05 / dt))
         ctx = contact.context() | sizes.context(seeds[1]) | {
-            "rolling_model": s.rolling_model,
+            "rolling_model": s.rolling_model, "tangential_reduce": s.tangential_reduce,
             "box_half": s.silo_radius + 4.0 * r, "floor_z": floor_z, "box_top": tube_h + 4.0 * r,
             "skin": r_max, "timestep": dt,
             "n_particles": s.n_particles, "density": material.density,

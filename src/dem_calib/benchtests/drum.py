@@ -255,7 +255,7 @@ class Drum(BenchTest):
         if s.cap_wall and not walled:
             raise ValueError("cap_wall is the material of the end caps: set ends: walled, or leave it out")
         ctx = contact.context() | wall_types(inputs, ("wall", "cap_wall")) | sizes.context(seeds[1]) | {
-            "rolling_model": s.rolling_model, "walled": walled,
+            "rolling_model": s.rolling_model, "tangential_reduce": s.tangential_reduce, "walled": walled,
             "box_half": half, "y_lo": -4.0 * r_max if walled else 0.0,
             "y_hi": s.drum_length + 4.0 * r_max if walled else s.drum_length,
             "skin": r, "timestep": dt, "n_particles": f.n_particles, "density": material.density,

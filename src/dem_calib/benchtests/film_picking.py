@@ -300,7 +300,7 @@ class FilmPicking(BenchTest):
         pass_steps = sample_steps * math.ceil((end_x - hub0[0]) / v0 / dt / sample_steps)
         lift = s.lift_height if s.lift_height is not None else s.flake.side
         ctx = contact.context() | three_type_context(contact, film_tables) | {
-            "rolling_model": s.rolling_model,
+            "rolling_model": s.rolling_model, "tangential_reduce": s.tangential_reduce,
             "box_x": [-2.0 * r, length + 2.0 * r], "box_y": [-width / 2.0 - 2.0 * r, width / 2.0 + 2.0 * r],
             "box_z": [-2.0 * r, max(fill_top, hub0[1] + radius) + 4.0 * r],
             "bin": [length, width / 2.0], "skin": r, "timestep": dt, "radius": r, "density": material.density,

@@ -122,7 +122,7 @@ class Funnel(BenchTest):
         # all_in keeps centres one radius inside every face: the region is 2 r_max taller than the packing
         fill_top = fill_bottom + 2.0 * r_max + fill_volume / (math.pi * (fill_radius - r_max) ** 2)
         ctx = contact.context() | wall_types(inputs, ("wall", "funnel_wall")) | sizes.context(seeds[1]) | {
-            "rolling_model": s.rolling_model,
+            "rolling_model": s.rolling_model, "tangential_reduce": s.tangential_reduce,
             "box_half": 1.8 * max(s.plate_radius, s.funnel_top_radius), "floor_z": -0.02,
             "box_top": fill_top + 4.0 * r_max, "skin": r_max, "timestep": dt,
             "catch_radius": 1.7 * max(s.plate_radius, s.funnel_top_radius),

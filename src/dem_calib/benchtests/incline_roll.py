@@ -141,7 +141,7 @@ class InclineRoll(BenchTest):
             shape, files = flakes.single_flake(s.flake, material, (start[0], 0.0, start[1]), s.slope_angle_deg, box)
         chunk_time = 0.02
         ctx = contact.context() | shape | {
-            "rolling_model": s.rolling_model,
+            "rolling_model": s.rolling_model, "tangential_reduce": s.tangential_reduce,
             "box_x": box[0:2], "box_y": box[2:4], "box_z": box[4:6],
             "skin": r, "timestep": dt, "radius": r, "density": material.density,
             "start": [float(start[0]), float(start[1])],

@@ -112,7 +112,7 @@ class InclineSlip(BenchTest):
             shape, files = flakes.single_flake(s.flake, material, (0.0, 0.0, z0), 0.0, [-box_half, box_half] * 3)
             settle_steps = max(1, round(max(s.settle_time, 0.05) / dt))
         ctx = contact.context() | shape | {
-            "rolling_model": s.rolling_model, "locked": s.sample == "locked",
+            "rolling_model": s.rolling_model, "tangential_reduce": s.tangential_reduce, "locked": s.sample == "locked",
             "box_half": box_half, "start_x": 0.0, "skin": r, "timestep": dt, "radius": r, "density": material.density,
             "positions": positions, "settle_steps": settle_steps, "tilt_start": settle_steps * dt,
             "tilt_rate": rate,

@@ -167,7 +167,7 @@ class Peel(BenchTest):
         sample_steps = max(1, round(s.sample_distance / s.pull_speed / dt))
         pull_steps = sample_steps * max(1, math.ceil(s.pull_distance / s.sample_distance))
         ctx = contact.context() | {
-            "rolling_model": s.rolling_model,
+            "rolling_model": s.rolling_model, "tangential_reduce": s.tangential_reduce,
             "box_x": [x0, x0 + s.strip_length], "box_y": [-width_y / 2.0, width_y / 2.0],
             "box_z": [-2.0 * r, max(base_fill_top, cover_fill_top, strip_top) + 4.0 * r],
             "skin": r, "timestep": dt, "radius": r, "density": material.density,

@@ -132,7 +132,7 @@ class UniaxialCompression(LidTest):
         lid = lid_grid(R, r, LID_CLEARANCE * r, round=True)
         ctx = contact.context() | sizes.context(seeds[1]) | lid_context(s, material, s.compaction_stress * area,
                                                                         lid, n, dt) | {
-            "rolling_model": s.rolling_model,
+            "rolling_model": s.rolling_model, "tangential_reduce": s.tangential_reduce,
             "box_half": 10.0 * R + 2.0 * r_max, "box_top": mould_top + 2.0 * r_max,
             "skin": r_max, "timestep": dt, "n_particles": n, "seed": seeds[0], "seed_distribution": seeds[2],
             "fill_radius": fill_radius, "fill_bottom": r_max, "fill_top": fill_top,

@@ -16,6 +16,7 @@ from dem_calib.pipeline import run_campaign
 from dem_calib.progress import Progress
 from dem_calib.report.pdf import write_report
 from dem_calib.report.tables import write_tables
+from dem_calib.stages.base import AdviceResult
 
 from campaign_text import CAMPAIGN, write_campaign
 from fake_liggghts import FakeLauncher, fake_angle_by_size, fake_liggghts_run
@@ -48,7 +49,7 @@ def _run(tmp_path, text):
 
 def test_advisor_ranks_the_heap_that_breaks_the_valley_first(tmp_path):
     result = _run(tmp_path, _text(MEASURED, advise=True))
-    advice = result.advice
+    advice = result.latest(AdviceResult).advice
     first, second = advice["candidates"]
     assert first["conditions"] == {"n_particles": 500} and second["conditions"] == {"plate_radius": 0.025}
     assert first["z_span"] > 3 * max(second["z_span"], 1.0)
@@ -116,7 +117,7 @@ def test_advise_needs_a_verified_calibration(tmp_path, stages):
 
 
 def test_default_candidates_are_unmeasured_readings_declared_tests_and_the_library(tmp_path):
-    from dem_calib.schema import AdviseStage
+    from dem_calib.stages.advise import AdviseStage
     from dem_calib.stages.advise import candidate_cases
     text = _text(MEASURED).replace("tests:\n", "tests:\n  lift: {template: cylinder_lift, material: soil}\n")
     campaign = load_campaign(write_campaign(tmp_path, text))
@@ -143,7 +144,7 @@ def test_default_candidates_are_unmeasured_readings_declared_tests_and_the_libra
 def test_a_calibrated_cohesion_brings_the_shear_box_among_the_candidates(tmp_path):
     """The library's tests come from the bench tests' declarations: the shear box reads the
     particle-particle contact, and is proposed when its cohesion is calibrated."""
-    from dem_calib.schema import AdviseStage
+    from dem_calib.stages.advise import AdviseStage
     from dem_calib.stages.advise import candidate_cases
     dry = load_campaign(write_campaign(tmp_path, _text(MEASURED)))
     assert "advise_direct_shear" not in candidate_cases(dry, AdviseStage(kind="advise"))[0]

@@ -17,6 +17,7 @@ from dem_calib.execution.launcher import Launcher
 from dem_calib.execution.local import LocalExecutor
 from dem_calib.pipeline import run_campaign
 from dem_calib.progress import Progress
+from dem_calib.stages.base import LoopResult
 
 pytestmark = [pytest.mark.liggghts,
               pytest.mark.skipif(shutil.which("liggghts") is None, reason="needs Debian's liggghts")]
@@ -93,7 +94,7 @@ def _loop(store, name, cohesion, wall, seed):
     folder.mkdir()
     measured = _measured(folder, cohesion, wall, np.random.default_rng(seed))
     campaign = load_campaign(_write(folder, name, 0, 0.5, measured))   # declares no cohesion, wall 0.5
-    return run_campaign(campaign, store / "out", executor=LocalExecutor(2), progress=Progress(live=False)).loop
+    return run_campaign(campaign, store / "out", executor=LocalExecutor(2), progress=Progress(live=False)).latest(LoopResult).loop
 
 
 @pytest.fixture(scope="module")

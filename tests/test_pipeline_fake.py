@@ -22,6 +22,7 @@ from dem_calib.report.pdf import write_report
 from dem_calib.report.tables import write_tables
 from dem_calib.materials import prime_seed
 from dem_calib.runner import RETRY_SEED_STRIDE
+from dem_calib.stages.base import AscentResult, LoopResult, ScreeningResult
 from fake_liggghts import FakeLauncher, fake_angle, fake_angles, fake_cohesion_deg, fake_crash, fake_liggghts_run
 
 
@@ -155,7 +156,7 @@ def test_screening_ascent_and_box_behnken_chain_to_a_target_outside_the_first_ra
     campaign = load_campaign(write_campaign(tmp_path, CHAINED))
     calls = []
     result = _run(campaign, tmp_path / "out", functools.partial(fake_liggghts_run, calls=calls))
-    effects = result.screening["1-plackett_burman"]
+    effects = result.latest(ScreeningResult).effects
     kept = set(effects.factor[effects.kept])
     assert {"soil-soil.static_friction", "soil-soil.rolling_friction"} <= kept and len(kept) == 3
     assert set(effects.factor[effects.p < 0.05]) == {"soil-soil.static_friction", "soil-soil.rolling_friction"}
@@ -164,7 +165,7 @@ def test_screening_ascent_and_box_behnken_chain_to_a_target_outside_the_first_ra
     assert effect["soil-soil.static_friction"] == pytest.approx(7.5, abs=0.5)
     assert effect["soil-soil.rolling_friction"] == pytest.approx(8.4, abs=0.5)
 
-    path = result.ascent["2-steepest_ascent"]
+    path = result.latest(AscentResult).path
     assert path["mean"].dropna().is_monotonic_increasing  # the path climbs toward 50 (a step
     # whose tall heap reaches the funnel outlet fails, as it would in LIGGGHTS)
     best = int(path.index[path.best][0])
@@ -234,7 +235,7 @@ def test_loop_adds_nothing_when_the_model_fits_every_case(tmp_path):
     both plate sizes: after calibration the loop must find no misfit and add nothing."""
     campaign = load_campaign(write_campaign(tmp_path, LOOPED))
     result = _run(campaign, tmp_path / "out", fake_liggghts_run)
-    loop = result.loop
+    loop = result.latest(LoopResult).loop
     assert loop["misfit"]["df"] == 1 and loop["misfit"]["p"] > 0.05
     assert loop["chosen"] is None and loop["candidates"] == []
     assert loop["parameters_after"] == loop["parameters_before"]
@@ -284,7 +285,7 @@ def test_loop_recalibrates_with_the_missing_cohesion(tmp_path):
     campaign = load_campaign(write_campaign(tmp_path, text))
     calls = []
     result = _run(campaign, tmp_path / "out", functools.partial(fake_liggghts_run, calls=calls, cohesive=True))
-    loop = result.loop
+    loop = result.latest(LoopResult).loop
     assert loop["misfit"]["p"] < 1e-3 and loop["chosen"] == "cohesion"
     assert loop["declared_sensitive"]["soil-soil.restitution"] is False      # the fake ignores it
     recal = loop["recalibration"]
@@ -314,7 +315,7 @@ def test_loop_recalibrates_on_gaussian_processes_from_a_latin_hypercube(tmp_path
     truth_cohesion = HIDDEN_COHESION
     text = _hidden_cohesion("{kind: loop, replicates: 3, candidates: [cohesion], recalibration: gaussian_process}")
     campaign = load_campaign(write_campaign(tmp_path, text))
-    loop = _run(campaign, tmp_path / "out", functools.partial(fake_liggghts_run, cohesive=True)).loop
+    loop = _run(campaign, tmp_path / "out", functools.partial(fake_liggghts_run, cohesive=True)).latest(LoopResult).loop
     assert loop["chosen"] == "cohesion" and 6 < loop["recalibration"]["design_points"] <= 12
     assert all(s["noise_std"] is not None for s in loop["recalibration"]["surfaces"].values())
     assert loop["parameters_after"]["soil-soil.cohesion"] == pytest.approx(truth_cohesion, rel=0.15)
@@ -363,7 +364,7 @@ def test_loop_recalibrates_the_declared_parameters_when_they_explain_the_misfit(
     text = LOOPED.replace("{kind: loop, replicates: 3}", "{kind: loop, replicates: 3, candidates: [cohesion, wall_friction]}"
                           ).replace(", refine: 2}", "}")           # verification alone does not correct it
     campaign = load_campaign(write_campaign(tmp_path, text))
-    loop = _run(campaign, tmp_path / "out", functools.partial(fake_liggghts_run, verify_bias=3.0)).loop
+    loop = _run(campaign, tmp_path / "out", functools.partial(fake_liggghts_run, verify_bias=3.0)).latest(LoopResult).loop
     assert loop["misfit"]["p"] < 1e-3 and loop["chosen"] is None
     assert "recalibrated jointly" in loop["conclusion"]
     recal = loop["recalibration"]

@@ -26,6 +26,7 @@ from dem_calib.report.pdf import write_report
 from dem_calib.report.tables import write_tables
 from dem_calib.space import FactorSpace
 from dem_calib.stages.sequential import warm_runs
+from dem_calib.stages.sequential import SequentialResult
 from fake_liggghts import FakeLauncher, fake_angle, fake_liggghts_run
 
 NAMES = ["a", "b"]
@@ -159,7 +160,7 @@ def test_sequential_stage_verifies_in_fewer_runs_and_verify_reuses_its_replicate
     assert len(calls) < 13 + 2                                   # the Box-Behnken route's runs
     sequence, verify = result.stages
     assert verify.runs.reused.all() and len(verify.runs) == 3    # the stage's replicates, not new runs
-    history = result.sequences[sequence.name]
+    history = result.latest(SequentialResult).history
     assert history.action.iloc[0] == "start" and "replicate" in set(history.action)
     assert history["stop"].iloc[-1].startswith("verified")
     assert cal["rule"] == "most_probable"
@@ -245,7 +246,7 @@ def test_a_one_parameter_sequence_starts_with_enough_runs_to_fit_and_verifies(tm
     calls = []
     result = _run(_campaign(tmp_path, base=base), tmp_path / "out", calls)
     cal = result.calibration
-    assert result.sequences["1-sequential"].action.iloc[0] == "start"
+    assert result.latest(SequentialResult).history.action.iloc[0] == "start"
     assert len(result.stages[0].runs.drop_duplicates("point")) >= 3
     mu = cal["parameters"]["soil-soil.static_friction"]["value"]
     assert abs(fake_angle(mu, 0.5) - 38.0) < 1.0 and cal["verification"][0]["met"]

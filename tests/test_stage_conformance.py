@@ -1,5 +1,5 @@
 """One conformance suite that every registered stage kind passes: a new stage gets these
-checks by being registered (and by having a config model in the schema)."""
+checks by being registered (a Stage subclass with its `Config`, in its own module)."""
 
 from __future__ import annotations
 
@@ -55,7 +55,9 @@ def _config_kinds() -> set[str]:
 
 
 def test_every_stage_kind_has_a_config_model_and_back():
+    """The schema's union of stage entries is the registry's configs, each naming its stage."""
     assert set(KINDS) == _config_kinds() == set(STAGE_KINDS)
+    assert all(REGISTRY[k].Config is STAGE_KINDS[k] and REGISTRY[k].kind == k for k in KINDS)
     assert NEEDS["loop"] == ["box_behnken", "verify"] and NEEDS["steepest_ascent"] == ["plackett_burman"]
 
 

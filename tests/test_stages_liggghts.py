@@ -11,6 +11,7 @@ from dem_calib.config import load_campaign
 from dem_calib.execution.local import LocalExecutor
 from dem_calib.pipeline import run_campaign
 from dem_calib.progress import Progress
+from dem_calib.stages.base import AscentResult, ScreeningResult
 
 pytestmark = [pytest.mark.liggghts,
               pytest.mark.skipif(shutil.which("liggghts") is None, reason="needs Debian's liggghts")]
@@ -33,11 +34,11 @@ CHAINED = CAMPAIGN.replace("plate_radius: 0.02, n_particles: 1500", "plate_radiu
 def test_chained_stages_climb_toward_a_steep_heap(tmp_path):
     campaign = load_campaign(write_campaign(tmp_path, CHAINED))
     result = run_campaign(campaign, tmp_path / "out", executor=LocalExecutor(2), progress=Progress(live=False))
-    effects = result.screening["1-plackett_burman"].set_index("factor")
+    effects = result.latest(ScreeningResult).effects.set_index("factor")
     # the literature's signs: heaps steepen with rolling friction and with cohesion
     assert effects.loc["soil-soil.rolling_friction", "effect"] > 0
     assert effects.loc["soil-soil.cohesion", "effect"] > 0
-    path = result.ascent["2-steepest_ascent"]
+    path = result.latest(AscentResult).path
     best = int(path.index[path.best][0])
     assert best > 0 and path["mean"][best] > path["mean"][0] + 2.0  # the climb gained degrees
     assert path["error"].abs()[best] == pytest.approx(path["error"].abs().min())

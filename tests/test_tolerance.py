@@ -6,7 +6,7 @@ import pytest
 
 from dem_calib.measurements import Measurement
 from dem_calib.numbers import fmt_difference
-from dem_calib.schema import VerifyStage
+from dem_calib.stages.verify import VerifyStage
 from dem_calib.stages.common import target_tolerance
 
 ONE_DEGREE = VerifyStage(kind="verify", tolerance=1.0)

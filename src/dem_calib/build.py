@@ -1,19 +1,20 @@
 """Campaign + parameter values + seed -> RunSpec (the rendered deck and meshes of one run).
 
 It joins the campaign (materials, pair values, tests) to a bench test's contract; the
-bench tests and `decks/` know nothing of campaigns.
+bench tests and `decks/` know nothing of campaigns. A `campaign` here is a validated
+`schema.Campaign`, not imported: the schema builds its stage entries from the stages,
+which build runs.
 """
 
 from __future__ import annotations
 
 from .benchtests import bench_test
 from .benchtests.base import DeckInputs
-from .schema import Campaign
 from .execution.runspec import RunSpec
 from .materials import prime_seed
 
 
-def pair_values(campaign: Campaign, values: dict[str, float]) -> dict[str, dict[str, float]]:
+def pair_values(campaign, values: dict[str, float]) -> dict[str, dict[str, float]]:
     """Fixed pair values with calibrated `values` (<pair>.<property>, the campaign's
     rolling convention) laid over them, all in LIGGGHTS' rolling convention."""
     pairs = campaign.pair_values()
@@ -23,7 +24,7 @@ def pair_values(campaign: Campaign, values: dict[str, float]) -> dict[str, dict[
     return pairs
 
 
-def deck_inputs(campaign: Campaign, settings, values: dict[str, float], seed_index: int) -> DeckInputs:
+def deck_inputs(campaign, settings, values: dict[str, float], seed_index: int) -> DeckInputs:
     """What a test's deck is built from at `values` with the `seed_index`-th prime seeds."""
     names = bench_test(settings.template).roles(settings)
     return DeckInputs(names=names, materials={role: campaign.materials[m] for role, m in names.items()},
@@ -31,7 +32,7 @@ def deck_inputs(campaign: Campaign, settings, values: dict[str, float], seed_ind
                       seeds=tuple(prime_seed(3 * seed_index + i) for i in range(3)))
 
 
-def build_run(campaign: Campaign, test_name: str, values: dict[str, float], seed_index: int,
+def build_run(campaign, test_name: str, values: dict[str, float], seed_index: int,
               liggghts_version: str, labels: dict | None = None,
               settings_override: dict | None = None) -> RunSpec:
     """The RunSpec of one bench-test run at `values` with the `seed_index`-th prime seeds."""

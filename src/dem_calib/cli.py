@@ -569,6 +569,7 @@ def _run_and_report(c, out: Path, jobs, executor, retry_failed: bool = False) ->
     from .pipeline import calibrate
     from .progress import Progress
     from .report.closing import advice_sentences, exit_reasons
+    from .stages.base import AdviceResult, LoopResult
     from .numbers import fmt_pm
     from .benchtests import response_unit
     signal.signal(signal.SIGTERM, _interrupt)
@@ -593,10 +594,12 @@ def _run_and_report(c, out: Path, jobs, executor, retry_failed: bool = False) ->
                      f"{fmt_pm(check['measured'], check.get('measured_std'), unit, True)}, simulated "
                      f"{fmt_pm(check['simulated_mean'], check['simulated_std'], unit, True)} (n={check['n']}), "
                      f"met={check['met']}")
-    if result.loop:
-        progress.log(f"loop: {result.loop.get('conclusion')}")
-    if result.advice:
-        progress.log(f"advice: {result.advice['advice']}")
+    loop, advice = (getattr(result.latest(kind), field, None) or {}
+                    for kind, field in ((LoopResult, "loop"), (AdviceResult, "advice")))
+    if loop:
+        progress.log(f"loop: {loop.get('conclusion')}")
+    if advice:
+        progress.log(f"advice: {advice['advice']}")
     for line in advice_sentences(cal.get("advice_check") or []):
         progress.log(line)
     progress.log("wrote " + ", ".join(str(p) for p in written))
@@ -607,7 +610,7 @@ def _run_and_report(c, out: Path, jobs, executor, retry_failed: bool = False) ->
     return {"out": str(out), "met": bool(cal.get("met", False)), "runs": len(result.runs), "exit_reasons": reasons,
             "failed": int(result.failed), "verification": cal.get("verification", []),
             "unidentified": cal.get("unidentified", []),
-            "loop": (result.loop or {}).get("conclusion"), "advice": (result.advice or {}).get("advice"),
+            "loop": loop.get("conclusion"), "advice": advice.get("advice"),
             "written": [str(p) for p in written]}
 
 

@@ -1,6 +1,7 @@
 """Turns parameter points into finished runs: one row of runs.csv per (point, measurement
 case, seed), through the run store and an executor, with a retry policy for failures that
-a seed can cause."""
+a seed can cause. Its `campaign` is a validated `schema.Campaign` (not imported: the
+schema builds its stage entries from the stages, which run through here)."""
 
 from __future__ import annotations
 
@@ -10,7 +11,6 @@ from pathlib import Path
 
 import pandas as pd
 
-from .schema import Campaign
 from .build import build_run
 from .execution.launcher import Launcher
 from .execution.store import RunStore
@@ -41,7 +41,7 @@ class Job:
 class Runner:
     """Turns parameter points into finished run rows through the store and an executor."""
 
-    def __init__(self, campaign: Campaign, out: Path, executor, launcher: Launcher, progress: Progress):
+    def __init__(self, campaign, out: Path, executor, launcher: Launcher, progress: Progress):
         self.campaign, self.out, self.executor = campaign, Path(out), executor
         self.launcher, self.progress = launcher, progress
         self.version = launcher.version
@@ -125,7 +125,7 @@ class Runner:
         return done
 
 
-def describe_run(campaign: Campaign, job: Job, spec, record: dict) -> str:
+def describe_run(campaign, job: Job, spec, record: dict) -> str:
     """A finished run, for the log: its case, point and replicate, state, and readings
     (the measured ones before a ';') or why it failed, the run key last and short:
     'funnel[plate_radius=0.025] point 3 replicate 0: done, height_angle=43.0 deg;
@@ -144,7 +144,7 @@ def describe_run(campaign: Campaign, job: Job, spec, record: dict) -> str:
             f"{state}{', ' + said if said else ''} (run {spec.key[:8]})")
 
 
-def readings(campaign: Campaign, test: str, responses: dict) -> tuple[list[str], list[str]]:
+def readings(campaign, test: str, responses: dict) -> tuple[list[str], list[str]]:
     """A run's responses rounded by their units ('height_angle=43.0 deg'): those the
     campaign measures for `test` (its calibration targets first, then checked and held-out
     readings), and the others."""

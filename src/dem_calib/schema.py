@@ -3,8 +3,7 @@ values, calibrated parameters, bench tests, measurements, stages and the engine.
 
 from __future__ import annotations
 
-import typing
-from typing import Annotated, ClassVar, Literal, Union
+from typing import Annotated, Literal, Union
 
 from pydantic import Field, PrivateAttr, ValidationError, field_validator, model_validator
 
@@ -12,10 +11,12 @@ from .benchtests import REGISTRY as BENCH_TESTS
 from .benchtests import SETTINGS_MODELS, responses_of
 from .benchtests.base import BenchTest
 from .execution.launcher import ENGINE_FAILURES
-from .effects import EFFECTS
 from .materials import MIN_RESTITUTION, youngs_modulus
 from .measurements import Measurement, case_of
 from .source import Strict
+from .stages import REGISTRY as STAGES
+from .stages.advise import Candidate
+from .stages.base import StageConfig
 
 PROPERTIES = ("restitution", "static_friction", "rolling_friction", "cohesion")
 #: joins the model-level problems of one validation (config splits them again)
@@ -75,219 +76,8 @@ class Range(Strict):
         return self
 
 
-class StageConfig(Strict):
-    """An entry under `stages:`. Its kind declares what it needs (`needs`, read by
-    validation, the stages' readiness and the stage conformance suite); `check` says what
-    else bars it from following the stages before it."""
-
-    #: stage kinds of which one must come before it ("design": any kind that `gives_point`)
-    needs: ClassVar[tuple[str, ...]] = ()
-    #: why, said when none does
-    needs_why: ClassVar[str] = ""
-    #: the first of `needs` must come just before it
-    needs_adjacent: ClassVar[bool] = False
-    #: it solves for, or steps toward, the calibration targets (a campaign needs one)
-    solves: ClassVar[bool] = False
-    #: its surrogates give the point a verify stage simulates
-    gives_point: ClassVar[bool] = False
-
-    def check(self, earlier: list["StageConfig"], n_parameters: int, active: int) -> int:
-        """Raise ValueError if this stage cannot follow `earlier`; return how many factors
-        are active after it (`active` before it, of `n_parameters` declared)."""
-        return active
-
-    @classmethod
-    def satisfies(cls, need: str) -> bool:
-        return cls.kind_name() == need or (need == "design" and cls.gives_point)
-
-    @classmethod
-    def kind_name(cls) -> str:
-        return typing.get_args(cls.model_fields["kind"].annotation)[0]
-
-    def missing(self, earlier: list["StageConfig"]) -> str | None:
-        """What this stage needs and `earlier` lacks, in a sentence, or None."""
-        if not self.needs:
-            return None
-        look = earlier[-1:] if self.needs_adjacent else earlier
-        if any(type(s).satisfies(need) for s in look for need in self.needs):
-            return None
-        kinds = [k for n in self.needs for k in STAGE_KINDS if STAGE_KINDS[k].satisfies(n)]
-        names = kinds[0] if len(kinds) == 1 else f"{', '.join(kinds[:-1])} or {kinds[-1]}"
-        where = "just before it" if self.needs_adjacent else "before it"
-        return f"needs a {names} stage {where} ({self.needs_why})"
-
-
-class PlackettBurmanStage(StageConfig):
-    """Screening: a two-level Plackett-Burman design over every active factor; factors
-    whose main effect on the first calibrated response is not significant are held at the
-    centre of their range for the stages after it."""
-    kind: Literal["plackett_burman"]
-    solves: ClassVar[bool] = True
-    alpha: float = Field(default=0.10, gt=0, lt=1, description="significance level of an effect")
-    min_factors: int = Field(default=3, ge=1, description="keep at least this many (largest |t|)")
-    max_factors: int | None = Field(default=None, ge=1)
-    replicates: int = Field(default=1, ge=1, description="seed replicates of every point")
-
-    def check(self, earlier, n_parameters, active):
-        if any(s.kind == self.kind for s in earlier):
-            raise ValueError("only one screening stage")
-        if self.min_factors > n_parameters:
-            raise ValueError(f"min_factors {self.min_factors} is more than the {n_parameters} parameters")
-        return min(active, self.max_factors or active)
-
-
-class SteepestAscentStage(StageConfig):
-    """Steps along the first-order model of the stage before it toward the measured value;
-    the step nearest it becomes the centre of the next design, `base_step` coded units wide."""
-    kind: Literal["steepest_ascent"]
-    solves: ClassVar[bool] = True
-    needs: ClassVar[tuple[str, ...]] = ("plackett_burman",)
-    needs_adjacent: ClassVar[bool] = True
-    needs_why: ClassVar[str] = "its first-order model gives the path"
-    steps: int = Field(default=5, ge=2, le=20)
-    base_step: float = Field(default=0.5, gt=0, le=2, description="coded units per step of the largest factor")
-    replicates: int = Field(default=1, ge=1)
-
-
-
-class BoxBehnkenStage(StageConfig):
-    kind: Literal["box_behnken"]
-    solves: ClassVar[bool] = True
-    gives_point: ClassVar[bool] = True
-    centre_points: int = Field(default=5, ge=1)
-    replicates: int = Field(default=1, ge=1, description="seed replicates of every point")
-
-    def check(self, earlier, n_parameters, active):
-        if active < 3:
-            raise ValueError(f"a Box-Behnken design needs at least 3 active factors, {active} are left")
-        return active
-
-
-class CentralCompositeStage(BoxBehnkenStage):
-    """Face-centred (axial points on the faces: every run inside the ranges)."""
-    kind: Literal["central_composite"]
-
-    def check(self, earlier, n_parameters, active):
-        if active < 2:
-            raise ValueError(f"a central composite design needs at least 2 active factors, {active} are left")
-        return active
-
-
-class SequentialStage(StageConfig):
-    """Sequential design on Gaussian-process surrogates that carry the seed noise: a small
-    Latin hypercube (after every matching finished run already in the output folder's
-    store), then batches of `jobs` runs each placed where the surrogates are most unsure
-    of the measurements' joint solution; the point most likely to verify is replicated
-    once the surrogates, not the noise, stop limiting it. Stops when that point is
-    verified and the parameter intervals no longer shrink, or at `budget` runs."""
-    kind: Literal["sequential"]
-    solves: ClassVar[bool] = True
-    gives_point: ClassVar[bool] = True
-    initial: int | None = Field(default=None, ge=2, description="Latin-hypercube runs to start from "
-                                "(default 2 per active factor, fewer when the store already has runs)")
-    budget: int = Field(default=30, ge=2, description="most runs the stage makes, replicates included")
-    replicates: int = Field(default=3, ge=1, description="runs at the chosen point that verify it")
-    tolerance: float | None = Field(default=None, gt=0, description="accepted |error| in the response's "
-                                    "units; the measurement's std if larger")
-    tolerance_percent: float | None = Field(default=None, gt=0, le=100,
-                                            description="accepted |error| in percent of the measured value")
-    confidence: float = Field(default=0.8, gt=0, lt=1, description="verification probability at which "
-                              "the chosen point is replicated rather than the surrogates improved")
-    shrink: float = Field(default=0.1, gt=0, lt=1, description="the intervals still shrink while a width "
-                          "falls by more than this fraction from one batch to the next")
-    warm_start: bool = Field(default=True, description="start from matching finished runs in the store")
-    seed: int = Field(default=0, ge=0, description="seed of the Latin hypercube and the candidate points")
-
-    def check(self, earlier, n_parameters, active):
-        if self.initial is not None and self.initial > self.budget:
-            raise ValueError(f"initial ({self.initial}) is more than the budget ({self.budget})")
-        return active
-
-
-class VerifyStage(StageConfig):
-    kind: Literal["verify"]
-    solves: ClassVar[bool] = True
-    needs: ClassVar[tuple[str, ...]] = ("design",)
-    needs_why: ClassVar[str] = "its surrogate gives the point"
-    replicates: int = Field(default=3, ge=1)
-    tolerance: float | None = Field(default=None, gt=0,
-                                    description="accepted |error| in the response's units; "
-                                                "the measurement's std if larger")
-    tolerance_percent: float | None = Field(default=None, gt=0, le=100,
-                                            description="accepted |error| in percent of the measured "
-                                                        "value (targets in different units)")
-    refine: int = Field(default=0, ge=0, le=5,
-                        description="corrective steps along the surface gradient while the "
-                                    "verification misses the measurement")
-
-
-
-class LoopStage(StageConfig):
-    """Close the loop: simulate every measurement at the calibrated point, test the misfit,
-    score candidate effects the model lacks, add the best one and report before/after."""
-    kind: Literal["loop"]
-    needs: ClassVar[tuple[str, ...]] = ("verify",)
-    needs_why: ClassVar[str] = "the loop starts from the verified calibration"
-    replicates: int = Field(default=3, ge=2, description="seed replicates per measurement case")
-    alpha: float = Field(default=0.05, gt=0, lt=1, description="significance of misfit and of an effect")
-    candidates: list[str] | None = Field(default=None, description="effect names; default every one that applies")
-    steps: int = Field(default=4, ge=1, le=8, description="checks of the recalibration: its solution, then "
-                                                         "Gauss-Newton corrective steps while the misfit is significant")
-    recalibration: Literal["box_behnken", "gaussian_process"] = Field(
-        default="box_behnken", description="the recalibration's design and surrogates: a Box-Behnken (a central "
-        "composite for 2 factors) with quadratic surfaces, or a Latin hypercube of 2 points per factor with the "
-        "sequential stage's Gaussian processes, then batches placed where they most narrow the joint solution; "
-        "every earlier run inside the space is reused either way")
-    design_points: int | None = Field(default=None, ge=2, le=200, description="most design points of a "
-                                      "gaussian_process recalibration (default 4 per factor)")
-    shrink: float = Field(default=0.1, gt=0, lt=1, description="a gaussian_process recalibration places batches "
-                          "while some 95 % interval narrows by more than this fraction a batch")
-
-    def check(self, earlier, n_parameters, active):
-        placing = {"design_points", "shrink"} & self.model_fields_set
-        if placing and self.recalibration != "gaussian_process":
-            raise ValueError(f"{', '.join(sorted(placing))} needs recalibration: gaussian_process "
-                             "(a Box-Behnken's design points are fixed)")
-        for name in self.candidates or []:
-            if name not in EFFECTS:
-                raise ValueError(f"candidate {name!r} must be one of {sorted(EFFECTS)}")
-        return active
-
-
-class Candidate(Strict):
-    """A measurement the advisor may propose: a bench test of the campaign (or of the
-    library, by template name, for the campaign's particle material on its wall, or on
-    `wall`: the particle material itself for a plate of its own grains), one of its
-    responses (default every one), and conditions that set its settings."""
-    test: str
-    response: str | None = None
-    conditions: dict[str, float | int | str] = Field(default_factory=dict)
-    wall: str | None = Field(default=None, description="a library test's wall material")
-
-
-class AdviseStage(StageConfig):
-    """The measurement that breaks the family: candidate measurements simulated at points
-    spread along the family of parameter sets the verified calibration leaves, ranked by
-    their span along it against seed noise and the interval widths they would leave."""
-    kind: Literal["advise"]
-    needs: ClassVar[tuple[str, ...]] = ("verify",)
-    needs_why: ClassVar[str] = "the family of the verified calibration"
-    candidates: list[Candidate] | None = Field(default=None, description="default: every declared test not "
-                                               "measured, every unmeasured response of the measured cases, and "
-                                               "the library's drum and discharge tests for the measured pair")
-    seeds: int = Field(default=2, ge=2, le=10, description="seed replicates per candidate and point")
-    lab_repeats: int | None = Field(default=None, ge=1, le=100, description="the lab's repeats of a candidate "
-                                    "reading, whose mean the widths are predicted for (default: the median n of "
-                                    "the campaign's measurements, 1 where none is given)")
-    points: int = Field(default=3, ge=2, le=7, description="points along the family's main direction "
-                        "(and one more out along each other direction it is thick in)")
-
-
-
-#: stage kind -> its config model, in the order a campaign would use them
-STAGE_KINDS: dict[str, type[StageConfig]] = {
-    c.kind_name(): c for c in (PlackettBurmanStage, SteepestAscentStage, BoxBehnkenStage, CentralCompositeStage,
-                               SequentialStage, VerifyStage, LoopStage, AdviseStage)}
+#: stage kind -> its config model (each declared in its stage's module, `stages/<kind>.py`)
+STAGE_KINDS: dict[str, type[StageConfig]] = {kind: stage.Config for kind, stage in STAGES.items()}
 Stage = Annotated[Union[tuple(STAGE_KINDS.values())], Field(discriminator="kind")]
 
 

@@ -19,6 +19,8 @@ from ..benchtests import bench_test, response_unit  # noqa: E402
 from ..measurements import case_label, case_of  # noqa: E402
 from .heap_plot import plot_heap_profile, plot_heap_side  # noqa: E402
 from ..responses.dump import read_dump  # noqa: E402
+from ..stages.base import AdviceResult, AscentResult, LoopResult, ScreeningResult  # noqa: E402
+from ..stages.sequential import SequentialResult  # noqa: E402
 from .loop_plot import residual_plot  # noqa: E402
 from .sequence_plot import sequence_plot  # noqa: E402
 from .verification_plot import verification_plot  # noqa: E402
@@ -108,12 +110,14 @@ def write_report(result, page_size: str = "A4") -> Path:
             book.save(pair_plot(result.family, chosen=chosen, declared=declared), "family_pairs")
         if len(runs):
             _runs_table(book, result)
-        for stage, effects in result.screening.items():
-            _frame_page(book, f"Screening {stage}: main effects on {effects.attrs['response']} "
-                        f"(error df {effects.attrs['df_error']})", effects)
-            book.save(pareto_chart(effects, alpha=effects.attrs["alpha"]), f"pareto_{stage}")
-        for stage, steps in result.ascent.items():
-            _frame_page(book, f"Steepest ascent {stage}", steps.rename(columns=_short))
+        for r in result.of(ScreeningResult):
+            if r.effects is not None:
+                _frame_page(book, f"Screening {r.name}: main effects on {r.effects.attrs['response']} "
+                            f"(error df {r.effects.attrs['df_error']})", r.effects)
+                book.save(pareto_chart(r.effects, alpha=r.effects.attrs["alpha"]), f"pareto_{r.name}")
+        for r in result.of(AscentResult):
+            if r.path is not None:
+                _frame_page(book, f"Steepest ascent {r.name}", r.path.rename(columns=_short))
         space, chosen = _chosen(result)
         _sequence_pages(book, result)
         for (stage, case, response), surface in result.polynomials.items():   # beside Gaussian processes
@@ -138,10 +142,10 @@ def write_report(result, page_size: str = "A4") -> Path:
             for kind, fig in (*contours, *((f"surface_3d_plot_{x}_{y}", surface_3d_plot(surface, x, y, response=label))
                                            for x, y in pairs), *((k, f()) for k, f in checks)):
                 book.save(fig, f"{tag}_{kind}")
-        if result.loop:
-            _loop_pages(book, result.loop)
-        if result.advice:
-            _advice_page(book, result.advice)
+        if (loop := result.latest(LoopResult)) and loop.loop:
+            _loop_pages(book, loop.loop)
+        if (advice := result.latest(AdviceResult)) and advice.advice:
+            _advice_page(book, advice.advice)
         _heap_pages(book, result)
     return path
 
@@ -553,7 +557,7 @@ def _sequence_pages(book: Book, result) -> None:
     from ..measurements import calibration_targets
     from ..stages.common import target_label, target_tolerance
     campaign = result.campaign
-    for stage, history in result.sequences.items():
+    for stage, history in ((r.name, r.history) for r in result.of(SequentialResult) if r.history is not None):
         config = next(s for i, s in enumerate(campaign.stages) if f"{i + 1}-{s.kind}" == stage)
         targets = [(target_label(m), f"resp_{m.response}", m.value, target_tolerance(m, config),
                     response_unit(campaign, m.test, m.response)) for m in calibration_targets(campaign)]

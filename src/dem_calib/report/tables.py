@@ -28,17 +28,13 @@ def surface_names(keys) -> dict[tuple, str]:
 
 
 def write_tables(result) -> list[Path]:
-    """runs.csv, screening_<stage>.csv (effects), ascent_<stage>.csv (path),
-    anova_<stage>_<response>.csv (surrogate_<stage>_<response>.json and sequence_<stage>.csv
-    for a sequential stage), family.csv (samples of the parameter sets consistent with
-    the measurements), calibration.json, loop.json, advise.json, the material card
-    (material.json, material.liggghts) and page 1's tables (parameters.csv,
-    verification.csv) into the output folder."""
+    """runs.csv, anova_<stage>_<response>.csv (surrogate_<stage>_<response>.json for a
+    Gaussian process), every stage's own files (`StageResult.files`: screening_<stage>.csv,
+    ascent_<stage>.csv, sequence_<stage>.csv, calibration.json and family.csv, loop.json,
+    advise.json), the material card (material.json, material.liggghts) and page 1's tables
+    (parameters.csv, verification.csv) into the output folder."""
     out = Path(result.out)
     written = [_csv(result.runs, out / "runs.csv")]
-    for kind, tables in (("screening", result.screening), ("ascent", result.ascent)):
-        for stage, table in tables.items():
-            written.append(_csv(table, out / f"{kind}_{stage}.csv"))
     # a sequential stage's surrogates are Gaussian processes (their kernel and noise); the
     # polynomials beside them give its ANOVA
     surfaces = [*result.surfaces.items(), *result.polynomials.items()]
@@ -49,15 +45,12 @@ def write_tables(result) -> list[Path]:
         else:
             written.append(out / f"surrogate_{names[key]}.json")
             write_json(written[-1], surface.to_dict())
-    for stage, history in result.sequences.items():
-        written.append(_csv(history, out / f"sequence_{stage}.csv"))
-    if result.family is not None:
-        written.append(_csv(result.family.samples, out / "family.csv"))
-    for name, data in (("calibration.json", result.calibration), ("loop.json", result.loop),
-                       ("advise.json", result.advice)):
-        if data:
-            written.append(out / name)
+    for name, data in {name: data for r in result.stages for name, data in r.files().items()}.items():
+        written.append(out / name)
+        if isinstance(data, dict):
             write_json(written[-1], data)
+        else:
+            _csv(data, written[-1])
     written += write_material_json(result) + write_material_liggghts(result) + write_answer_tables(result)
     return written
 

@@ -14,13 +14,17 @@ it is thick in), with a few seeds each, and ranked.
 
 from __future__ import annotations
 
+from typing import ClassVar, Literal
+
 import numpy as np
+from pydantic import Field
 
 from ..analysis.advice import advise, family_points, rank
 from ..benchtests import REGISTRY, bench_test
 from ..measurements import case_label, case_of
 from ..runner import Job, Runner
-from .base import AdviceResult, CampaignResult, Stage
+from ..source import Strict
+from .base import AdviceResult, CampaignResult, Stage, StageConfig
 
 #: seed indices of the advisor's runs
 ADVISE_SEED_BASE = 500_000
@@ -94,8 +98,37 @@ def variants(test, case: tuple) -> list[tuple]:
     return out
 
 
+class Candidate(Strict):
+    """A measurement the advisor may propose: a bench test of the campaign (or of the
+    library, by template name, for the campaign's particle material on its wall, or on
+    `wall`: the particle material itself for a plate of its own grains), one of its
+    responses (default every one), and conditions that set its settings."""
+    test: str
+    response: str | None = None
+    conditions: dict[str, float | int | str] = Field(default_factory=dict)
+    wall: str | None = Field(default=None, description="a library test's wall material")
+
+
+class AdviseStage(StageConfig):
+    """The measurement that breaks the family: candidate measurements simulated at points
+    spread along the family of parameter sets the verified calibration leaves, ranked by
+    their span along it against seed noise and the interval widths they would leave."""
+    kind: Literal["advise"]
+    needs: ClassVar[tuple[str, ...]] = ("verify",)
+    needs_why: ClassVar[str] = "the family of the verified calibration"
+    candidates: list[Candidate] | None = Field(default=None, description="default: every declared test not "
+                                               "measured, every unmeasured response of the measured cases, and "
+                                               "the library's drum and discharge tests for the measured pair")
+    seeds: int = Field(default=2, ge=2, le=10, description="seed replicates per candidate and point")
+    lab_repeats: int | None = Field(default=None, ge=1, le=100, description="the lab's repeats of a candidate "
+                                    "reading, whose mean the widths are predicted for (default: the median n of "
+                                    "the campaign's measurements, 1 where none is given)")
+    points: int = Field(default=3, ge=2, le=7, description="points along the family's main direction "
+                        "(and one more out along each other direction it is thick in)")
+
+
 class Advise(Stage):
-    kind = "advise"
+    Config = AdviseStage
 
     def not_ready(self, before: CampaignResult) -> str | None:
         return None if before.family is not None else "no family of a verified calibration before it; nothing to advise"

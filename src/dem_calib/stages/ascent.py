@@ -3,19 +3,35 @@ value; the step nearest it becomes the centre of the next design."""
 
 from __future__ import annotations
 
+from typing import ClassVar, Literal
+
 import pandas as pd
+from pydantic import Field
 
 from ..doe.steepest_ascent import ascent_path, best_step
 from ..measurements import calibration_targets
-from .base import AscentResult, CampaignResult, ScreeningResult, Stage
+from .base import AscentResult, CampaignResult, ScreeningResult, Stage, StageConfig
 from .common import replicated, target_runs
 
 #: seed indices of ascent runs
 ASCENT_SEED_BASE = 40_000
 
 
+class SteepestAscentStage(StageConfig):
+    """Steps along the first-order model of the stage before it toward the measured value;
+    the step nearest it becomes the centre of the next design, `base_step` coded units wide."""
+    kind: Literal["steepest_ascent"]
+    solves: ClassVar[bool] = True
+    needs: ClassVar[tuple[str, ...]] = ("plackett_burman",)
+    needs_adjacent: ClassVar[bool] = True
+    needs_why: ClassVar[str] = "its first-order model gives the path"
+    steps: int = Field(default=5, ge=2, le=20)
+    base_step: float = Field(default=0.5, gt=0, le=2, description="coded units per step of the largest factor")
+    replicates: int = Field(default=1, ge=1)
+
+
 class SteepestAscent(Stage):
-    kind = "steepest_ascent"
+    Config = SteepestAscentStage
 
     def not_ready(self, before: CampaignResult) -> str | None:
         last = before.stages[-1] if before.stages else None

@@ -3,8 +3,13 @@
 A stage reads the results of the stages before it (never the other way), designs its
 runs in the factor space they leave, runs them through the runner and returns a typed
 result. The pipeline runs a list of them; `design` previews them through the same
-objects. A subclass with a `kind` registers itself; `tests/test_stage_conformance.py`
-checks every registered kind.
+objects. A subclass with a `Config` (its entry's model under `stages:`, a StageConfig
+whose `kind` names it) registers itself; the schema's union of stage entries is built
+from the registry, as the bench tests' settings are, and
+`tests/test_stage_conformance.py` checks every registered kind.
+
+Adding a stage kind: its module here (a StageConfig subclass and a Stage subclass whose
+`Config` it is) and its tests. Nothing else needs to know it.
 """
 
 from __future__ import annotations
@@ -12,14 +17,16 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass, field
 from pathlib import Path
+import typing
 from typing import ClassVar
 
 import numpy as np
 import pandas as pd
 
+from ..source import Strict
 from ..space import FactorSpace
 
-#: stage kind -> the Stage class of that kind
+#: stage kind -> the Stage class of that kind (its `Config` is the kind's config model)
 REGISTRY: dict[str, type["Stage"]] = {}
 
 
@@ -31,15 +38,27 @@ class StageResult:
     runs: pd.DataFrame
     space: FactorSpace
 
+    def files(self) -> dict[str, pd.DataFrame | dict]:
+        """The stage's own output files by name (a table is written as CSV, a dict as
+        JSON); the report writes those of every stage in order, a later stage's file over
+        an earlier one's of the same name."""
+        return {}
+
 
 @dataclass(frozen=True)
 class ScreeningResult(StageResult):
     effects: pd.DataFrame | None = None        # main effects in Pareto order, None if too few runs
 
+    def files(self):
+        return {f"screening_{self.name}.csv": self.effects} if self.effects is not None else {}
+
 
 @dataclass(frozen=True)
 class AscentResult(StageResult):
     path: pd.DataFrame | None = None           # the path's steps with their mean responses
+
+    def files(self):
+        return {f"ascent_{self.name}.csv": self.path} if self.path is not None else {}
 
 
 @dataclass(frozen=True)
@@ -54,15 +73,25 @@ class VerifyResult(StageResult):
     calibration: dict = field(default_factory=dict)   # calibration.json
     family: object = None                             # analysis.identification.Family, or None
 
+    def files(self):
+        return ({"calibration.json": self.calibration} if self.calibration else {}) | (
+            {"family.csv": self.family.samples} if self.family is not None else {})
+
 
 @dataclass(frozen=True)
 class LoopResult(StageResult):
     loop: dict = field(default_factory=dict)          # loop.json
 
+    def files(self):
+        return {"loop.json": self.loop} if self.loop else {}
+
 
 @dataclass(frozen=True)
 class AdviceResult(StageResult):
     advice: dict = field(default_factory=dict)        # advise.json
+
+    def files(self):
+        return {"advise.json": self.advice} if self.advice else {}
 
 
 @dataclass(frozen=True)
@@ -76,8 +105,14 @@ class CampaignResult:
     def then(self, result: StageResult) -> "CampaignResult":
         return dataclasses.replace(self, stages=self.stages + (result,))
 
-    def _of(self, kind: type) -> list:
+    def of(self, kind: type) -> list:
+        """The results of that kind (a StageResult subclass), in order."""
         return [r for r in self.stages if isinstance(r, kind)]
+
+    def latest(self, kind: type):
+        """The last result of that kind, or None."""
+        done = self.of(kind)
+        return done[-1] if done else None
 
     @property
     def runs(self) -> pd.DataFrame:
@@ -97,7 +132,7 @@ class CampaignResult:
     @property
     def design(self) -> DesignResult | None:
         """The latest design stage with a solution: the point verification starts from."""
-        solved = [r for r in self._of(DesignResult) if r.solution is not None]
+        solved = [r for r in self.of(DesignResult) if r.solution is not None]
         return solved[-1] if solved else None
 
     @property
@@ -111,57 +146,79 @@ class CampaignResult:
 
     @property
     def surfaces(self) -> dict:
-        return {k: s for r in self._of(DesignResult) for k, s in r.surfaces.items()}
+        return {k: s for r in self.of(DesignResult) for k, s in r.surfaces.items()}
 
     @property
     def polynomials(self) -> dict:
         """Polynomial surfaces fitted beside a stage's Gaussian processes, for their ANOVA:
         (stage, case, response) -> ResponseSurface."""
-        return {k: s for r in self._of(DesignResult) for k, s in r.polynomials.items()}
-
-    @property
-    def screening(self) -> dict:
-        return {r.name: r.effects for r in self._of(ScreeningResult) if r.effects is not None}
-
-    @property
-    def ascent(self) -> dict:
-        return {r.name: r.path for r in self._of(AscentResult) if r.path is not None}
-
-    @property
-    def sequences(self) -> dict:
-        """{stage name: its batches} of the sequential stages (`history` of each)."""
-        return {r.name: r.history for r in self.stages if getattr(r, "history", None) is not None}
+        return {k: s for r in self.of(DesignResult) for k, s in r.polynomials.items()}
 
     @property
     def calibration(self) -> dict:
-        done = self._of(VerifyResult)
+        done = self.of(VerifyResult)
         return done[-1].calibration if done else {}
 
     @property
     def family(self):
         """The family of parameter sets the latest verified calibration leaves."""
-        done = self._of(VerifyResult)
+        done = self.of(VerifyResult)
         return done[-1].family if done else None
 
-    @property
-    def advice(self) -> dict:
-        done = self._of(AdviceResult)
-        return done[-1].advice if done else {}
 
-    @property
-    def loop(self) -> dict:
-        done = self._of(LoopResult)
-        return done[-1].loop if done else {}
+class StageConfig(Strict):
+    """An entry under `stages:`. Its kind declares what it needs (`needs`, read by
+    validation, the stages' readiness and the stage conformance suite); `check` says what
+    else bars it from following the stages before it."""
+
+    #: stage kinds of which one must come before it ("design": any kind that `gives_point`)
+    needs: ClassVar[tuple[str, ...]] = ()
+    #: why, said when none does
+    needs_why: ClassVar[str] = ""
+    #: the first of `needs` must come just before it
+    needs_adjacent: ClassVar[bool] = False
+    #: it solves for, or steps toward, the calibration targets (a campaign needs one)
+    solves: ClassVar[bool] = False
+    #: its surrogates give the point a verify stage simulates
+    gives_point: ClassVar[bool] = False
+
+    def check(self, earlier: list["StageConfig"], n_parameters: int, active: int) -> int:
+        """Raise ValueError if this stage cannot follow `earlier`; return how many factors
+        are active after it (`active` before it, of `n_parameters` declared)."""
+        return active
+
+    @classmethod
+    def satisfies(cls, need: str) -> bool:
+        return cls.kind_name() == need or (need == "design" and cls.gives_point)
+
+    @classmethod
+    def kind_name(cls) -> str:
+        return typing.get_args(cls.model_fields["kind"].annotation)[0]
+
+    def missing(self, earlier: list["StageConfig"]) -> str | None:
+        """What this stage needs and `earlier` lacks, in a sentence, or None."""
+        if not self.needs:
+            return None
+        look = earlier[-1:] if self.needs_adjacent else earlier
+        if any(type(s).satisfies(need) for s in look for need in self.needs):
+            return None
+        kinds = [k for n in self.needs for k, stage in REGISTRY.items() if stage.Config.satisfies(n)]
+        names = kinds[0] if len(kinds) == 1 else f"{', '.join(kinds[:-1])} or {kinds[-1]}"
+        where = "just before it" if self.needs_adjacent else "before it"
+        return f"needs a {names} stage {where} ({self.needs_why})"
 
 
 class Stage:
     """One stage of a campaign: `config` is its entry under `stages:` (a schema model),
-    `index` its place in the list. Subclasses set `kind` and implement `run`."""
+    `index` its place in the list. Subclasses set `Config` (their entry's model, whose
+    `kind` names them) and implement `run`."""
     kind: ClassVar[str]
+    Config: ClassVar[type[StageConfig]]
 
     def __init_subclass__(cls, **kwargs):
         super().__init_subclass__(**kwargs)
-        if "kind" in cls.__dict__:
+        if "Config" in cls.__dict__:
+            cls.kind = cls.Config.kind_name()
             REGISTRY[cls.kind] = cls
 
     def __init__(self, config, index: int):

@@ -4,13 +4,30 @@ the quadratic cannot follow), and the solution for the measurements."""
 
 from __future__ import annotations
 
+from typing import ClassVar, Literal
+
+from pydantic import Field
+
 from ..doe.box_behnken import box_behnken
-from .base import CampaignResult, DesignResult, Stage
+from .base import CampaignResult, DesignResult, Stage, StageConfig
 from .common import design_runs, fit_stage, interpolate_deterministic, solve
 
 
+class BoxBehnkenStage(StageConfig):
+    kind: Literal["box_behnken"]
+    solves: ClassVar[bool] = True
+    gives_point: ClassVar[bool] = True
+    centre_points: int = Field(default=5, ge=1)
+    replicates: int = Field(default=1, ge=1, description="seed replicates of every point")
+
+    def check(self, earlier, n_parameters, active):
+        if active < 3:
+            raise ValueError(f"a Box-Behnken design needs at least 3 active factors, {active} are left")
+        return active
+
+
 class BoxBehnken(Stage):
-    kind = "box_behnken"
+    Config = BoxBehnkenStage
 
     def preview(self, space):
         coded = box_behnken(len(space.names), self.config.centre_points)

@@ -4,17 +4,40 @@ centre of their range for the stages after it."""
 
 from __future__ import annotations
 
+from typing import ClassVar, Literal
+
+from pydantic import Field
+
 from ..doe.plackett_burman import plackett_burman, screening_effects
 from ..measurements import calibration_targets
-from .base import CampaignResult, ScreeningResult, Stage
+from .base import CampaignResult, ScreeningResult, Stage, StageConfig
 from .common import design_runs, target_runs
 
 #: seed indices of screening runs
 SCREENING_SEED_BASE = 20_000
 
 
+class PlackettBurmanStage(StageConfig):
+    """Screening: a two-level Plackett-Burman design over every active factor; factors
+    whose main effect on the first calibrated response is not significant are held at the
+    centre of their range for the stages after it."""
+    kind: Literal["plackett_burman"]
+    solves: ClassVar[bool] = True
+    alpha: float = Field(default=0.10, gt=0, lt=1, description="significance level of an effect")
+    min_factors: int = Field(default=3, ge=1, description="keep at least this many (largest |t|)")
+    max_factors: int | None = Field(default=None, ge=1)
+    replicates: int = Field(default=1, ge=1, description="seed replicates of every point")
+
+    def check(self, earlier, n_parameters, active):
+        if any(s.kind == self.kind for s in earlier):
+            raise ValueError("only one screening stage")
+        if self.min_factors > n_parameters:
+            raise ValueError(f"min_factors {self.min_factors} is more than the {n_parameters} parameters")
+        return min(active, self.max_factors or active)
+
+
 class Screening(Stage):
-    kind = "plackett_burman"
+    Config = PlackettBurmanStage
 
     def preview(self, space):
         k = len(space.names)

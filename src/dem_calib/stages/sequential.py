@@ -27,9 +27,11 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
+from typing import ClassVar, Literal
 
 import numpy as np
 import pandas as pd
+from pydantic import Field
 
 from ..analysis import sequential as seq
 from ..analysis.gaussian_process import fit_gaussian_process
@@ -39,7 +41,7 @@ from ..doe.latin_hypercube import latin_hypercube
 from ..execution.store import RunStore, read_json, write_json
 from ..materials import seed_index
 from ..measurements import calibration_targets, case_label, case_of, measurement_cases
-from .base import CampaignResult, DesignResult, Stage
+from .base import CampaignResult, DesignResult, Stage, StageConfig
 from .common import fit_stage, solve, target_label, target_scale, target_tolerance
 from .verify import VERIFY_SEED_BASE
 
@@ -54,9 +56,43 @@ class SequentialResult(DesignResult):
     history: pd.DataFrame | None = None    # one row per batch: what was run and why
     warm_start: int = 0                    # finished runs taken from the store
 
+    def files(self):
+        return {f"sequence_{self.name}.csv": self.history} if self.history is not None else {}
+
+
+class SequentialStage(StageConfig):
+    """Sequential design on Gaussian-process surrogates that carry the seed noise: a small
+    Latin hypercube (after every matching finished run already in the output folder's
+    store), then batches of `jobs` runs each placed where the surrogates are most unsure
+    of the measurements' joint solution; the point most likely to verify is replicated
+    once the surrogates, not the noise, stop limiting it. Stops when that point is
+    verified and the parameter intervals no longer shrink, or at `budget` runs."""
+    kind: Literal["sequential"]
+    solves: ClassVar[bool] = True
+    gives_point: ClassVar[bool] = True
+    initial: int | None = Field(default=None, ge=2, description="Latin-hypercube runs to start from "
+                                "(default 2 per active factor, fewer when the store already has runs)")
+    budget: int = Field(default=30, ge=2, description="most runs the stage makes, replicates included")
+    replicates: int = Field(default=3, ge=1, description="runs at the chosen point that verify it")
+    tolerance: float | None = Field(default=None, gt=0, description="accepted |error| in the response's "
+                                    "units; the measurement's std if larger")
+    tolerance_percent: float | None = Field(default=None, gt=0, le=100,
+                                            description="accepted |error| in percent of the measured value")
+    confidence: float = Field(default=0.8, gt=0, lt=1, description="verification probability at which "
+                              "the chosen point is replicated rather than the surrogates improved")
+    shrink: float = Field(default=0.1, gt=0, lt=1, description="the intervals still shrink while a width "
+                          "falls by more than this fraction from one batch to the next")
+    warm_start: bool = Field(default=True, description="start from matching finished runs in the store")
+    seed: int = Field(default=0, ge=0, description="seed of the Latin hypercube and the candidate points")
+
+    def check(self, earlier, n_parameters, active):
+        if self.initial is not None and self.initial > self.budget:
+            raise ValueError(f"initial ({self.initial}) is more than the budget ({self.budget})")
+        return active
+
 
 class Sequential(Stage):
-    kind = "sequential"
+    Config = SequentialStage
     design_replicates = 1      # its `replicates` are the chosen point's verification runs
 
     def initial_design(self, space, warm_points: int = 0) -> np.ndarray:

@@ -3,8 +3,11 @@ misses, and the calibration that results (calibration.json)."""
 
 from __future__ import annotations
 
+from typing import ClassVar, Literal
+
 import numpy as np
 import pandas as pd
+from pydantic import Field
 
 from ..analysis.identification import family, surrogate_noise
 from ..analysis.response_surface import ResponseSurface
@@ -13,15 +16,32 @@ from ..materials import liggghts_to_edem_rolling
 from ..numbers import fmt_difference
 from ..measurements import calibration_targets, case_label, case_of, family_measurement, measurement_cases
 from ..space import on_bound
-from .base import CampaignResult, Stage, VerifyResult
+from .base import AscentResult, CampaignResult, ScreeningResult, Stage, StageConfig, VerifyResult
 from .common import replicated, surface_of, target_label, target_runs, target_scale, target_tolerance
 
 #: seed indices of verification runs start here, apart from design runs
 VERIFY_SEED_BASE = 100_000
 
 
+class VerifyStage(StageConfig):
+    kind: Literal["verify"]
+    solves: ClassVar[bool] = True
+    needs: ClassVar[tuple[str, ...]] = ("design",)
+    needs_why: ClassVar[str] = "its surrogate gives the point"
+    replicates: int = Field(default=3, ge=1)
+    tolerance: float | None = Field(default=None, gt=0,
+                                    description="accepted |error| in the response's units; "
+                                                "the measurement's std if larger")
+    tolerance_percent: float | None = Field(default=None, gt=0, le=100,
+                                            description="accepted |error| in percent of the measured "
+                                                        "value (targets in different units)")
+    refine: int = Field(default=0, ge=0, le=5,
+                        description="corrective steps along the surface gradient while the "
+                                    "verification misses the measurement")
+
+
 class Verify(Stage):
-    kind = "verify"
+    Config = VerifyStage
 
     def not_ready(self, before: CampaignResult) -> str | None:
         return None if before.solution is not None else "no fitted design stage before it; nothing to verify"
@@ -291,8 +311,9 @@ def calibration(campaign, result: CampaignResult, runs: pd.DataFrame, coded: np.
     interval = [float(b[0]) for b in surface.prediction_interval(coded[None, :])] if surface is not None else None
     return {"campaign": campaign.name, "parameters": params,
             "fixed": fixed_values(campaign), "space": space.describe(),
-            "screening": {k: t.to_dict("records") for k, t in result.screening.items()},
-            "ascent": {k: t.to_dict("records") for k, t in result.ascent.items()},
+            "screening": {r.name: r.effects.to_dict("records") for r in result.of(ScreeningResult)
+                          if r.effects is not None},
+            "ascent": {r.name: r.path.to_dict("records") for r in result.of(AscentResult) if r.path is not None},
             "rolling_friction_convention": campaign.rolling_friction_convention,
             "rule": sol.rule, "rule_description": sol.rule_description,
             "reachable": sol.reachable, "predicted": predicted, "prediction_interval": interval,

@@ -9,9 +9,9 @@ from pathlib import Path
 
 import pandas as pd
 
-from ..execution.store import write_json, write_text
+from ..execution.store import write_json
 from ..manifest import atomic
-from .material import card_liggghts, material_card
+from .material import write_card
 
 
 def surface_names(keys) -> dict[tuple, str]:
@@ -31,8 +31,8 @@ def write_tables(result) -> list[Path]:
     """runs.csv, anova_<stage>_<response>.csv (surrogate_<stage>_<response>.json for a
     Gaussian process), every stage's own files (`StageResult.files`: screening_<stage>.csv,
     ascent_<stage>.csv, sequence_<stage>.csv, calibration.json and family.csv, loop.json,
-    advise.json), the material card (material.json, material.liggghts) and page 1's tables
-    (parameters.csv, verification.csv) into the output folder."""
+    advise.json), the material card (material.json, material.liggghts, material_edem.csv)
+    and page 1's tables (parameters.csv, verification.csv) into the output folder."""
     out = Path(result.out)
     written = [_csv(result.runs, out / "runs.csv")]
     # a sequential stage's surrogates are Gaussian processes (their kernel and noise); the
@@ -51,35 +51,17 @@ def write_tables(result) -> list[Path]:
             write_json(written[-1], data)
         else:
             _csv(data, written[-1])
-    written += write_material_json(result) + write_material_liggghts(result) + write_answer_tables(result)
+    written += write_card(result) + write_answer_tables(result)
     return written
 
 
-def write_material_json(result) -> list[Path]:
-    """material.json: the contact parameters per pair in both rolling conventions, with
-    intervals where calibrated, the contact model, LIGGGHTS version, campaign hash and the
-    verification evidence."""
-    path = Path(result.out) / "material.json"
-    write_json(path, material_card(result))
-    return [path]
-
-
-def write_material_liggghts(result) -> list[Path]:
-    """material.liggghts: the `fix property/global` lines a production deck includes."""
-    path = Path(result.out) / "material.liggghts"
-    write_text(path, card_liggghts(material_card(result)))
-    return [path]
-
-
 def write_answer_tables(result) -> list[Path]:
-    """parameters.csv and verification.csv: page 1's tables, unrounded."""
+    """parameters.csv and verification.csv: page 1's tables, unrounded. A rolling friction
+    row names the convention of its `value` and interval (the campaign's) and gives the
+    value and interval in both (`_liggghts`, `_edem`); other rows repeat their value there."""
     cal, out, written = result.calibration or {}, Path(result.out), []
     if cal.get("parameters"):
-        rows = [{"parameter": n, "value": p["value"], "value_liggghts": p.get("value_liggghts", p["value"]),
-                 "interval_low": (p.get("interval_95") or [None, None])[0],
-                 "interval_high": (p.get("interval_95") or [None, None])[1],
-                 "identified": p.get("identified"), "screened_out": p.get("screened_out")}
-                for n, p in cal["parameters"].items()]
+        rows = [_parameter_row(n, p) for n, p in cal["parameters"].items()]
         written.append(_csv(pd.DataFrame(rows), out / "parameters.csv"))
     if cal.get("verification"):
         keys = ["test", "response", "unit", "measured", "measured_std", "simulated_mean", "simulated_std", "n", "error",
@@ -88,6 +70,18 @@ def write_answer_tables(result) -> list[Path]:
                 for v in cal["verification"]]
         written.append(_csv(pd.DataFrame(rows), out / "verification.csv"))
     return written
+
+
+def _parameter_row(name: str, p: dict) -> dict:
+    """A parameters.csv row of a calibration.json parameter."""
+    interval = p.get("interval_95") or [None, None]
+    row = {"parameter": name, "convention": p.get("convention") or "", "value": p["value"],
+           "interval_low": interval[0], "interval_high": interval[1]}
+    for c in ("liggghts", "edem"):
+        low, high = p.get(f"interval_95_{c}") or interval
+        row |= {f"value_{c}": p.get(f"value_{c}", p["value"]), f"interval_low_{c}": low, f"interval_high_{c}": high}
+    return row | {"identified": p.get("identified"), "informed": p.get("informed", True),
+                  "screened_out": p.get("screened_out")}
 
 
 def _csv(frame: pd.DataFrame, path: Path) -> Path:

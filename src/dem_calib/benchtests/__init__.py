@@ -1,5 +1,7 @@
 """Bench tests: each module declares one `base.BenchTest` (settings model, responses with
-units, deck builder and parser); importing the package registers every one of them.
+units, deck builder and parser); importing the package registers every one of them, and
+every module that an installed distribution names under the `dem_calib.bench_tests` entry
+points (a lab's own device, its template in its package's `templates/`).
 
 A bench test never launches anything: it says what to write into a run directory and
 what to read back from it, as ASE's file-I/O calculators do.
@@ -9,6 +11,7 @@ from __future__ import annotations
 
 import importlib
 import pkgutil
+from importlib.metadata import entry_points
 from typing import Annotated, Union
 
 from pydantic import Field
@@ -17,6 +20,8 @@ from .base import REGISTRY, BenchTest
 
 for _module in pkgutil.iter_modules(__path__):
     importlib.import_module(f"{__name__}.{_module.name}")
+for _entry in entry_points(group="dem_calib.bench_tests"):     # a lab's own devices, each a module
+    _entry.load()
 
 #: the settings model of any registered test, told apart by its `template`
 SETTINGS_MODELS = Annotated[Union[tuple(t.Settings for t in REGISTRY.values())], Field(discriminator="template")]

@@ -143,11 +143,19 @@ class BenchTest:
     #: for a 1 mm material: the conformance suite renders each of them as it does the defaults
     deck_variants: ClassVar[dict[str, dict]] = {}
 
+    #: the package whose `templates/` holds `<name>.j2`: the defining module's top package
+    #: (dem_calib, or a lab's own, registered through the `dem_calib.bench_tests` entry points)
+    template_package: ClassVar[str] = "dem_calib"
+
     def __init_subclass__(cls, **kwargs):
         super().__init_subclass__(**kwargs)
+        cls.template_package = cls.__dict__.get("template_package") or cls.__module__.partition(".")[0]
         if "read" in cls.__dict__:
             raise TypeError(f"{cls.__name__} overrides BenchTest.read: implement parse instead")
         if "name" in cls.__dict__:
+            if cls.name in REGISTRY:
+                raise TypeError(f"bench test {cls.name!r} of {cls.__module__} is already "
+                                f"{type(REGISTRY[cls.name]).__module__}'s")
             REGISTRY[cls.name] = cls()
 
     def roles(self, s: TestSettings) -> dict[str, str]:
@@ -226,7 +234,7 @@ class BenchTest:
     def files(self, s: TestSettings, inputs: DeckInputs) -> dict[str, str]:
         """Every input file of a run: the rendered, linted deck and the meshes."""
         context, meshes = self.build(s, inputs)
-        return {"in.deck": render(self.name, context)} | meshes
+        return {"in.deck": render(self.name, context, self.template_package)} | meshes
 
     def all_failures(self) -> dict[str, str]:
         return COMMON_FAILURES | self.failures

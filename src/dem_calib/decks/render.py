@@ -43,11 +43,19 @@ def _finalize(value):
     raise DeckError(f"value {value!r} is not a number or an allowed word; decks take no text")
 
 
+def _loader(package: str) -> jinja2.BaseLoader:
+    def source(name: str) -> str | None:
+        path = resources.files(package).joinpath("templates", name)
+        return path.read_text() if path.is_file() else None
+    return jinja2.FunctionLoader(source)
+
+
 @lru_cache(maxsize=None)
-def _environment() -> jinja2.Environment:
-    loader = jinja2.FunctionLoader(
-        lambda name: resources.files("dem_calib").joinpath("templates", name).read_text())
-    return ImmutableSandboxedEnvironment(loader=loader, undefined=jinja2.StrictUndefined,
+def _environment(package: str = "dem_calib") -> jinja2.Environment:
+    """The sandbox over `package`'s `templates/` (a lab's own bench tests ship theirs in
+    their package), then dem_calib's, whose shared parts (`_properties.j2`) any may include."""
+    loaders = [_loader(package)] + ([_loader("dem_calib")] if package != "dem_calib" else [])
+    return ImmutableSandboxedEnvironment(loader=jinja2.ChoiceLoader(loaders), undefined=jinja2.StrictUndefined,
                                          finalize=_finalize, autoescape=False,
                                          keep_trailing_newline=True)
 
@@ -59,10 +67,11 @@ def template_names() -> list[str]:
     return sorted(p.name[:-3] for p in folder.iterdir() if p.name.endswith(".j2") and not p.name.startswith("_"))
 
 
-def render(template: str, context: dict) -> str:
-    """Render `template` (a shipped template name) with numbers and words only, then lint."""
+def render(template: str, context: dict, package: str = "dem_calib") -> str:
+    """Render `template` (a template name of `package`, by default a shipped one) with
+    numbers and words only, then lint."""
     try:
-        deck = _environment().get_template(f"{template}.j2").render(**context)
+        deck = _environment(package).get_template(f"{template}.j2").render(**context)
     except jinja2.UndefinedError as exc:
         raise DeckError(f"template {template}: {exc.message}") from None
     lint(deck)

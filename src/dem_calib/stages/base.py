@@ -219,6 +219,9 @@ class Stage:
         super().__init_subclass__(**kwargs)
         if "Config" in cls.__dict__:
             cls.kind = cls.Config.kind_name()
+            if cls.kind in REGISTRY:
+                raise TypeError(f"stage kind {cls.kind!r} of {cls.__module__} is already "
+                                f"{REGISTRY[cls.kind].__module__}'s")
             REGISTRY[cls.kind] = cls
 
     def __init__(self, config, index: int):

@@ -195,3 +195,13 @@ def test_a_mistyped_candidate_is_refused_before_any_run(tmp_path, candidate, mes
     assert result.exit_code == 2 and message in result.output and "Traceback" not in result.output, result.output
     line = next(i for i, t in enumerate(text.splitlines(), 1) if "kind: advise" in t)
     assert f"campaign.yaml:{line}:" in result.output, result.output
+
+
+def test_library_tests_take_the_campaigns_contact_model(tmp_path):
+    """The advisor's library tests run the contact model the calibration ran: a campaign
+    whose tests say `tangential_reduce: false` and cdt gets library tests that say so too."""
+    from dem_calib.stages.advise import AdviseStage, candidate_cases
+    text = CAMPAIGN.replace("n_particles: 1500}", "n_particles: 1500, tangential_reduce: false, rolling_model: cdt}")
+    campaign = load_campaign(write_campaign(tmp_path, text))
+    extra, _ = candidate_cases(campaign, AdviseStage(kind="advise"))
+    assert extra and all(s.tangential_reduce is False and s.rolling_model == "cdt" for s in extra.values())

@@ -38,16 +38,19 @@ def library(kind: str) -> tuple[str, ...]:
 
 def candidate_cases(campaign, config) -> tuple[dict, list[tuple[tuple, list[str]]]]:
     """(tests to add to the campaign, [(case, responses)]) of the candidates: the readings
-    a lab takes (`BenchTest.readings`), or the response a candidate names."""
+    a lab takes (`BenchTest.readings`), or the response a candidate names. A library test
+    takes the measured tests' contact model (rolling model, tangential_reduce)."""
     measured = {(case_of(m), m.response) for m in campaign.measurements}
     cases = [case_of(m) for m in campaign.measurements]
     pairs = sorted({(campaign.tests[c[0]].material, campaign.tests[c[0]].wall) for c in cases})
     extra, out = {}, []
+    first = campaign.tests[cases[0][0]] if cases else None      # the contact model the calibration ran
+    model = {k: getattr(first, k) for k in ("rolling_model", "tangential_reduce")} if first else {}
 
     def library_test(template, material, wall):
         name = f"advise_{template}" if [(material, wall)] == pairs else f"advise_{template}_{material}_{wall}"
         if name not in campaign.tests:
-            extra[name] = bench_test(template).Settings(template=template, material=material, wall=wall)
+            extra[name] = bench_test(template).Settings(template=template, material=material, wall=wall, **model)
         return name
 
     if config.candidates is not None:

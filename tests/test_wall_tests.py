@@ -210,3 +210,17 @@ def test_a_slip_that_did_not_start_from_rest_is_an_invalid_reading(tmp_path, cam
     _write(tmp_path, rows, "t phi s", [f"raft radius {R} particles 4", "final state 1 time 2 phi 0.17 s 0.002 atoms 4"])
     assert_invalid_reading(bench_test("incline_slip"), tmp_path, campaign.tests["slip"], "at_rest", words,
                            "lengthen settle_time")
+
+
+def test_a_plate_of_the_grains_own_material_takes_the_grain_on_grain_rolling_torque(tmp_path):
+    """A drop on a plate of soil: the plate (a wall, torque limit mu_r |Fn| R) takes half
+    the soil-soil pair's LIGGGHTS rolling value (whose limit between two equal grains is
+    mu_r |Fn| R/2), so the torque is a grain's on grains; the pair itself keeps its value."""
+    from campaign_text import CAMPAIGN
+    text = CAMPAIGN.replace("  funnel: {template: funnel", "  drop: {template: collision, material: soil, wall: soil}\n"
+                                                              "  funnel: {template: funnel")
+    campaign = load_campaign(write_campaign(tmp_path, text))
+    deck = build_run(campaign, "drop", {"soil-soil.rolling_friction": 0.5}, 0, "fake").files["in.deck"]
+    line = next(ln for ln in deck.splitlines() if "coefficientRollingFriction" in ln)
+    r11, r12, r21, r22 = (float(v) for v in line.split()[-4:])
+    assert r11 == 0.5 and r12 == r21 == 0.25

@@ -22,6 +22,7 @@ from typing import Any, ClassVar, Literal, final
 from pydantic import BaseModel, ConfigDict, Field, model_serializer
 
 from ..decks.render import render
+from ..materials import liggghts_to_edem_rolling
 from .common import Contact, InvalidReading, RunFailed, contact
 
 #: test name -> the bench test (every subclass of BenchTest with a name)
@@ -96,10 +97,16 @@ class DeckInputs:
 
     def contact(self, particle: str = "material", wall: str = "wall", wall_wall: str | None = None) -> Contact:
         """The two-type contact table of `particle` grains against `wall` (wall-wall values:
-        the pair of `wall_wall` with itself if given; they never act)."""
+        the pair of `wall_wall` with itself if given; they never act). A wall of the grains'
+        own material (a plate of the soil) stands for a surface of such grains: LIGGGHTS
+        limits a wall contact's rolling torque by mu_r |Fn| R, a contact of two equal grains
+        by mu_r |Fn| R/2, so the wall takes half the pair's rolling value, the torque of a
+        grain on grains."""
         ww = self.pair(wall_wall, wall_wall) if wall_wall else None
-        return contact(self.materials[particle], self.materials[wall], self.pair(particle, particle),
-                       self.pair(particle, wall), ww)
+        pw = self.pair(particle, wall)
+        if self.names[particle] == self.names[wall]:
+            pw = pw | {"rolling_friction": liggghts_to_edem_rolling(pw["rolling_friction"], particle_particle=True)}
+        return contact(self.materials[particle], self.materials[wall], self.pair(particle, particle), pw, ww)
 
 
 class BenchTest:

@@ -4,8 +4,8 @@ A bench test is a template plus a parser, as ASE's file-I/O calculators are: it 
 to write into a run directory (`build`, rendered by `files`) and what to read back from a
 finished one (`parse`). It never launches anything; how LIGGGHTS runs on this machine is
 the launcher's business (`execution.launcher`). A subclass with a `name` registers itself;
-`tests/test_bench_conformance.py` checks every registered test against this contract,
-and that its defaults give no `geometry_warnings` for a 1 mm-radius soil.
+the conformance suite (`dem_calib.testing.bench_test_checks`) checks a test against this
+contract, and that its defaults give no `geometry_warnings` for a 1 mm-radius soil.
 
 Adding a bench test: its module here (a `TestSettings` subclass and a `BenchTest`
 subclass), its template `templates/<name>.j2`, a campaign that uses it and its real-binary

@@ -11,7 +11,7 @@ from pathlib import Path
 
 from ..benchtests import bench_test
 from ..benchtests.common import RunFailed
-from .launcher import Launcher, classify_failure, for_want_of_space
+from .launcher import Launcher, Outcome, classify_failure, for_want_of_space
 from .runspec import RunSpec
 from .store import RunStore
 
@@ -29,19 +29,23 @@ def execute(spec: RunSpec, root: Path, launcher: Launcher, timeout_s: float) -> 
     damage, tries = store.damage(spec.key), store.tries(spec.key) + 1
     run_dir = store.prepare(spec)
     outcome = launcher.run(run_dir, timeout_s)
-    failure = classify_failure(run_dir, outcome)
-    responses = {}
-    if failure is None:
-        test = bench_test(spec.template)
-        try:
-            responses = test.read(run_dir, test.Settings.model_validate(spec.settings))
-        except RunFailed as exc:
-            failure = (exc.kind, exc.reason)
-    if failure is not None:
-        failure = for_want_of_space(run_dir, failure)
+    responses, failure = judge(spec, run_dir, outcome)
     state = "done" if failure is None else "failed"
     kind, reason = failure or (None, None)
     return store.finish(spec.key, state, responses, kind=kind, reason=reason,
                         wall_s=round(outcome.wall_s, 3), returncode=outcome.returncode,
                         tries=tries, timeout_s=timeout_s) \
         | {"reused": False} | ({"redone": damage} if damage else {})
+
+
+def judge(spec: RunSpec, run_dir: Path, outcome: Outcome) -> tuple[dict, tuple[str, str] | None]:
+    """(responses, None) of a launch that ended in `run_dir`, or ({}, (kind, reason)): the
+    engine's failure (exit status, log, screen) or the bench test's declared one."""
+    failure = classify_failure(run_dir, outcome)
+    if failure is None:
+        test = bench_test(spec.template)
+        try:
+            return test.read(run_dir, test.Settings.model_validate(spec.settings)), None
+        except RunFailed as exc:
+            failure = (exc.kind, exc.reason)
+    return {}, for_want_of_space(run_dir, failure)

@@ -119,6 +119,8 @@ class AdviseStage(StageConfig):
     kind: Literal["advise"]
     needs: ClassVar[tuple[str, ...]] = ("verify",)
     needs_why: ClassVar[str] = "the family of the verified calibration"
+    example: ClassVar[dict] = {"candidates": [{"test": "funnel", "response": "height_angle",
+                                            "conditions": {"plate_radius": 0.025}}]}
     candidates: list[Candidate] | None = Field(default=None, description="default: every declared test not "
                                                "measured, every unmeasured response of the measured cases, and "
                                                "the library's drum and discharge tests for the measured pair")

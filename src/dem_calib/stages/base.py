@@ -5,8 +5,8 @@ runs in the factor space they leave, runs them through the runner and returns a 
 result. The pipeline runs a list of them; `design` previews them through the same
 objects. A subclass with a `Config` (its entry's model under `stages:`, a StageConfig
 whose `kind` names it) registers itself; the schema's union of stage entries is built
-from the registry, as the bench tests' settings are, and
-`tests/test_stage_conformance.py` checks every registered kind.
+from the registry, as the bench tests' settings are, and the conformance suite
+(`dem_calib.testing.stage_checks`) checks every registered kind.
 
 Adding a stage kind: its module here (a StageConfig subclass and a Stage subclass whose
 `Config` it is) and its tests. Nothing else needs to know it.
@@ -181,6 +181,9 @@ class StageConfig(Strict):
     solves: ClassVar[bool] = False
     #: its surrogates give the point a verify stage simulates
     gives_point: ClassVar[bool] = False
+    #: the settings (beside `kind`) of a small entry of this kind, which the conformance
+    #: suite (`dem_calib.testing`) runs on its funnel campaign
+    example: ClassVar[dict] = {}
 
     def check(self, earlier: list["StageConfig"], n_parameters: int, active: int) -> int:
         """Raise ValueError if this stage cannot follow `earlier`; return how many factors

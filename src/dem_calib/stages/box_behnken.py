@@ -17,6 +17,7 @@ class BoxBehnkenStage(StageConfig):
     kind: Literal["box_behnken"]
     solves: ClassVar[bool] = True
     gives_point: ClassVar[bool] = True
+    example: ClassVar[dict] = {"centre_points": 1}
     centre_points: int = Field(default=5, ge=1)
     replicates: int = Field(default=1, ge=1, description="seed replicates of every point")
 

@@ -18,6 +18,7 @@ class LoopStage(StageConfig):
     kind: Literal["loop"]
     needs: ClassVar[tuple[str, ...]] = ("verify",)
     needs_why: ClassVar[str] = "the loop starts from the verified calibration"
+    example: ClassVar[dict] = {"replicates": 2}
     replicates: int = Field(default=3, ge=2, description="seed replicates per measurement case")
     alpha: float = Field(default=0.05, gt=0, lt=1, description="significance of misfit and of an effect")
     candidates: list[str] | None = Field(default=None, description="effect names; default every one that applies")

@@ -70,6 +70,7 @@ class SequentialStage(StageConfig):
     kind: Literal["sequential"]
     solves: ClassVar[bool] = True
     gives_point: ClassVar[bool] = True
+    example: ClassVar[dict] = {"budget": 10}
     initial: int | None = Field(default=None, ge=2, description="Latin-hypercube runs to start from "
                                 "(default 2 per active factor, fewer when the store already has runs)")
     budget: int = Field(default=30, ge=2, description="most runs the stage makes, replicates included")

@@ -28,6 +28,7 @@ class VerifyStage(StageConfig):
     solves: ClassVar[bool] = True
     needs: ClassVar[tuple[str, ...]] = ("design",)
     needs_why: ClassVar[str] = "its surrogate gives the point"
+    example: ClassVar[dict] = {"replicates": 2}
     replicates: int = Field(default=3, ge=1)
     tolerance: float | None = Field(default=None, gt=0,
                                     description="accepted |error| in the response's units; "

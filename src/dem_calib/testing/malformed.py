@@ -1,12 +1,12 @@
-"""Malformed outputs of a rendered deck, for the conformance suite: what a damaged run could
-leave in its folder, none of which any parser may read as a result.
+"""Malformed outputs of a rendered deck, for the bench-test conformance suite: what a damaged
+run could leave in its folder, none of which any parser may read as a result.
 
 The output files are found in the deck itself: `write_dump` and `dump ... custom` files
 (dumps), `fix ... ave/time ... file` (tables) and `fix ... print ... file` (prints); a name
 holding a loop variable (`frame${frame}.dump` with `variable frame loop 10`) is every name
 of the loop. A well-formed file of each kind is generated first (numbers of the right
-count); the malformed ones are made from it. A FAKE launcher writes them instead of
-running LIGGGHTS.
+count); the malformed ones are made from it. The suite writes them into a run folder and
+judges that folder as the engine judges a finished run (`execution.run.judge`).
 """
 
 from __future__ import annotations
@@ -14,9 +14,8 @@ from __future__ import annotations
 import re
 import shlex
 from dataclasses import dataclass
-from pathlib import Path
 
-from dem_calib.execution.launcher import LOG, Outcome
+from ..execution.launcher import LOG
 
 ROWS = 20       # rows of a well-formed table or print file, atoms of a well-formed dump
 COUNTS = {"natoms", "nsoil", "nfilm", "nsilo"}   # deck variables that count atoms: given many
@@ -120,22 +119,10 @@ def malformed_runs(deck: str) -> dict[str, dict[str, str]]:
     by_name = {o.name: o for o in outputs(deck)}
     log = good_log(deck)
     cases = {"no files": {}, "empty log": {LOG: ""} | files,
-             "marks without numbers": {LOG: marks(deck, lambda var: "x")} | files,
              "marks cut short": {LOG: "\n".join(ln.rsplit(" ", 1)[0] for ln in log.splitlines()) + "\n"} | files}
+    if marks(deck, lambda var: "x") != marks(deck):          # marks that print values
+        cases["marks without numbers"] = {LOG: marks(deck, lambda var: "x")} | files
     for damage, make in FILE_DAMAGE.items():
         cases[f"every output {damage}"] = {LOG: log} | {n: make(by_name[n], t) for n, t in files.items()}
     return cases
 
-
-class FakeLauncher:
-    """A FAKE launcher: writes the given files into the run folder instead of running
-    LIGGGHTS, and reports a clean exit."""
-    version = "fake"
-
-    def __init__(self, files: dict[str, str]):
-        self.files = files
-
-    def run(self, run_dir: Path, timeout_s: float) -> Outcome:
-        for name, text in self.files.items():
-            (Path(run_dir) / name).write_text(text)
-        return Outcome(0, 0.01, False)

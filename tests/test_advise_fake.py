@@ -16,7 +16,7 @@ from dem_calib.pipeline import run_campaign
 from dem_calib.progress import Progress
 from dem_calib.report.pdf import write_report
 from dem_calib.report.tables import write_tables
-from dem_calib.stages.base import AdviceResult
+from dem_calib.stages.advise import AdviceResult
 
 from campaign_text import CAMPAIGN, write_campaign
 from fake_liggghts import FakeLauncher, fake_angle_by_size, fake_liggghts_run

@@ -17,7 +17,7 @@ from dem_calib.execution.launcher import Launcher
 from dem_calib.execution.local import LocalExecutor
 from dem_calib.pipeline import run_campaign
 from dem_calib.progress import Progress
-from dem_calib.stages.base import LoopResult
+from dem_calib.stages.loop import LoopResult
 
 pytestmark = [pytest.mark.liggghts,
               pytest.mark.skipif(shutil.which("liggghts") is None, reason="needs Debian's liggghts")]

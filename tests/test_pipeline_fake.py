@@ -22,7 +22,9 @@ from dem_calib.report.pdf import write_report
 from dem_calib.report.tables import write_tables
 from dem_calib.materials import prime_seed
 from dem_calib.runner import RETRY_SEED_STRIDE
-from dem_calib.stages.base import AscentResult, LoopResult, ScreeningResult
+from dem_calib.stages.ascent import AscentResult
+from dem_calib.stages.loop import LoopResult
+from dem_calib.stages.screening import ScreeningResult
 from fake_liggghts import FakeLauncher, fake_angle, fake_angles, fake_cohesion_deg, fake_crash, fake_liggghts_run
 
 
@@ -400,7 +402,7 @@ def test_report_lists_the_input_warnings(tmp_path, monkeypatch):
 def test_surfaces_of_one_response_from_several_tests_get_a_file_each():
     """Three shear boxes each give shear_strength: three ANOVA files, not one written over
     twice; a response of one test keeps its short name, a conditioned case its slug."""
-    from dem_calib.report.tables import surface_names
+    from dem_calib.stages.base import surface_names
     keys = [("1-box_behnken", f"shear_{s}", "shear_strength") for s in ("2p5kpa", "5kpa", "10kpa")]
     keys += [("1-box_behnken", "funnel", "height_angle"), ("1-box_behnken", "shear_5kpa", "bulk_density"),
              ("1-box_behnken", "funnel[n_particles=500]", "angle_of_repose")]

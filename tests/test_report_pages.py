@@ -17,6 +17,7 @@ from dem_calib.execution.local import LocalExecutor
 from dem_calib.pipeline import run_campaign
 from dem_calib.progress import Progress
 from dem_calib.report import pdf
+from dem_calib.report.pages import DECLARED
 from dem_calib.report.layout import LETTER, Book, fit_to_page
 from fake_liggghts import FakeLauncher, fake_liggghts_run
 from synthetic import dump_text, make_heap
@@ -104,9 +105,9 @@ def test_an_uninformed_parameter_is_shown_as_its_declared_value(weak, monkeypatc
     monkeypatch.setitem(params, "soil-soil.restitution", entry)
     text = " ".join(_page_one(weak).split())
     assert "Calibrated and declared parameters" in text
-    assert pdf.DECLARED in text
+    assert DECLARED in text
     assert "soil-soil.restitution keeps its declared value, 0.500, as no measured reading answers to it: over " \
            "its range funnel.angle_of_repose moves 0.1 (tolerance 1)" in text
     row = text.split("restitution", 1)[1].split("soil-soil", 1)[0]     # its row of the parameter table
-    assert pdf.DECLARED in row and "NOT identified" not in row
+    assert DECLARED in row and "NOT identified" not in row
     assert "soil-soil 0.500 calibrated calibrated 50000" in text        # fixed values: declared, not calibrated

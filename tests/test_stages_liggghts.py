@@ -11,7 +11,8 @@ from dem_calib.config import load_campaign
 from dem_calib.execution.local import LocalExecutor
 from dem_calib.pipeline import run_campaign
 from dem_calib.progress import Progress
-from dem_calib.stages.base import AscentResult, ScreeningResult
+from dem_calib.stages.ascent import AscentResult
+from dem_calib.stages.screening import ScreeningResult
 
 pytestmark = [pytest.mark.liggghts,
               pytest.mark.skipif(shutil.which("liggghts") is None, reason="needs Debian's liggghts")]

@@ -569,7 +569,8 @@ def _run_and_report(c, out: Path, jobs, executor, retry_failed: bool = False) ->
     from .pipeline import calibrate
     from .progress import Progress
     from .report.closing import advice_sentences, exit_reasons
-    from .stages.base import AdviceResult, LoopResult
+    from .stages.advise import AdviceResult
+    from .stages.loop import LoopResult
     from .numbers import fmt_pm
     from .benchtests import response_unit
     signal.signal(signal.SIGTERM, _interrupt)

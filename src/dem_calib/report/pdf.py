@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import itertools
 import json
 from pathlib import Path
 
@@ -14,32 +13,16 @@ import numpy as np  # noqa: E402
 from matplotlib.backends.backend_pdf import PdfPages  # noqa: E402
 
 from ..analysis.identification import pair_plot  # noqa: E402
-from ..manifest import atomic  # noqa: E402
 from ..benchtests import bench_test, response_unit  # noqa: E402
-from ..measurements import case_label, case_of  # noqa: E402
-from .heap_plot import plot_heap_profile, plot_heap_side  # noqa: E402
+from ..manifest import atomic  # noqa: E402
+from ..measurements import case_label  # noqa: E402
+from ..numbers import fmt, fmt_difference, fmt_interval, fmt_pm, missing, significant, unit_of  # noqa: E402
 from ..responses.dump import read_dump  # noqa: E402
-from ..stages.base import AdviceResult, AscentResult, LoopResult, ScreeningResult  # noqa: E402
-from ..stages.sequential import SequentialResult  # noqa: E402
-from .loop_plot import residual_plot  # noqa: E402
-from .sequence_plot import sequence_plot  # noqa: E402
-from .verification_plot import verification_plot  # noqa: E402
-from .surface_plots import (contour_plot, normal_probability_plot, pareto_chart,  # noqa: E402
-                            predicted_vs_actual, residuals_vs_run_order, surface_3d_plot)
-
 from .closing import advice_sentences, met_findings  # noqa: E402
+from .heap_plot import plot_heap_profile, plot_heap_side  # noqa: E402
 from .layout import A4, Book, Sheet  # noqa: E402
-from ..numbers import (PROPERTY_SYMBOLS, fmt, fmt_difference, fmt_interval, fmt_p, fmt_pm, fmt_stat,  # noqa: E402
-                      missing, significant, unit_of)
-
-
-def _short(column: str) -> str:
-    """'soil-soil.static_friction_coded' -> 'soil-soil mu_s coded' (table headers)."""
-    pair, dot, rest = column.partition(".")
-    for prop, short in PROPERTY_SYMBOLS.items():
-        if dot and rest.startswith(prop):
-            return f"{pair} {short}{rest[len(prop):].replace('_', ' ')}"
-    return column
+from .pages import NOT_TERMS, conditions_text, measured_value, short, status  # noqa: E402
+from .verification_plot import verification_plot  # noqa: E402
 
 
 def _text_page(pdf: PdfPages, title: str, lines: list[str]) -> None:
@@ -67,16 +50,6 @@ def _table_page(pdf: PdfPages, title: str, frame, max_rows: int = 45, col_widths
     plt.close(fig)
 
 
-def _lines_page(book: Book, title: str, lines: list[str]) -> None:
-    """`lines` wrapped to the page (leading spaces indent), over as many pages as needed."""
-    sheet = Sheet(book, title, title)
-    for line in lines:
-        sheet.para(line, size=8, indent=0.02 * ((len(line) - len(line.lstrip())) // 2))
-    sheet.close()
-
-
-
-
 def measured_responses(campaign) -> list[str]:
     """The responses the campaign measures, in the order they first appear."""
     out = []
@@ -84,10 +57,6 @@ def measured_responses(campaign) -> list[str]:
         if m.response not in out:
             out.append(m.response)
     return out
-
-
-def _conditions(cond: dict) -> str:
-    return ", ".join(f"{k} {v:g}" if isinstance(v, (int, float)) else f"{k} {v}" for k, v in (cond or {}).items())
 
 
 def write_report(result, page_size: str = "A4") -> Path:
@@ -110,63 +79,10 @@ def write_report(result, page_size: str = "A4") -> Path:
             book.save(pair_plot(result.family, chosen=chosen, declared=declared), "family_pairs")
         if len(runs):
             _runs_table(book, result)
-        for r in result.of(ScreeningResult):
-            if r.effects is not None:
-                _frame_page(book, f"Screening {r.name}: main effects on {r.effects.attrs['response']} "
-                            f"(error df {r.effects.attrs['df_error']})", r.effects)
-                book.save(pareto_chart(r.effects, alpha=r.effects.attrs["alpha"]), f"pareto_{r.name}")
-        for r in result.of(AscentResult):
-            if r.path is not None:
-                _frame_page(book, f"Steepest ascent {r.name}", r.path.rename(columns=_short))
-        space, chosen = _chosen(result)
-        _sequence_pages(book, result)
-        for (stage, case, response), surface in result.polynomials.items():   # beside Gaussian processes
-            unit = response_unit(result.campaign, case.partition("[")[0], response)
-            _anova_page(book, f"ANOVA {stage} {case}: {response} (a polynomial on the stage's runs)", surface, unit)
-        for (stage, case, response), surface in result.surfaces.items():
-            unit = response_unit(result.campaign, case.partition("[")[0], response)
-            polynomial = hasattr(surface, "anova")        # else a Gaussian process: no ANOVA, no residual plots
-            if polynomial:
-                _anova_page(book, f"ANOVA {stage} {case}: {response}", surface, unit)
-            pairs = list(itertools.combinations(surface.names, 2))
-            tag = f"{stage}_{case}_{response}"
-            ours = space is not None and tuple(space.names) == tuple(surface.names)
-            label = f"{response} ({unit})" if unit not in ("1", "") else response
-            contours = ((f"contour_plot_{x}_{y}", contour_plot(
-                surface, x, y, response=label, space=space if ours else None,
-                target=_measured(result.campaign, case, response), chosen=chosen if ours else None))
-                for x, y in pairs)
-            checks = (("predicted_vs_actual", lambda: predicted_vs_actual(surface, response)),
-                      ("normal_probability", lambda: normal_probability_plot(surface)),
-                      ("residuals_vs_run_order", lambda: residuals_vs_run_order(surface))) if polynomial else ()
-            for kind, fig in (*contours, *((f"surface_3d_plot_{x}_{y}", surface_3d_plot(surface, x, y, response=label))
-                                           for x, y in pairs), *((k, f()) for k, f in checks)):
-                book.save(fig, f"{tag}_{kind}")
-        if (loop := result.latest(LoopResult)) and loop.loop:
-            _loop_pages(book, loop.loop)
-        if (advice := result.latest(AdviceResult)) and advice.advice:
-            _advice_page(book, advice.advice)
+        for r in result.stages:
+            r.pages(book, result)
         _heap_pages(book, result)
     return path
-
-
-def _chosen(result):
-    """(the design's factor space, the calibrated point in it, coded), or (None, None)."""
-    space, cal = result.space, result.calibration or {}
-    if space is None:
-        return None, None
-    params = cal.get("parameters", {})
-    coded = [params.get(n, {}).get("coded") for n in space.names]
-    if all(c is not None for c in coded):
-        return space, np.array(coded, dtype=float)
-    point = getattr(result.solution, "point", None)
-    return space, None if point is None else np.asarray(point, dtype=float)
-
-
-def _measured(c, case: str, response: str) -> float | None:
-    """The measured value of a surface's case and response, if measured."""
-    return next((m.value for m in c.measurements if case_label(case_of(m)) == case and m.response == response),
-                None)
 
 
 def input_warnings(result) -> list[str]:
@@ -221,10 +137,6 @@ def _answer_page(book: Book, result) -> None:
     sheet.close()
 
 
-#: the ANOVA rows that are not terms of the model
-_NOT_TERMS = ("Model", "Residual", "Lack of fit", "Pure error", "Cor total")
-
-
 def _p_text(p) -> str:
     """A p value rounded to what it means: '< 0.0001', else two significant digits (0.00085,
     0.054, 0.60)."""
@@ -236,7 +148,7 @@ def _p_text(p) -> str:
 def _term_text(term: str, factors: dict) -> str:
     """'B (soil-soil mu_s)', 'BC (mu_s x mu_r)', 'B^2 (soil-soil mu_s squared)'."""
     letters = term.replace("^2", "")
-    names = [_short(factors[k]) for k in letters if k in factors]
+    names = [short(factors[k]) for k in letters if k in factors]
     if len(names) != len(letters):
         return term
     if term.endswith("^2"):
@@ -258,7 +170,7 @@ def surface_support(result) -> list[dict]:
               for v in cal.get("verification") or []}
     out = []
     for (stage, case, response), surface in result.surfaces.items():
-        if _measured(c, case, response) is None:
+        if measured_value(c, case, response) is None:
             continue
         poly = surface if hasattr(surface, "anova") else result.polynomials.get((stage, case, response))
         row = {"stage": stage, "case": case, "response": response, "polynomial": poly is surface,
@@ -268,7 +180,7 @@ def surface_support(result) -> list[dict]:
         if poly is not None:
             a = poly.anova.set_index("term")
             p = a["p"].get("Model")
-            terms = sorted(((t, float(q)) for t, q in a["p"].items() if t not in _NOT_TERMS and not missing(q)),
+            terms = sorted(((t, float(q)) for t, q in a["p"].items() if t not in NOT_TERMS and not missing(q)),
                            key=lambda tq: tq[1])
             used = {k for t, q in terms if q < row["alpha"] for k in t.replace("^2", "")}
             row.update(model_p=None if missing(p) else float(p), pred_r2=poly.pred_r2,
@@ -343,25 +255,6 @@ def _weak_sentence(r: dict) -> str:
                    "within it; more replicates would." if se > float(tol) else f", within the {tol_text} tolerance.")
 
 
-def _cut(p: dict) -> str:
-    """', cut by the upper bound: widen the range' for an interval its range ends."""
-    bound = {"high": "upper", "low": "lower"}.get(p.get("cut_by_bound"))
-    return f", cut by the {bound} bound: widen the range" if bound else ""
-
-
-#: how page 1 words a parameter the measurements do not inform (calibration.json "informed": false)
-DECLARED = "declared value, not informed by the measurements"
-
-
-def _status(p: dict) -> str:
-    """A parameter entry's standing: held, declared (not informed), identified or not."""
-    if p.get("informed") is False:
-        return DECLARED
-    if p.get("screened_out") or p.get("held"):
-        return "held (screened out)" if p.get("screened_out") else "held: no interval"
-    return ("identified" if p.get("identified", True) else "NOT identified") + _cut(p)
-
-
 def _parameter_table(sheet: Sheet, c, cal: dict, edem: bool) -> None:
     """The parameters: calibrated value (or the declared one where the measurements do not
     inform it, with why), 95 % interval, range searched, and whether identified."""
@@ -378,7 +271,7 @@ def _parameter_table(sheet: Sheet, c, cal: dict, edem: bool) -> None:
         row = [pair, prop.replace("_", " "), "-" if unit == "1" else unit, fmt(value, unit)]
         if edem:
             row.append(fmt(p.get("value_liggghts"), unit) if "value_liggghts" in p else "same")
-        row += [fmt_interval(p.get("interval_95"), unit), fmt_interval(factors.get(n), unit), _status(p)]
+        row += [fmt_interval(p.get("interval_95"), unit), fmt_interval(factors.get(n), unit), status(p)]
         rows.append(row)
     widths = [0.1, 0.13, 0.05, 0.07] + ([0.09] if edem else []) + [0.14, 0.13, 0.27]
     sheet.table(header, rows, widths, align=["left", "left", "left"] + ["right"] * (len(header) - 4) + ["left"])
@@ -437,7 +330,7 @@ def _verification_table(sheet: Sheet, c, cal: dict) -> None:
     rows = []
     for v in cal["verification"]:
         unit = response_unit(c, v["test"], v["response"])
-        name = f"{v['test']} {v['response']}" + (f" ({_conditions(v['conditions'])})" if v["conditions"] else "")
+        name = f"{v['test']} {v['response']}" + (f" ({conditions_text(v['conditions'])})" if v["conditions"] else "")
         if v.get("held_out"):
             name += " [held out]"
         elif v.get("target") is False:
@@ -524,7 +417,7 @@ def _runs_table(book: Book, result) -> None:
     responses = (measured + others)[:max(len(measured), 5)]
     tests = list(runs.test.unique()) if "test" in runs else []
     units = {r: response_unit(c, tests[0], r) if tests else "1" for r in responses}
-    header = ["stage", "point", "rep", "run order"] + [_short(n).replace(" ", "\n", 1) for n in names] + \
+    header = ["stage", "point", "rep", "run order"] + [short(n).replace(" ", "\n", 1) for n in names] + \
              [r.replace("_", " ") + (f" ({units[r]})" if units[r] not in ("1", "count") else "")
               + (" *" if r in measured else "") for r in responses] + ["status", "wall s"]
     if len(tests) > 1:
@@ -548,165 +441,6 @@ def _runs_table(book: Book, result) -> None:
     align = ["left"] + (["left"] if len(tests) > 1 else []) + ["right"] * (len(header) - 3 - (len(tests) > 1)) + \
             ["left", "right"]
     sheet.table(header, rows, widths, size=6.5, align=align)
-    sheet.close()
-
-
-def _sequence_pages(book: Book, result) -> None:
-    """Per sequential stage: its batches (what ran, why, what the surrogates said at the
-    point most likely to verify, the 95 % intervals) and the figure of the run sequence."""
-    from ..measurements import calibration_targets
-    from ..stages.common import target_label, target_tolerance
-    campaign = result.campaign
-    for stage, history in ((r.name, r.history) for r in result.of(SequentialResult) if r.history is not None):
-        config = next(s for i, s in enumerate(campaign.stages) if f"{i + 1}-{s.kind}" == stage)
-        targets = [(target_label(m), f"resp_{m.response}", m.value, target_tolerance(m, config),
-                    response_unit(campaign, m.test, m.response)) for m in calibration_targets(campaign)]
-        space = next(r.space for r in result.stages if r.name == stage)
-        sheet = Sheet(book, f"Sequential design {stage}: the run sequence", f"sequence_{stage}")
-        for _, h in history.iterrows():
-            sheet.para(f"batch {h['batch']}: {h['action']}, {h['runs']} runs so far: {h['why']}", size=7.5,
-                       bullet="-")
-            said = ", ".join(f"{label.rpartition('.')[2]} {fmt_pm(h[f'{label}.mean'], h[f'{label}.sd'])}"
-                             for label, *_ in targets if f"{label}.mean" in h and not missing(h[f"{label}.mean"]))
-            if said:
-                sheet.para(f"then at the candidate: {said} (surrogate sd), probability to verify "
-                           f"{h['p_verify']:.2f}{', verified' if h['verified'] else ''}; 95 %: " + "; ".join(
-                               f"{_short(n)} {fmt_interval((h[n + '.low'], h[n + '.high']))}" for n in space.names),
-                           size=7, indent=0.03)
-            if isinstance(h.get("stop"), str):
-                sheet.para(f"stopped: {h['stop']}", size=7.5, indent=0.03)
-        sheet.close()
-        runs = result.runs[result.runs.stage.str.split(" retry").str[0] == stage]
-        book.save(sequence_plot(history, runs, targets, list(space.names), space.lows, space.highs),
-                  f"sequence_{stage}")
-
-
-def _frame_page(book: Book, title: str, frame) -> None:
-    """A data frame as a table, numbers to 4 significant digits, blank for missing."""
-    sheet = Sheet(book, title, title)
-    rows = [[fmt_stat(v) if isinstance(v, float) else ("" if v is None else str(v)) for v in row]
-            for row in frame.to_numpy()]
-    cols = [str(k).replace("_", " ") for k in frame.columns]
-    sheet.table(cols, rows, [min(0.15, 0.88 / max(1, len(cols)))] * len(cols), size=7)
-    sheet.close()
-
-
-def _anova_page(book: Book, title: str, surface, unit: str) -> None:
-    """ANOVA as Design-Expert prints it: Model first, the terms, Residual, Lack of Fit,
-    Pure Error and Cor Total; p '< 0.0001'; the model's and lack of fit's significance;
-    the fit statistics beneath."""
-    a = surface.anova.set_index("term")
-    model_label = {"linear": "Linear", "2fi": "2FI", "quadratic": "Quadratic"}.get(surface.model, surface.model)
-    sheet = Sheet(book, title, title)
-    sheet.para(f"ANOVA for the {model_label} model (coded factors: "
-               + ", ".join(f"{k} = {v}" for k, v in surface.factors.items()) + ").", size=8)
-    order = ["Model"] + [t for t in a.index if t not in _NOT_TERMS] + list(_NOT_TERMS[1:])
-    rows, bold = [], set()
-    alpha = getattr(surface, "alpha", 0.05)
-    for t in order:
-        if t not in a.index:
-            continue
-        r = a.loc[t]
-        p = r.get("p")
-        note = ""
-        if not missing(p):
-            if t == "Model":
-                note = "significant" if p < alpha else "not significant"
-            elif t == "Lack of fit":
-                note = "significant (the model misses)" if p < alpha else "not significant"
-            elif p < alpha:
-                note = "*"
-        label = {"Lack of fit": "Lack of Fit", "Pure error": "Pure Error", "Cor total": "Cor Total"}.get(t, t)
-        if t in surface.factors:                         # Design-Expert's 'A-restitution'
-            label = f"  {t}-{_short(surface.factors[t])}"
-        elif t not in _NOT_TERMS:
-            label = f"  {label}"
-        if t in ("Model", "Residual", "Cor total"):
-            bold.add(len(rows))
-        rows.append([label, fmt_stat(r.get("sum_sq")), fmt(r.get("df"), "count"), fmt_stat(r.get("mean_sq")),
-                     "" if missing(r.get("F")) else _two_decimals(float(r["F"])), fmt_p(p), note])
-    sheet.table(["Source", "Sum of Squares", "df", "Mean Square", "F-value", "p-value", ""], rows,
-                [0.24, 0.13, 0.04, 0.13, 0.09, 0.09, 0.17],
-                align=["left", "right", "right", "right", "right", "right", "left"], bold_rows=bold)
-    sheet.para(f"* significant at alpha {alpha:g}. Response unit: {unit}.", size=7)
-    stats = [("Std. Dev.", fmt_stat(surface.std_dev)), ("Mean", fmt_stat(surface.mean)),
-             ("C.V. %", "" if missing(surface.cv_percent) else f"{surface.cv_percent:.2f}"),
-             ("R2", f"{surface.r2:.4f}"), ("Adjusted R2", "" if missing(surface.adj_r2) else f"{surface.adj_r2:.4f}"),
-             ("Predicted R2", "undefined" if surface.pred_r2 is None else f"{surface.pred_r2:.4f}"),
-             ("Adeq Precision", "undefined" if surface.adeq_precision is None else _two_decimals(surface.adeq_precision))]
-    sheet.space()
-    sheet.table(["Fit statistic", "value"], [list(s) for s in stats], [0.2, 0.12])
-    for w in surface.warnings:
-        sheet.para(w, size=7.5, bullet="-")
-    sheet.close()
-
-
-def _two_decimals(v: float) -> str:
-    """An F value or adequate precision as Design-Expert prints it (two decimals), in four
-    significant digits once that would be wider than its column (a deterministic test's
-    near-exact fit makes F values of 1e10)."""
-    return f"{v:.2f}" if abs(v) < 1e4 else fmt_stat(v)
-
-
-def _loop_pages(book: Book, loop: dict) -> None:
-    """The loop's verdict, every candidate's score and the residuals before and after."""
-    m = loop["misfit"]
-    lines = [f"misfit of the calibrated model: chi2 = {significant(m['statistic'])} on {m['df']} df, p = {m['p']:.3g} "
-             f"(alpha {loop['alpha']})", f"conclusion: {loop.get('conclusion', '')}", "",
-             "candidate effects (score = misfit explained - 2 per added parameter):"]
-    lines += [f"  {c['name']:14s} {c['parameter']:28s} explains {c['explained']:8.2f} of {c['chi2_declared_only']:.2f}"
-              f"  p = {c['p']:.3g}  score {c['score']:8.2f}" for c in loop["candidates"]]
-    recal = loop.get("recalibration")
-    if recal:
-        lines += ["", f"recalibrated with {loop['chosen']} among the factors: "
-                  + ", ".join(f"{n} {lo:g}..{hi:g}" for n, (lo, hi) in recal["factors"].items())
-                  + f"; {recal.get('design_points', 0)} design points"]
-        lines += [f"  surface {k}: {v['runs']} runs, " + (f"R2 {v['r2']:.3f}" if v.get("r2") is not None else
-                                                       f"Gaussian process, noise sd {v['noise_std']:.3g}")
-              for k, v in recal.get("surfaces", {}).items()]
-        lines += [f"  check {h['step']}: chi2 = {significant(h['misfit']['statistic'])} on {h['misfit']['df']} df, "
-                  f"p = {h['misfit']['p']:.3g}" for h in loop["steps"]]
-    lines += ["", "parameters before -> after:"]
-    def value(k, v):
-        return fmt(v, unit_of(k), True) if isinstance(v, (int, float)) and not isinstance(v, bool) else str(v)
-    lines += [f"  {k:30s} {value(k, loop['parameters_before'][k]) if k in loop['parameters_before'] else '-'} -> "
-              f"{value(k, v)}" for k, v in loop["parameters_after"].items()]
-    intervals = (recal or {}).get("intervals") or {}
-    if intervals:
-        lines += ["", "95 % intervals after (the extended model's family):"]
-        lines += [f"  {k:30s} {fmt_interval(p['interval_95'], unit_of(k))}  "
-                  + _status(p) for k, p in intervals.items()]
-    for when in ("before", "after"):
-        e = loop[f"error_{when}"]
-        lines += ["", f"error {when}: RMS {e['rms_percent']:.2f}% (scaled {e['rms_z']:.2f}) on the calibration set"
-                  + (f", RMS {e['rms_percent_held_out']:.2f}% held out" if e["rms_percent_held_out"] is not None else "")]
-        lines += [f"  {p['test']}.{p['response']}" + (f" ({_conditions(p['conditions'])})" if p['conditions'] else "")
-                  + f": measured {p['measured']:.4g}, simulated "
-                  + ("-" if p["simulated"] is None else f"{p['simulated']:.4g}, error {p['error_percent']:+.2f}%")
-                  for p in e["per_measurement"]]
-    _lines_page(book, "Closing the loop", lines)
-    book.save(residual_plot(loop), "loop_residuals")
-
-
-def _advice_page(book: Book, advice: dict) -> None:
-    """What to measure next, and for the leading candidates their span along the family
-    and the 95 % interval widths they would leave (now -> after)."""
-    cands = advice["candidates"]
-    names = list(cands[0]["width_before"]) if cands else []
-    sheet = Sheet(book, "What to measure next", "advice")
-    sheet.para(advice["advice"])
-    sheet.para("Unidentified now: " + (", ".join(advice["unidentified"]) or "none") + ".")
-    sheet.para("z_span: the reading's span along the family over its seed standard deviation; widths: the "
-               "95 % interval now -> if the lab measured the reading.", size=7.5)
-    header = ["", "test", "conditions", "reading", "z_span"] + [f"{_short(n).split(' ')[-1]} width" for n in names]
-    rows = [[str(c["rank"]), c["test"].removeprefix("advise_"),
-             ", ".join(f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}" for k, v in c["conditions"].items()),
-             c["response"], f"{c['z_span']:.1f}"]
-            + [f"{c['width_before'][n]:.3g} -> {c['width_after'][n]:.3g}" for n in names] for c in cands[:40]]
-    sheet.table(header, rows, [0.04, 0.17, 0.19, 0.16, 0.06] + [0.12] * len(names), size=7,
-                align=["right", "left", "left", "left", "right"] + ["right"] * len(names))
-    if len(cands) > 40:
-        sheet.para(f"... {len(cands) - 40} more in advise.json", size=7.5)
     sheet.close()
 
 

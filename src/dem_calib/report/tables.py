@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import json
-import re
-from collections import Counter
 from pathlib import Path
 
 import pandas as pd
@@ -14,37 +12,14 @@ from ..manifest import atomic
 from .material import write_card
 
 
-def surface_names(keys) -> dict[tuple, str]:
-    """'<stage>_<response>' for each surface key (stage, case, response), with the case
-    before the response where it has conditions or another test of the stage gives the
-    same response (three shear boxes' shear_strength: one file each)."""
-    shared = Counter((stage, response) for stage, _, response in set(keys))   # a GP and its polynomial: one case
-    out = {}
-    for stage, case, response in keys:
-        named = "[" in case or shared[stage, response] > 1
-        slug = re.sub(r"[^A-Za-z0-9.=_-]+", "_", case).strip("_") + "_" if named else ""
-        out[stage, case, response] = f"{stage}_{slug}{response}"
-    return out
-
-
 def write_tables(result) -> list[Path]:
-    """runs.csv, anova_<stage>_<response>.csv (surrogate_<stage>_<response>.json for a
-    Gaussian process), every stage's own files (`StageResult.files`: screening_<stage>.csv,
+    """runs.csv, every stage's own files (`StageResult.files`: anova_<stage>_<response>.csv
+    or surrogate_<stage>_<response>.json of a design's surfaces, screening_<stage>.csv,
     ascent_<stage>.csv, sequence_<stage>.csv, calibration.json and family.csv, loop.json,
     advise.json), the material card (material.json, material.liggghts, material_edem.csv)
     and page 1's tables (parameters.csv, verification.csv) into the output folder."""
     out = Path(result.out)
     written = [_csv(result.runs, out / "runs.csv")]
-    # a sequential stage's surrogates are Gaussian processes (their kernel and noise); the
-    # polynomials beside them give its ANOVA
-    surfaces = [*result.surfaces.items(), *result.polynomials.items()]
-    names = surface_names([key for key, _ in surfaces])
-    for key, surface in surfaces:
-        if hasattr(surface, "anova"):
-            written.append(_csv(surface.anova, out / f"anova_{names[key]}.csv"))
-        else:
-            written.append(out / f"surrogate_{names[key]}.json")
-            write_json(written[-1], surface.to_dict())
     for name, data in {name: data for r in result.stages for name, data in r.files().items()}.items():
         written.append(out / name)
         if isinstance(data, dict):

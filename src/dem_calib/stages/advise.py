@@ -14,6 +14,7 @@ it is thick in), with a few seeds each, and ranked.
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
 from typing import ClassVar, Literal
 
 import numpy as np
@@ -24,7 +25,9 @@ from ..benchtests import REGISTRY, bench_test
 from ..measurements import case_label, case_of
 from ..runner import Job, Runner
 from ..source import Strict
-from .base import AdviceResult, CampaignResult, Stage, StageConfig
+from ..report.layout import Sheet
+from ..report.pages import short
+from .base import CampaignResult, Stage, StageConfig, StageResult
 
 #: seed indices of the advisor's runs
 ADVISE_SEED_BASE = 500_000
@@ -110,6 +113,18 @@ class Candidate(Strict):
     response: str | None = None
     conditions: dict[str, float | int | str] = Field(default_factory=dict)
     wall: str | None = Field(default=None, description="a library test's wall material")
+
+
+@dataclass(frozen=True)
+class AdviceResult(StageResult):
+    advice: dict = field(default_factory=dict)        # advise.json
+
+    def files(self):
+        return {"advise.json": self.advice} if self.advice else {}
+
+    def pages(self, book, result):
+        if self.advice:
+            advice_page(book, self.advice)
 
 
 class AdviseStage(StageConfig):
@@ -203,3 +218,25 @@ def sentence(ranked: list, unidentified: list[str], library: dict[str, str] | No
                 f"{best.z_span:.1f} times its seed noise along the family; measure at other conditions or another test")
     return (f"measure {what} next: along the family of equally fitting parameter sets it moves "
             f"{best.z_span:.1f} times its seed noise, and measured it would narrow the 95 % intervals of {narrowed}")
+
+
+def advice_page(book, advice: dict) -> None:
+    """What to measure next, and for the leading candidates their span along the family
+    and the 95 % interval widths they would leave (now -> after)."""
+    cands = advice["candidates"]
+    names = list(cands[0]["width_before"]) if cands else []
+    sheet = Sheet(book, "What to measure next", "advice")
+    sheet.para(advice["advice"])
+    sheet.para("Unidentified now: " + (", ".join(advice["unidentified"]) or "none") + ".")
+    sheet.para("z_span: the reading's span along the family over its seed standard deviation; widths: the "
+               "95 % interval now -> if the lab measured the reading.", size=7.5)
+    header = ["", "test", "conditions", "reading", "z_span"] + [f"{short(n).split(' ')[-1]} width" for n in names]
+    rows = [[str(c["rank"]), c["test"].removeprefix("advise_"),
+             ", ".join(f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}" for k, v in c["conditions"].items()),
+             c["response"], f"{c['z_span']:.1f}"]
+            + [f"{c['width_before'][n]:.3g} -> {c['width_after'][n]:.3g}" for n in names] for c in cands[:40]]
+    sheet.table(header, rows, [0.04, 0.17, 0.19, 0.16, 0.06] + [0.12] * len(names), size=7,
+                align=["right", "left", "left", "left", "right"] + ["right"] * len(names))
+    if len(cands) > 40:
+        sheet.para(f"... {len(cands) - 40} more in advise.json", size=7.5)
+    sheet.close()

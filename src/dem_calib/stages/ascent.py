@@ -3,6 +3,7 @@ value; the step nearest it becomes the centre of the next design."""
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import ClassVar, Literal
 
 import pandas as pd
@@ -10,11 +11,26 @@ from pydantic import Field
 
 from ..doe.steepest_ascent import ascent_path, best_step
 from ..measurements import calibration_targets
-from .base import AscentResult, CampaignResult, ScreeningResult, Stage, StageConfig
+from ..report.pages import frame_page, short
+from .base import CampaignResult, Stage, StageConfig, StageResult
+from .screening import ScreeningResult
 from .common import replicated, target_runs
 
 #: seed indices of ascent runs
 ASCENT_SEED_BASE = 40_000
+
+
+@dataclass(frozen=True)
+class AscentResult(StageResult):
+    path: pd.DataFrame | None = None           # the path's steps with their mean responses
+
+    def files(self):
+        return {f"ascent_{self.name}.csv": self.path} if self.path is not None else {}
+
+    def pages(self, book, result):
+        """The path's steps with their mean responses."""
+        if self.path is not None:
+            frame_page(book, f"Steepest ascent {self.name}", self.path.rename(columns=short))
 
 
 class SteepestAscentStage(StageConfig):

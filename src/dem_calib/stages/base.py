@@ -15,14 +15,17 @@ Adding a stage kind: its module here (a StageConfig subclass and a Stage subclas
 from __future__ import annotations
 
 import dataclasses
+import re
+import typing
+from collections import Counter
 from dataclasses import dataclass, field
 from pathlib import Path
-import typing
 from typing import ClassVar
 
 import numpy as np
 import pandas as pd
 
+from ..report.pages import surface_pages
 from ..source import Strict
 from ..space import FactorSpace
 
@@ -44,21 +47,10 @@ class StageResult:
         an earlier one's of the same name."""
         return {}
 
-
-@dataclass(frozen=True)
-class ScreeningResult(StageResult):
-    effects: pd.DataFrame | None = None        # main effects in Pareto order, None if too few runs
-
-    def files(self):
-        return {f"screening_{self.name}.csv": self.effects} if self.effects is not None else {}
-
-
-@dataclass(frozen=True)
-class AscentResult(StageResult):
-    path: pd.DataFrame | None = None           # the path's steps with their mean responses
-
-    def files(self):
-        return {f"ascent_{self.name}.csv": self.path} if self.path is not None else {}
+    def pages(self, book, result) -> None:
+        """Draw the stage's own report pages into `book` (`report.layout.Book`), in the
+        stages' order after page 1, the verification, the family and the runs; `result`
+        is the whole CampaignResult."""
 
 
 @dataclass(frozen=True)
@@ -66,6 +58,31 @@ class DesignResult(StageResult):
     surfaces: dict = field(default_factory=dict)   # (stage, case, response) -> ResponseSurface or GP
     solution: object = None                        # TargetSolution, None if no surface was fitted
     polynomials: dict = field(default_factory=dict)   # where a GP is the surrogate: its polynomial, for the ANOVA
+
+    def files(self):
+        """anova_<name>.csv of each polynomial, surrogate_<name>.json (kernel and noise) of
+        each Gaussian process; a sequential stage's polynomials beside its GPs give its
+        ANOVA."""
+        surfaces = [*self.surfaces.items(), *self.polynomials.items()]
+        names = surface_names([key for key, _ in surfaces])
+        return {f"anova_{names[k]}.csv" if hasattr(s, "anova") else f"surrogate_{names[k]}.json":
+                s.anova if hasattr(s, "anova") else s.to_dict() for k, s in surfaces}
+
+    def pages(self, book, result):
+        surface_pages(book, result, self)
+
+
+def surface_names(keys) -> dict[tuple, str]:
+    """'<stage>_<response>' for each surface key (stage, case, response), with the case
+    before the response where it has conditions or another test of the stage gives the
+    same response (three shear boxes' shear_strength: one file each)."""
+    shared = Counter((stage, response) for stage, _, response in set(keys))   # a GP and its polynomial: one case
+    out = {}
+    for stage, case, response in keys:
+        named = "[" in case or shared[stage, response] > 1
+        slug = re.sub(r"[^A-Za-z0-9.=_-]+", "_", case).strip("_") + "_" if named else ""
+        out[stage, case, response] = f"{stage}_{slug}{response}"
+    return out
 
 
 @dataclass(frozen=True)
@@ -76,22 +93,6 @@ class VerifyResult(StageResult):
     def files(self):
         return ({"calibration.json": self.calibration} if self.calibration else {}) | (
             {"family.csv": self.family.samples} if self.family is not None else {})
-
-
-@dataclass(frozen=True)
-class LoopResult(StageResult):
-    loop: dict = field(default_factory=dict)          # loop.json
-
-    def files(self):
-        return {"loop.json": self.loop} if self.loop else {}
-
-
-@dataclass(frozen=True)
-class AdviceResult(StageResult):
-    advice: dict = field(default_factory=dict)        # advise.json
-
-    def files(self):
-        return {"advise.json": self.advice} if self.advice else {}
 
 
 @dataclass(frozen=True)

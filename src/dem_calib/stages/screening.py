@@ -4,17 +4,36 @@ centre of their range for the stages after it."""
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import ClassVar, Literal
 
+import pandas as pd
 from pydantic import Field
 
 from ..doe.plackett_burman import plackett_burman, screening_effects
 from ..measurements import calibration_targets
-from .base import CampaignResult, ScreeningResult, Stage, StageConfig
+from ..report.pages import frame_page
+from ..report.surface_plots import pareto_chart
+from .base import CampaignResult, Stage, StageConfig, StageResult
 from .common import design_runs, target_runs
 
 #: seed indices of screening runs
 SCREENING_SEED_BASE = 20_000
+
+
+@dataclass(frozen=True)
+class ScreeningResult(StageResult):
+    effects: pd.DataFrame | None = None        # main effects in Pareto order, None if too few runs
+
+    def files(self):
+        return {f"screening_{self.name}.csv": self.effects} if self.effects is not None else {}
+
+    def pages(self, book, result):
+        """The main effects in Pareto order, as a table and a Pareto chart."""
+        if self.effects is not None:
+            frame_page(book, f"Screening {self.name}: main effects on {self.effects.attrs['response']} "
+                       f"(error df {self.effects.attrs['df_error']})", self.effects)
+            book.save(pareto_chart(self.effects, alpha=self.effects.attrs["alpha"]), f"pareto_{self.name}")
 
 
 class PlackettBurmanStage(StageConfig):

@@ -36,11 +36,16 @@ from pydantic import Field
 from ..analysis import sequential as seq
 from ..analysis.gaussian_process import fit_gaussian_process
 from ..analysis.identification import measurement_se
+from ..benchtests import response_unit
 from ..build import build_run
 from ..doe.latin_hypercube import latin_hypercube
 from ..execution.store import RunStore, read_json, write_json
 from ..materials import seed_index
 from ..measurements import calibration_targets, case_label, case_of, measurement_cases
+from ..numbers import fmt_interval, fmt_pm, missing
+from ..report.layout import Sheet
+from ..report.pages import short
+from ..report.sequence_plot import sequence_plot
 from .base import CampaignResult, DesignResult, Stage, StageConfig
 from .common import fit_stage, solve, target_label, target_scale, target_tolerance
 from .verify import VERIFY_SEED_BASE
@@ -57,7 +62,37 @@ class SequentialResult(DesignResult):
     warm_start: int = 0                    # finished runs taken from the store
 
     def files(self):
-        return {f"sequence_{self.name}.csv": self.history} if self.history is not None else {}
+        return super().files() | ({f"sequence_{self.name}.csv": self.history} if self.history is not None else {})
+
+    def pages(self, book, result):
+        """Its batches (what ran, why, what the surrogates said at the point most likely to
+        verify, the 95 % intervals) and the figure of the run sequence, then its surfaces."""
+        if self.history is not None:
+            self._sequence_pages(book, result)
+        super().pages(book, result)
+
+    def _sequence_pages(self, book, result) -> None:
+        campaign, stage, history, space = result.campaign, self.name, self.history, self.space
+        config = next(s for i, s in enumerate(campaign.stages) if f"{i + 1}-{s.kind}" == stage)
+        targets = [(target_label(m), f"resp_{m.response}", m.value, target_tolerance(m, config),
+                    response_unit(campaign, m.test, m.response)) for m in calibration_targets(campaign)]
+        sheet = Sheet(book, f"Sequential design {stage}: the run sequence", f"sequence_{stage}")
+        for _, h in history.iterrows():
+            sheet.para(f"batch {h['batch']}: {h['action']}, {h['runs']} runs so far: {h['why']}", size=7.5,
+                       bullet="-")
+            said = ", ".join(f"{label.rpartition('.')[2]} {fmt_pm(h[f'{label}.mean'], h[f'{label}.sd'])}"
+                             for label, *_ in targets if f"{label}.mean" in h and not missing(h[f"{label}.mean"]))
+            if said:
+                sheet.para(f"then at the candidate: {said} (surrogate sd), probability to verify "
+                           f"{h['p_verify']:.2f}{', verified' if h['verified'] else ''}; 95 %: " + "; ".join(
+                               f"{short(n)} {fmt_interval((h[n + '.low'], h[n + '.high']))}" for n in space.names),
+                           size=7, indent=0.03)
+            if isinstance(h.get("stop"), str):
+                sheet.para(f"stopped: {h['stop']}", size=7.5, indent=0.03)
+        sheet.close()
+        runs = result.runs[result.runs.stage.str.split(" retry").str[0] == stage]
+        book.save(sequence_plot(history, runs, targets, list(space.names), space.lows, space.highs),
+                  f"sequence_{stage}")
 
 
 class SequentialStage(StageConfig):

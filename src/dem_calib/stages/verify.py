@@ -16,7 +16,9 @@ from ..materials import liggghts_to_edem_rolling
 from ..numbers import fmt_difference
 from ..measurements import calibration_targets, case_label, case_of, family_measurement, measurement_cases
 from ..space import on_bound
-from .base import AscentResult, CampaignResult, ScreeningResult, Stage, StageConfig, VerifyResult
+from .ascent import AscentResult
+from .base import CampaignResult, Stage, StageConfig, VerifyResult
+from .screening import ScreeningResult
 from .common import replicated, surface_of, target_label, target_runs, target_scale, target_tolerance
 
 #: seed indices of verification runs start here, apart from design runs

@@ -57,7 +57,7 @@ def with_machine(campaign, environ=os.environ):
     """`campaign` with its engine's machine fields taken from the profile file and the
     environment where they set them; a bad value is a CampaignError naming the file, line
     and field, or the variable."""
-    from .schema import Engine
+    Engine = type(campaign.engine)            # the schema's model, without importing the schema
     engine = campaign.engine.model_dump()
     given, at = _profile(environ)
     _check(Engine, engine, given, at)

@@ -54,7 +54,7 @@ TRUTH_SEED_BASE = 900_000
 
 
 def _campaign(folder: Path, name: str, measurements: list[dict], tests: str = ""):
-    from dem_calib.config import load_campaign
+    from dem_calib.campaign.loading import load_campaign
     rows = "".join("  - " + json.dumps(m).replace('"', "") + "\n" for m in measurements)
     path = folder / f"{name}.yaml"
     path.write_text(CAMPAIGN.format(name=name, tests=tests, measurements=rows))
@@ -69,7 +69,7 @@ def truth_values(campaign, coded) -> dict[str, float]:
 def measure_at(campaign, test: str, response: str, conditions: dict, values: dict, folder: Path) -> dict:
     """The lab's measurement of `response` at the truth: the mean of LAB_REPEATS seeds,
     their spread as its std (a deterministic reading: 1 % of its value)."""
-    from dem_calib.build import build_run
+    from dem_calib.execution.build import build_run
     from dem_calib.execution.launcher import Launcher
     from dem_calib.execution.local import LocalExecutor
     launcher = Launcher()

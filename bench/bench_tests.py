@@ -12,7 +12,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).parent))
 from common import header  # noqa: E402
 
-from dem_calib.config import load_campaign  # noqa: E402
+from dem_calib.campaign.loading import load_campaign  # noqa: E402
 from dem_calib.simulate import simulate_once  # noqa: E402
 
 DEFAULT = Path(__file__).parents[1] / "campaigns" / "reference-materials.yaml"

@@ -31,8 +31,8 @@ import pandas as pd
 sys.path.insert(0, str(Path(__file__).parent))
 from common import header  # noqa: E402
 
-from dem_calib.build import build_run  # noqa: E402
-from dem_calib.config import load_campaign  # noqa: E402
+from dem_calib.execution.build import build_run  # noqa: E402
+from dem_calib.campaign.loading import load_campaign  # noqa: E402
 from dem_calib.execution.launcher import Launcher  # noqa: E402
 from dem_calib.execution.local import LocalExecutor  # noqa: E402
 

@@ -19,7 +19,7 @@ from common import header, load  # noqa: E402
 
 from dem_calib.benchtests import bench_test  # noqa: E402
 from dem_calib.benchtests.common import RunFailed  # noqa: E402
-from dem_calib.build import build_run  # noqa: E402
+from dem_calib.execution.build import build_run  # noqa: E402
 from dem_calib.execution.launcher import Launcher, classify_failure  # noqa: E402
 from dem_calib.execution.store import RunStore  # noqa: E402
 

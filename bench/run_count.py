@@ -38,7 +38,7 @@ import pandas as pd
 sys.path.insert(0, str(Path(__file__).parent))
 from common import header  # noqa: E402
 
-from dem_calib.config import load_campaign  # noqa: E402
+from dem_calib.campaign.loading import load_campaign  # noqa: E402
 from dem_calib.stages.common import target_tolerance  # noqa: E402
 
 ROOT = Path(__file__).parents[1]

@@ -25,7 +25,7 @@ from common import header, load  # noqa: E402
 
 from dem_calib.benchtests import bench_test  # noqa: E402
 from dem_calib.benchtests.common import mark_values, marks  # noqa: E402
-from dem_calib.build import build_run  # noqa: E402
+from dem_calib.execution.build import build_run  # noqa: E402
 from dem_calib.execution.launcher import Launcher  # noqa: E402
 from dem_calib.execution.local import LocalExecutor  # noqa: E402
 

@@ -5,7 +5,7 @@ inputs and readers of a rendered deck and mesh."""
 import numpy as np
 
 from dem_calib.benchtests.base import DeckInputs
-from dem_calib.schema import Material
+from dem_calib.campaign.schema import Material
 
 SOIL = Material(density=1610, poisson=0.36, shear_modulus=1.0e6, radius=0.001)
 STEEL = Material(density=7850, poisson=0.30, shear_modulus=7.9e10)

@@ -1,6 +1,6 @@
 """One real LIGGGHTS run per named point, two at once, for the *_liggghts tests."""
 
-from dem_calib.build import build_run
+from dem_calib.execution.build import build_run
 from dem_calib.execution.launcher import Launcher
 from dem_calib.execution.local import LocalExecutor
 

@@ -9,9 +9,9 @@ import shutil
 import tempfile
 from pathlib import Path
 
-from dem_calib.config import load_campaign
+from dem_calib.campaign.loading import load_campaign
 from dem_calib.manifest import write_manifest
-from dem_calib.build import build_run
+from dem_calib.execution.build import build_run
 from dem_calib.design import stage_designs
 from dem_calib.measurements import case_label, case_of
 from dem_calib.space import FactorSpace

@@ -5,7 +5,7 @@ one that reads mu + mu_r again (another heap) moves nothing along the family."""
 import numpy as np
 import pandas as pd
 
-from dem_calib.analysis.advice import advise, family_points, rank
+from dem_calib.analysis.discrimination import advise, family_points, rank
 
 
 def _valley(n=4000, seed=0):
@@ -58,7 +58,7 @@ def _sheet(n=6000, seed=2):
 
 def _exact_widths(coded, actual, reading, noise, chosen):
     """The widths the family keeps when the reading (exact) is measured at `chosen`."""
-    from dem_calib.analysis.advice import interval_widths
+    from dem_calib.analysis.discrimination import interval_widths
     predicted = np.array([reading(p) for p in coded])
     return interval_widths(actual, np.exp(-0.5 * ((predicted - reading(chosen)) / noise) ** 2))
 

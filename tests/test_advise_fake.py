@@ -10,7 +10,7 @@ from click.testing import CliRunner
 
 from dem_calib.cli import main
 from dem_calib.benchtests import bench_test
-from dem_calib.config import load_campaign
+from dem_calib.campaign.loading import load_campaign
 from dem_calib.execution.local import LocalExecutor
 from dem_calib.pipeline import run_campaign
 from dem_calib.progress import Progress

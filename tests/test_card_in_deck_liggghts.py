@@ -11,7 +11,7 @@ import pytest
 from click.testing import CliRunner
 
 from dem_calib.cli import main
-from dem_calib.config import load_campaign
+from dem_calib.campaign.loading import load_campaign
 from dem_calib.execution.launcher import SCREEN, Launcher
 from dem_calib.report.material import material_card
 from dem_calib.execution.store import write_json

@@ -5,7 +5,7 @@ from click.testing import CliRunner
 
 from campaign_text import CAMPAIGN, write_campaign
 from dem_calib.cli import main
-from dem_calib.config import load_campaign
+from dem_calib.campaign.loading import load_campaign
 
 # (description, old text, new text, expected line, words the message must contain)
 BROKEN = [

@@ -8,8 +8,8 @@ import pytest
 from campaign_text import CAMPAIGN, write_campaign
 from dem_calib.benchtests import bench_test, cylinder_lift
 from dem_calib.benchtests.common import RunFailed
-from dem_calib.config import load_campaign
-from dem_calib.build import build_run
+from dem_calib.campaign.loading import load_campaign
+from dem_calib.execution.build import build_run
 from dem_calib.decks.render import lint
 from synthetic import BASE_Z, assert_invalid_reading, dump_text, make_heap
 

@@ -7,7 +7,7 @@ import pytest
 
 from campaign_text import CAMPAIGN, write_campaign
 from dem_calib.benchtests import bench_test
-from dem_calib.config import load_campaign
+from dem_calib.campaign.loading import load_campaign
 from real_runs import run_points
 
 pytestmark = [pytest.mark.liggghts,

@@ -18,8 +18,8 @@ import pandas as pd
 import pytest
 
 from campaign_text import CAMPAIGN, write_campaign
-from dem_calib.config import load_campaign
-from dem_calib.build import build_run
+from dem_calib.campaign.loading import load_campaign
+from dem_calib.execution.build import build_run
 from dem_calib.execution.dask import DaskExecutor
 from dem_calib.execution.store import RunStore
 from fake_liggghts import FakeLauncher, fake_liggghts_run

@@ -6,8 +6,8 @@ from click.testing import CliRunner
 
 from campaign_text import CAMPAIGN, write_campaign
 from dem_calib.cli import main
-from dem_calib.config import load_campaign
-from dem_calib.build import build_run
+from dem_calib.campaign.loading import load_campaign
+from dem_calib.execution.build import build_run
 from dem_calib.decks.render import DeckError, lint, render
 
 PAYLOADS = ['"x\\nshell touch PWNED"', '"${shell touch PWNED}"', '"{{ 7*7 }}"',
@@ -50,7 +50,7 @@ def test_free_text_never_reaches_the_deck(tmp_path):
 
 def _funnel_context(tmp_path):
     from dem_calib.benchtests import bench_test
-    from dem_calib.build import deck_inputs
+    from dem_calib.execution.build import deck_inputs
     c = load_campaign(write_campaign(tmp_path))
     return bench_test("funnel").build(c.tests["funnel"], deck_inputs(c, c.tests["funnel"], {}, 0))[0]
 

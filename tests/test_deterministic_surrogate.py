@@ -5,7 +5,7 @@ so the chosen point meets the reading where the quadratic's bias would have miss
 import numpy as np
 import pandas as pd
 
-from dem_calib.config import load_campaign
+from dem_calib.campaign.loading import load_campaign
 from dem_calib.doe import multilevel_factorial
 from dem_calib.progress import Progress
 from dem_calib.space import FactorSpace

@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 from campaign_text import write_campaign
-from dem_calib.config import load_campaign
+from dem_calib.campaign.loading import load_campaign
 from dem_calib.responses import mohr_coulomb
 from real_runs import run_points
 

@@ -11,9 +11,9 @@ from click.testing import CliRunner
 from campaign_text import CAMPAIGN, write_campaign
 from dem_calib.benchtests import bench_test, drum
 from dem_calib.benchtests.common import RunFailed
-from dem_calib.build import build_run
+from dem_calib.execution.build import build_run
 from dem_calib.cli import main
-from dem_calib.config import load_campaign
+from dem_calib.campaign.loading import load_campaign
 from dem_calib.decks.render import DeckError, lint, render
 from dem_calib.materials import rayleigh_time
 from synthetic import assert_invalid_reading
@@ -235,7 +235,7 @@ def test_injected_text_is_refused(tmp_path, monkeypatch, payload):
 
 def test_renderer_refuses_text_in_the_drum_context(tmp_path):
     c = load_campaign(write_campaign(tmp_path, DRUM))
-    from dem_calib.build import deck_inputs
+    from dem_calib.execution.build import deck_inputs
     context = bench_test("drum").build(c.tests["drum"], deck_inputs(c, c.tests["drum"], {}, 0))[0]
     render("drum", context)
     for key, bad in (("period", "4.0\nshell touch PWNED"), ("rolling_model", "epsd2\nshell x"),

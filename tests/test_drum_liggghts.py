@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from dem_calib.config import load_campaign
+from dem_calib.campaign.loading import load_campaign
 from dem_calib.responses.dump import read_dump
 
 from real_runs import run_points

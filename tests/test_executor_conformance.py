@@ -6,8 +6,8 @@ from __future__ import annotations
 
 import pytest
 
-from dem_calib.build import build_run
-from dem_calib.config import load_campaign
+from dem_calib.execution.build import build_run
+from dem_calib.campaign.loading import load_campaign
 from dem_calib.execution.local import LocalExecutor
 from dem_calib.execution.store import RunStore
 

@@ -20,7 +20,7 @@ from click.testing import CliRunner
 
 from campaign_text import CAMPAIGN, write_campaign
 from dem_calib.cli import main
-from dem_calib.config import load_campaign
+from dem_calib.campaign.loading import load_campaign
 from dem_calib.execution.launcher import Outcome
 from dem_calib.execution.local import LocalExecutor
 from dem_calib.execution.store import MAX_TRIES, RunStore, StoreBusy, folder_state
@@ -239,7 +239,7 @@ def replace(src, dst):
         os.kill(os.getpid(), signal.SIGKILL)
     return real(src, dst)
 os.replace = replace
-from dem_calib.config import load_campaign
+from dem_calib.campaign.loading import load_campaign
 from dem_calib.execution.local import LocalExecutor
 from dem_calib.pipeline import calibrate
 from dem_calib.progress import Progress

@@ -12,8 +12,8 @@ from campaign_text import write_campaign
 from dem_calib.benchtests import bench_test, cylinder_lift, flake
 from dem_calib.benchtests.common import RunFailed
 from dem_calib.cli import main
-from dem_calib.config import load_campaign
-from dem_calib.build import build_run
+from dem_calib.campaign.loading import load_campaign
+from dem_calib.execution.build import build_run
 from dem_calib.decks.render import lint
 from dem_calib.materials import rayleigh_time
 from synthetic import BASE_Z, dump_text, make_heap

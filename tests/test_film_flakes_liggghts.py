@@ -17,7 +17,7 @@ from scipy.spatial.distance import pdist
 
 from campaign_text import write_campaign
 from dem_calib.benchtests import flake
-from dem_calib.config import load_campaign
+from dem_calib.campaign.loading import load_campaign
 from dem_calib.responses.dump import read_dump
 from real_runs import run_points
 from test_film_flakes import FILM

@@ -9,8 +9,8 @@ import pytest
 from campaign_text import write_campaign
 from dem_calib import kinematics
 from dem_calib.benchtests import bench_test, film_picking
-from dem_calib.config import load_campaign
-from dem_calib.build import build_run
+from dem_calib.campaign.loading import load_campaign
+from dem_calib.execution.build import build_run
 from dem_calib.decks.render import lint
 from synthetic import assert_invalid_reading
 from test_film_picking_liggghts import PICKING

@@ -10,8 +10,8 @@ from click.testing import CliRunner
 
 from campaign_text import write_campaign
 from dem_calib.cli import main
-from dem_calib.config import load_campaign
-from dem_calib.build import build_run
+from dem_calib.campaign.loading import load_campaign
+from dem_calib.execution.build import build_run
 from dem_calib.execution.launcher import Launcher
 from dem_calib.execution.local import LocalExecutor
 

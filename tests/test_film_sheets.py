@@ -11,9 +11,9 @@ from scipy.spatial.distance import cdist
 
 from campaign_text import write_campaign
 from dem_calib.benchtests import flake
-from dem_calib.build import build_run
+from dem_calib.execution.build import build_run
 from dem_calib.cli import main
-from dem_calib.config import load_campaign
+from dem_calib.campaign.loading import load_campaign
 from dem_calib.decks.render import lint
 from test_film_flakes import FILM
 

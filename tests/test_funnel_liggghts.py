@@ -5,8 +5,8 @@ import shutil
 import pytest
 
 from campaign_text import CAMPAIGN, write_campaign
-from dem_calib.config import load_campaign
-from dem_calib.build import build_run
+from dem_calib.campaign.loading import load_campaign
+from dem_calib.execution.build import build_run
 from dem_calib.execution.launcher import Launcher
 from dem_calib.execution.local import LocalExecutor
 

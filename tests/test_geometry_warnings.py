@@ -11,8 +11,8 @@ from campaign_text import CAMPAIGN, write_campaign
 from dem_calib.benchtests import REGISTRY
 from dem_calib.benchtests.geometry import MIN_HEAP_DIAMETERS, POURED_PACKING, heap_estimate
 from dem_calib.cli import main
-from dem_calib.config import check_campaign
-from dem_calib.schema import Material
+from dem_calib.campaign.loading import check_campaign
+from dem_calib.campaign.schema import Material
 
 SOIL = Material(density=1610, poisson=0.36, shear_modulus=1.0e6, radius=0.001)
 GRAIN = 4.0 / 3.0 * math.pi * 0.001 ** 3

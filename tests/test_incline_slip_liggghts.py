@@ -44,7 +44,7 @@ def test_on_a_plate_of_its_own_grains_the_slip_reads_the_particle_particle_frict
     soil-soil contact, so the raft slips at the particle-particle friction and a drop
     rebounds with the particle-particle restitution, whatever the soil-steel values."""
     from campaign_text import write_campaign
-    from dem_calib.config import load_campaign
+    from dem_calib.campaign.loading import load_campaign
     from real_runs import run_points as run
     from test_identify_liggghts import ON_ITS_OWN_GRAINS
     campaign = load_campaign(write_campaign(tmp_path, ON_ITS_OWN_GRAINS))

@@ -9,7 +9,7 @@ from click.testing import CliRunner
 
 from campaign_text import CAMPAIGN, write_campaign
 from dem_calib.cli import main
-from dem_calib.schema import Material
+from dem_calib.campaign.schema import Material
 from wall_campaign import WALL_CAMPAIGN
 
 HEADER = "test,response,value,std,n\n"
@@ -293,7 +293,7 @@ def test_status_counts_every_folder(tmp_path):
 
 def test_a_youngs_modulus_is_the_campaign_of_its_shear_modulus(tmp_path):
     """E and the G it gives (E = 2 G (1 + nu)) make the same campaign: same dump, same hash."""
-    from dem_calib.config import load_campaign
+    from dem_calib.campaign.loading import load_campaign
     from dem_calib.manifest import campaign_sha256
     g = load_campaign(write_campaign(tmp_path, CAMPAIGN, "g.yaml"))
     e = load_campaign(write_campaign(tmp_path, CAMPAIGN.replace("shear_modulus: 7.9e10", "youngs_modulus: 2.054e11"),

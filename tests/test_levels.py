@@ -12,7 +12,7 @@ from click.testing import CliRunner
 
 from campaign_text import CAMPAIGN, write_campaign
 from dem_calib.cli import main
-from dem_calib.config import load_campaign
+from dem_calib.campaign.loading import load_campaign
 from dem_calib.execution.store import read_json
 from fake_liggghts import FakeLauncher, fake_angle, fake_liggghts_run
 

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from dem_calib.loop.attribution import PENALTY_PER_PARAMETER, combined_sigma, misfit, score
+from dem_calib.analysis.attribution import PENALTY_PER_PARAMETER, combined_sigma, misfit, score
 
 RNG = np.random.default_rng(7)
 

@@ -11,8 +11,8 @@ import shutil
 import numpy as np
 import pytest
 
-from dem_calib.config import load_campaign
-from dem_calib.build import build_run
+from dem_calib.campaign.loading import load_campaign
+from dem_calib.execution.build import build_run
 from dem_calib.execution.launcher import Launcher
 from dem_calib.execution.local import LocalExecutor
 from dem_calib.pipeline import run_campaign

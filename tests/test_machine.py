@@ -6,10 +6,10 @@ of them changes the campaign's sha256 or a run's key."""
 import pytest
 from click.testing import CliRunner
 
-from dem_calib.build import build_run
+from dem_calib.execution.build import build_run
 from dem_calib.cli import main
-from dem_calib.config import load_campaign
-from dem_calib.machine import with_machine
+from dem_calib.campaign.loading import load_campaign
+from dem_calib.execution.profile import with_machine
 from dem_calib.report.material import campaign_hash
 from dem_calib.source import CampaignError
 

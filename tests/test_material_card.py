@@ -9,8 +9,8 @@ import subprocess
 import pytest
 
 from campaign_text import write_campaign
-from dem_calib.build import build_run
-from dem_calib.config import load_campaign
+from dem_calib.execution.build import build_run
+from dem_calib.campaign.loading import load_campaign
 from dem_calib.source import CampaignError
 from dem_calib.execution.local import LocalExecutor
 from dem_calib.pipeline import run_campaign

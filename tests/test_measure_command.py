@@ -91,6 +91,6 @@ def test_bad_input_exits_2_with_a_message(args, message):
 def test_a_reading_given_once_for_every_repeat_has_no_spread():
     """One --flight-time for three drops is one reading: its row has no std and n 1 (a
     std of 0 would be refused by validate as an exact reading)."""
-    from dem_calib.measure import repeat_stats
+    from dem_calib.campaign.lab_readings import repeat_stats
     assert repeat_stats([0.162, 0.162, 0.162]) == {"mean": 0.162, "std": None, "n": 1}
     assert repeat_stats([0.1, 0.2])["n"] == 2 and repeat_stats([0.5])["std"] is None

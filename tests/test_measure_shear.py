@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
-from dem_calib import measure
+from dem_calib.campaign import lab_readings as measure
 from dem_calib.cli import main
 from dem_calib.responses import mohr_coulomb
 

@@ -14,14 +14,14 @@ from campaign_text import CAMPAIGN, write_campaign
 from click.testing import CliRunner
 
 from dem_calib.cli import main
-from dem_calib.config import load_campaign
+from dem_calib.campaign.loading import load_campaign
 from dem_calib.execution.local import LocalExecutor
 from dem_calib.pipeline import run_campaign
 from dem_calib.progress import Progress
 from dem_calib.report.pdf import write_report
 from dem_calib.report.tables import write_tables
 from dem_calib.materials import prime_seed
-from dem_calib.runner import RETRY_SEED_STRIDE
+from dem_calib.execution.runner import RETRY_SEED_STRIDE
 from dem_calib.stages.ascent import AscentResult
 from dem_calib.stages.loop import LoopResult
 from dem_calib.stages.screening import ScreeningResult

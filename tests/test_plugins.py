@@ -92,9 +92,9 @@ PROBE = '''
 import json, sys
 from pathlib import Path
 from dem_calib.benchtests import REGISTRY
-from dem_calib.build import build_run
-from dem_calib.config import load_campaign
-from dem_calib.schema import STAGE_KINDS
+from dem_calib.execution.build import build_run
+from dem_calib.campaign.loading import load_campaign
+from dem_calib.campaign.schema import STAGE_KINDS
 c = load_campaign(Path(sys.argv[1]))
 deck = build_run(c, "vane_test", {"soil-soil.static_friction": 0.8}, 0, "probe").files["in.deck"]
 print(json.dumps({"package": REGISTRY["vane"].template_package, "deck": deck, "stages": [s.kind for s in c.stages],

@@ -14,7 +14,7 @@ from click.testing import CliRunner
 from campaign_text import CAMPAIGN, write_campaign
 from dem_calib import progress as progress_module
 from dem_calib.cli import main
-from dem_calib.config import load_campaign
+from dem_calib.campaign.loading import load_campaign
 from dem_calib.execution.launcher import LOG, thermo_state
 from dem_calib.execution.local import LocalExecutor
 from dem_calib.pipeline import run_campaign

@@ -25,7 +25,7 @@ import pytest
 from click.testing import CliRunner
 
 from dem_calib.cli import main
-from dem_calib.config import load_campaign
+from dem_calib.campaign.loading import load_campaign
 from dem_calib.execution.launcher import Outcome
 from dem_calib.report.outputs import write_report as REAL_WRITE_REPORT
 from fake_liggghts import FakeLauncher, fake_liggghts_run

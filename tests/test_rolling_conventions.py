@@ -12,7 +12,7 @@ import re
 import pytest
 
 from campaign_text import CAMPAIGN, write_campaign
-from dem_calib.config import load_campaign
+from dem_calib.campaign.loading import load_campaign
 from dem_calib.execution.local import LocalExecutor
 from dem_calib.pipeline import run_campaign
 from dem_calib.progress import Progress

@@ -14,10 +14,10 @@ import pytest
 from scipy import stats
 
 from campaign_text import CAMPAIGN, write_campaign
-from dem_calib.analysis import sequential as seq
+from dem_calib.analysis import acquisition as seq
 from dem_calib.analysis.gaussian_process import fit_gaussian_process
 from dem_calib.analysis.identification import family
-from dem_calib.config import load_campaign
+from dem_calib.campaign.loading import load_campaign
 from dem_calib.measurements import calibration_targets, measurement_cases
 from dem_calib.execution.local import LocalExecutor
 from dem_calib.pipeline import run_campaign

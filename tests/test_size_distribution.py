@@ -7,10 +7,10 @@ import re
 import pytest
 
 from campaign_text import CAMPAIGN, write_campaign
-from dem_calib.config import load_campaign
+from dem_calib.campaign.loading import load_campaign
 from dem_calib.source import CampaignError
-from dem_calib.build import build_run
-from dem_calib.effects import SIZE_SPREAD, candidates
+from dem_calib.execution.build import build_run
+from dem_calib.analysis.effects import SIZE_SPREAD, candidates
 
 LIFT = CAMPAIGN.replace("n_particles: 1500}\n", "n_particles: 1500}\n  lift: {template: cylinder_lift, "
                         "material: soil, wall: steel, cylinder_radius: 0.01, lift_speed: 0.02}\n")

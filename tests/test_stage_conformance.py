@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import pytest
 
-from dem_calib.schema import STAGE_KINDS
+from dem_calib.campaign.schema import STAGE_KINDS
 from dem_calib.stages import REGISTRY
 from dem_calib.testing import stage_checks
 from dem_calib.testing.stages import chain

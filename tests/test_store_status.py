@@ -5,7 +5,7 @@ from click.testing import CliRunner
 
 from campaign_text import write_campaign
 from dem_calib.cli import main
-from dem_calib.config import load_campaign
+from dem_calib.campaign.loading import load_campaign
 from dem_calib.execution.local import LocalExecutor
 from dem_calib.execution.store import RunStore, StoreBusy
 from dem_calib.pipeline import run_campaign

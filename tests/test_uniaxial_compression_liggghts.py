@@ -9,8 +9,8 @@ from pathlib import Path
 import pytest
 
 from campaign_text import write_campaign
-from dem_calib.build import build_run
-from dem_calib.config import load_campaign
+from dem_calib.execution.build import build_run
+from dem_calib.campaign.loading import load_campaign
 from dem_calib.execution.launcher import Launcher
 from dem_calib.execution.local import LocalExecutor
 

@@ -1,4 +1,4 @@
-"""Campaigns that build on each other (dem_calib.upstream): a pair held at the values an
+"""Campaigns that build on each other (dem_calib.campaign.chained): a pair held at the values an
 upstream campaign calibrated, read from its calibration.json as `dem-calib run` wrote it
 (on the FAKE LIGGGHTS), converted to this campaign's rolling convention; an upstream that
 lacks the pair or did not converge is refused with exit 2 naming both files."""
@@ -14,11 +14,11 @@ from dem_calib.cli import main
 from dem_calib.manifest import write_manifest
 from dem_calib.pipeline import save_campaign
 from dem_calib.report.outputs import write_outputs
-from dem_calib.config import load_campaign
+from dem_calib.campaign.loading import load_campaign
 from dem_calib.execution.local import LocalExecutor
 from dem_calib.pipeline import run_campaign
 from dem_calib.progress import Progress
-from dem_calib.schema import Campaign
+from dem_calib.campaign.schema import Campaign
 from fake_liggghts import FakeLauncher, fake_liggghts_run
 
 UPSTREAM = CAMPAIGN.replace("name: tiny", "name: upstream\nrolling_friction_convention: edem").replace(

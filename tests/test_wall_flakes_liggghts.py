@@ -21,7 +21,7 @@ import shutil
 import pytest
 
 from campaign_text import write_campaign
-from dem_calib.config import load_campaign
+from dem_calib.campaign.loading import load_campaign
 from real_runs import run_points
 
 pytestmark = [pytest.mark.liggghts,

@@ -9,8 +9,8 @@ import pytest
 from campaign_text import write_campaign
 from dem_calib.benchtests import bench_test, collision
 from dem_calib.benchtests.common import RunFailed
-from dem_calib.config import load_campaign
-from dem_calib.build import build_run, deck_inputs
+from dem_calib.campaign.loading import load_campaign
+from dem_calib.execution.build import build_run, deck_inputs
 from dem_calib.decks.render import DeckError, lint, render
 from dem_calib.responses import lab
 from synthetic import assert_invalid_reading

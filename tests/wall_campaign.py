@@ -4,8 +4,8 @@ wall campaign (two LIGGGHTS processes at a time)."""
 
 from pathlib import Path
 
-from dem_calib.config import load_campaign
-from dem_calib.build import build_run
+from dem_calib.campaign.loading import load_campaign
+from dem_calib.execution.build import build_run
 from dem_calib.execution.launcher import Launcher
 from dem_calib.execution.local import LocalExecutor
 from dem_calib.pipeline import run_campaign

@@ -16,7 +16,7 @@ from pathlib import Path
 import click
 from pydantic import ValidationError
 
-from .config import CampaignErrors, check_campaign, load_campaign
+from .campaign.loading import CampaignErrors, check_campaign, load_campaign
 
 from .source import CampaignError
 from .decks.render import DeckError
@@ -207,7 +207,7 @@ def main():
 def _check_decks(c, source) -> None:
     """Build every measured test's deck at the ranges' corners: a bench test's impossible
     geometry is bad input (file and test named), not a crash in the middle of a campaign."""
-    from .build import build_run
+    from .execution.build import build_run
     from .space import FactorSpace
     space = FactorSpace.of(c)
     for corner in (-1.0, 1.0):
@@ -226,8 +226,8 @@ def _warn(c) -> None:
 
 
 def _load(campaign):
-    """load_campaign with this machine's profile (`machine`), its warnings printed."""
-    from .machine import with_machine
+    """load_campaign with this machine's profile (`execution.profile`), its warnings printed."""
+    from .execution.profile import with_machine
     c = with_machine(load_campaign(campaign))
     _warn(c)
     return c
@@ -257,7 +257,7 @@ def validate(campaign):
     c, errors, warnings = check_campaign(campaign)
     for w in warnings:
         click.echo(f"warning: {w}", err=True)
-    from .machine import sets_executable, with_machine
+    from .execution.profile import sets_executable, with_machine
     engine = None if sets_executable() else _engine_error(campaign)
     if c is not None:
         try:
@@ -337,7 +337,7 @@ def measure():
 
 
 def _reduce(fn, **readings):
-    from .measure import text
+    from .campaign.lab_readings import text
     try:
         r = fn(**readings)
     except ValueError as exc:
@@ -349,7 +349,7 @@ def _reduce(fn, **readings):
 @click.option("--angle", "angle_deg", multiple=True, type=float, required=True, help="Slip angle, degrees (Eq. 11).")
 def slip(angle_deg):
     """Static friction = tan(slip angle) of a sample on a tilting plate."""
-    from . import measure as m
+    from .campaign import lab_readings as m
     _reduce(m.slip, angle_deg=angle_deg)
 
 
@@ -360,7 +360,7 @@ def slip(angle_deg):
 @click.option("--height", "height_m", multiple=True, type=float, help="H, m (checked against L sin theta).")
 def roll(slope_length_m, slope_angle_deg, roll_distance_m, height_m):
     """Rolling friction by Eq. 12, H / (L cos theta + S), of a ball rolled off a slope."""
-    from . import measure as m
+    from .campaign import lab_readings as m
     _reduce(m.roll, slope_length_m=slope_length_m, slope_angle_deg=slope_angle_deg,
             roll_distance_m=roll_distance_m, height_m=height_m or None)
 
@@ -374,7 +374,7 @@ def roll(slope_length_m, slope_angle_deg, roll_distance_m, height_m):
 @click.option("--fall-time", "fall_time_s", multiple=True, type=float, help="t1: release to impact, s (checked against sqrt(2 H1 / g)).")
 def collision(drop_height_m, landing_distance_m, plate_length_m, flight_time_s, plate_angle_deg, fall_time_s):
     """Normal restitution and speed ratio of a drop onto an inclined plate (Eqs. 13-16)."""
-    from . import measure as m
+    from .campaign import lab_readings as m
     _reduce(m.collision, drop_height_m=drop_height_m, landing_distance_m=landing_distance_m,
             plate_length_m=plate_length_m, flight_time_s=flight_time_s, plate_angle_deg=plate_angle_deg,
             fall_time_s=fall_time_s or None)
@@ -402,7 +402,7 @@ def shear(normal_stress, shear_stress, test_prefix):
     """Cohesion c and friction angle phi (Mohr-Coulomb, tau = c + sigma tan phi, least
     squares) with standard errors from direct shear rows (ASTM D3080), and the campaign's
     shear_strength rows and direct_shear test blocks, one per normal stress."""
-    from . import measure as m
+    from .campaign import lab_readings as m
     try:
         r = m.shear(_stresses("--normal-stress", normal_stress), _stresses("--shear-stress", shear_stress),
                     test_prefix)
@@ -620,7 +620,7 @@ def _finished_campaign(folder: str, kind: str):
     `kind` added at the end if it had none."""
     from .execution.store import read_json
     from .manifest import problems
-    from .schema import Campaign
+    from .campaign.schema import Campaign
     data = read_json(Path(folder) / "campaign.json")
     if not data:
         raise UserError(f"{folder}: no campaign.json here; is it the --out folder of a dem-calib run?")
@@ -637,7 +637,7 @@ def _finished_campaign(folder: str, kind: str):
         raise UserError(f"{Path(folder) / 'campaign.json'}: {'.'.join(map(str, err['loc']))}: "
                         f"{err['msg'].removeprefix('Value error, ')} "
                         "(the file is written by `dem-calib run`; run the campaign again)") from None
-    from .machine import with_machine
+    from .execution.profile import with_machine
     return with_machine(c)
 
 
@@ -676,7 +676,7 @@ def advise(folder, jobs):
 def simulate(campaign, test, sets, seed, out):
     """Run one bench test of CAMPAIGN once; write OUT/result.json."""
     from .progress import Progress
-    from .runner import readings
+    from .execution.runner import readings
     from .simulate import check_seed, simulate_once, split_sets
     c = _load(campaign)
     pairs = {}

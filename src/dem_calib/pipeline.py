@@ -12,8 +12,8 @@ from .execution.local import LocalExecutor
 from .execution.store import RunStore, write_json
 from .manifest import begin
 from .progress import Progress
-from .runner import Runner
-from .schema import Campaign
+from .execution.runner import Runner
+from .campaign.schema import Campaign
 from .stages import CampaignResult, stages_of
 
 
@@ -39,8 +39,8 @@ def run_campaign(campaign: Campaign, out: Path, jobs: int | None = None, progres
 def check_advice(result: CampaignResult) -> None:
     """calibration.json's `advice_check`: each candidate an earlier advise.json of this
     folder proposed (or an earlier check held) that the campaign now measures, with the
-    widths it predicted against those achieved (`analysis.advice.check_promises`)."""
-    from .analysis.advice import check_promises
+    widths it predicted against those achieved (`analysis.discrimination.check_promises`)."""
+    from .analysis.discrimination import check_promises
     from .execution.store import read_json
     from .measurements import case_of
     cal, c = result.calibration, result.campaign

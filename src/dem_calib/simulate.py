@@ -7,14 +7,15 @@ from pathlib import Path
 
 from pydantic import ValidationError
 
-from . import __version__, plausible
+from . import __version__
+from .campaign import plausible
 from .manifest import begin, write_manifest
 from .materials import prime_seed
 from .progress import Progress
-from .schema import Campaign, PROPERTIES
+from .campaign.schema import Campaign, PROPERTIES
 
 from .source import CampaignError
-from .build import build_run
+from .execution.build import build_run
 from .execution.launcher import Launcher, Outcome, thermo_state
 from .execution.run import execute
 from .execution.store import write_json

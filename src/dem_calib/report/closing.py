@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from collections import Counter
 
-from ..analysis.advice import PROMISE_FACTOR
+from ..analysis.discrimination import PROMISE_FACTOR
 from ..benchtests import response_unit
 from ..execution.launcher import TRANSIENT_FAILURES
 from ..numbers import fmt, fmt_difference, fmt_pm, unit_of

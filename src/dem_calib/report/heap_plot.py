@@ -10,7 +10,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
-from dem_calib.responses.angle_of_repose import HeapAngle  # noqa: E402
+from ..responses.angle_of_repose import HeapAngle  # noqa: E402
 
 
 def lab_line(heap: HeapAngle, reading: str, angle_deg: float) -> tuple[np.ndarray, np.ndarray]:

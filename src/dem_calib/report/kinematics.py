@@ -16,7 +16,7 @@ from rich import box
 from rich.console import Console
 from rich.table import Table
 
-from dem_calib.kinematics import WheelDesign, trajectories
+from ..kinematics import WheelDesign, trajectories
 
 
 def _rows(d: WheelDesign) -> list[tuple[str, str, str, str]]:

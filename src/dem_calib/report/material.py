@@ -20,9 +20,9 @@ import re
 from pathlib import Path
 
 from ..benchtests.common import modulus_flags, property_lines, size_classes
-from ..build import build_run, pair_values
+from ..execution.build import build_run, pair_values
 from ..execution.store import write_json, write_text
-from ..machine import MACHINE_FIELDS
+from ..execution.profile import MACHINE_FIELDS
 from ..manifest import campaign_sha256
 from ..materials import liggghts_to_edem_rolling, rayleigh_time, youngs_modulus
 from ..numbers import fmt, fmt_interval, unit_of

@@ -13,7 +13,7 @@ from matplotlib.figure import Figure
 from matplotlib.path import Path
 from scipy import stats
 
-from dem_calib.analysis import ResponseSurface
+from ..analysis import ResponseSurface
 
 from ..numbers import fmt, unit_of
 

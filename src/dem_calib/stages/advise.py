@@ -1,5 +1,5 @@
 """The advisor as a stage: which measurement to add so that the parameters the
-calibration leaves unidentified are pinned (`analysis.advice`).
+calibration leaves unidentified are pinned (`analysis.discrimination`).
 
 Candidate measurements (the campaign's declared tests that are not measured, the
 unmeasured readings of the measured cases, the measured tests at the other conditions
@@ -20,10 +20,10 @@ from typing import ClassVar, Literal
 import numpy as np
 from pydantic import Field
 
-from ..analysis.advice import advise, family_points, rank
+from ..analysis.discrimination import advise, family_points, rank
 from ..benchtests import REGISTRY, bench_test
 from ..measurements import case_label, case_of
-from ..runner import Job, Runner
+from ..execution.runner import Job, Runner
 from ..source import Strict
 from ..report.layout import Sheet
 from ..report.pages import short

@@ -1,5 +1,5 @@
 """Closing the loop as a stage: the calibrated model against every measurement, the
-effect it lacks, and the recalibration with it (`loop.stage`)."""
+effect it lacks, and the recalibration with it (`closing_the_loop`)."""
 
 from __future__ import annotations
 
@@ -8,8 +8,8 @@ from typing import ClassVar, Literal
 
 from pydantic import Field
 
-from ..effects import EFFECTS
-from ..loop.stage import close_loop
+from ..analysis.effects import EFFECTS
+from .closing_the_loop import close_loop
 from ..numbers import fmt, fmt_interval, significant, unit_of
 from ..report.loop_plot import residual_plot
 from ..report.pages import conditions_text, lines_page, status

@@ -1,6 +1,6 @@
 """Sequential design: each batch of runs placed where it teaches most about the joint
 solution of the measurements, on Gaussian-process surrogates that carry the seed noise
-(`analysis.sequential` has the maths).
+(`analysis.acquisition` has the maths).
 
 The stage starts from every matching finished run already in the store (warm start: the
 same test, settings, pair values and held parameters, whatever campaign or stage ran
@@ -33,11 +33,11 @@ import numpy as np
 import pandas as pd
 from pydantic import Field
 
-from ..analysis import sequential as seq
+from ..analysis import acquisition as seq
 from ..analysis.gaussian_process import fit_gaussian_process
 from ..analysis.identification import measurement_se
 from ..benchtests import response_unit
-from ..build import build_run
+from ..execution.build import build_run
 from ..doe.latin_hypercube import latin_hypercube
 from ..execution.store import RunStore, read_json, write_json
 from ..materials import seed_index

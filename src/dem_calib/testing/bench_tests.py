@@ -26,7 +26,7 @@ from ..decks.render import DeckError, lint
 from ..execution.launcher import Outcome
 from ..execution.run import judge
 from ..execution.runspec import RunSpec
-from ..schema import Campaign, Material
+from ..campaign.schema import Campaign, Material
 from .malformed import malformed_runs, outputs
 
 SOIL = Material(density=1610, poisson=0.36, shear_modulus=1.0e6, radius=0.001)
@@ -175,7 +175,7 @@ def readings_a_lab_takes(name: str, folder: Path) -> None:
 def lab_reduction_of_its_own(name: str, folder: Path) -> None:
     """`dem-calib measure` finds a reduction's bench test by the test's `lab_reduction`;
     its `lab_inputs` are readings of the test, and no other test claims the reduction."""
-    from ..measure import lab_bench
+    from ..campaign.lab_readings import lab_bench
     test = bench_test(name)
     assert set(test.lab_inputs.values()) <= set(test.readings), test.lab_inputs
     assert not test.lab_inputs or test.lab_reduction

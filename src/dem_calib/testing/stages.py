@@ -20,10 +20,10 @@ from pathlib import Path
 
 import numpy as np
 
-from ..config import load_campaign
+from ..campaign.loading import load_campaign
 from ..execution.local import LocalExecutor
 from ..progress import Progress
-from ..schema import STAGE_KINDS, Stage as StageEntry
+from ..campaign.schema import STAGE_KINDS, Stage as StageEntry
 from ..space import FactorSpace
 from ..stages import REGISTRY, CampaignResult, stages_of
 from ..stages.base import StageResult

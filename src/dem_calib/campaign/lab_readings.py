@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import plausible
-from .responses import lab, mohr_coulomb
+from ..responses import lab, mohr_coulomb
 
 #: a reading's quantity, by the option's unit suffix
 _INPUT_QUANTITY = {"_deg": "angle", "_m": "length", "_s": "time"}
@@ -25,7 +25,7 @@ _INPUT_QUANTITY = {"_deg": "angle", "_m": "length", "_s": "time"}
 def lab_bench(reduction: str):
     """The bench test whose measurements a `measure` reduction gives (its declaration
     `lab_reduction`), or None."""
-    from .benchtests import REGISTRY
+    from ..benchtests import REGISTRY
     return next((t for t in REGISTRY.values() if t.lab_reduction == reduction), None)
 
 

@@ -31,13 +31,13 @@ from ..doe.central_composite import central_composite
 from ..doe.coding import to_coded
 from ..doe.latin_hypercube import latin_hypercube
 from ..measurements import calibration_targets, case_label, case_of, family_measurement, measurement_cases
-from ..runner import Job
+from ..execution.runner import Job
 from ..space import FactorSpace, on_bound
-from .attribution import combined_sigma, misfit, score, stats_within
-from ..analysis import sequential as seq
+from ..analysis.attribution import combined_sigma, misfit, score, stats_within
+from ..analysis import acquisition as seq
 from ..analysis.identification import family, measurement_se, surrogate_noise
-from ..effects import Candidate
-from ..effects import candidates as effect_candidates
+from ..analysis.effects import Candidate
+from ..analysis.effects import candidates as effect_candidates
 
 #: seed indices of the loop's runs: base and probes share them, checks get fresh ones
 LOOP_SEED_BASE, CHECK_SEED_BASE, DESIGN_SEED_BASE = 200_000, 300_000, 400_000

@@ -12,7 +12,7 @@ from pathlib import Path
 
 from pydantic import ValidationError
 
-from .source import CampaignError, field_error, read_yaml
+from ..source import CampaignError, field_error, read_yaml
 
 #: the engine settings that say how to run, not what: a profile may set them
 MACHINE_FIELDS = ("executable", "mpi_ranks", "jobs", "timeout_s")

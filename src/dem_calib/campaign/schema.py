@@ -7,16 +7,16 @@ from typing import Annotated, Literal, Union
 
 from pydantic import Field, PrivateAttr, ValidationError, field_validator, model_validator
 
-from .benchtests import REGISTRY as BENCH_TESTS
-from .benchtests import SETTINGS_MODELS, responses_of
-from .benchtests.base import BenchTest
-from .execution.launcher import ENGINE_FAILURES
-from .materials import MIN_RESTITUTION, youngs_modulus
-from .measurements import Measurement, case_of
-from .source import Strict
-from .stages import REGISTRY as STAGES
-from .stages.advise import Candidate
-from .stages.base import StageConfig
+from ..benchtests import REGISTRY as BENCH_TESTS
+from ..benchtests import SETTINGS_MODELS, responses_of
+from ..benchtests.base import BenchTest
+from ..execution.launcher import ENGINE_FAILURES
+from ..materials import MIN_RESTITUTION, youngs_modulus
+from ..measurements import Measurement, case_of
+from ..source import Strict
+from ..stages import REGISTRY as STAGES
+from ..stages.advise import Candidate
+from ..stages.base import StageConfig
 
 PROPERTIES = ("restitution", "static_friction", "rolling_friction", "cohesion")
 #: joins the model-level problems of one validation (config splits them again)
@@ -185,7 +185,7 @@ class Campaign(Strict):
         built unvalidated (`model_construct`) and one that cannot be built (no known
         template or kind) left out: the model-level checks then see every name while some
         entries have schema errors. Stages only when every one could be built."""
-        from .benchtests import REGISTRY
+        from ..benchtests import REGISTRY
 
         def one(model, raw):
             if model is None or not isinstance(raw, dict):
@@ -476,7 +476,7 @@ class Campaign(Strict):
 
     def to_liggghts_rolling(self, pair: str, value: float) -> float:
         """A rolling-friction value of this campaign's convention in LIGGGHTS' convention."""
-        from .materials import edem_to_liggghts_rolling
+        from ..materials import edem_to_liggghts_rolling
         a, _, b = pair.partition("-")
         if self.rolling_friction_convention == "edem":
             return edem_to_liggghts_rolling(value, particle_particle=(a == b))

@@ -12,13 +12,13 @@ from pathlib import Path
 import pandas as pd
 
 from .build import build_run
-from .execution.launcher import Launcher
-from .execution.store import RunStore
-from .benchtests import response_unit
-from .measurements import calibration_targets, case_label, measurement_cases
-from .numbers import fmt
-from .progress import Progress
-from .space import FactorSpace
+from .launcher import Launcher
+from .store import RunStore
+from ..benchtests import response_unit
+from ..measurements import calibration_targets, case_label, measurement_cases
+from ..numbers import fmt
+from ..progress import Progress
+from ..space import FactorSpace
 
 #: a retry of a failed run moves its seed index by this much
 RETRY_SEED_STRIDE = 1_000_000

@@ -16,12 +16,12 @@ from typing import Any
 
 from pydantic import BaseModel, ValidationError
 
-from .benchtests.geometry import geometry_findings
-from .measurements import read_measurement_rows
+from ..benchtests.geometry import geometry_findings
+from ..measurements import read_measurement_rows
 from .plausible import campaign_findings
 from .schema import PATTERN_WORDS, PROBLEMS_SEP, Campaign
-from .source import CampaignError, field_error, read_yaml
-from .upstream import take_calibrated
+from ..source import CampaignError, field_error, read_yaml
+from .chained import take_calibrated
 
 
 class CampaignErrors(CampaignError):

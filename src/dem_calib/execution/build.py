@@ -8,10 +8,10 @@ which build runs.
 
 from __future__ import annotations
 
-from .benchtests import bench_test
-from .benchtests.base import DeckInputs
-from .execution.runspec import RunSpec
-from .materials import prime_seed
+from ..benchtests import bench_test
+from ..benchtests.base import DeckInputs
+from .runspec import RunSpec
+from ..materials import prime_seed
 
 
 def pair_values(campaign, values: dict[str, float]) -> dict[str, dict[str, float]]:

@@ -19,7 +19,7 @@ import math
 from dataclasses import dataclass
 from typing import Any, Callable
 
-from .materials import MIN_RESTITUTION
+from ..materials import MIN_RESTITUTION
 
 
 @dataclass(frozen=True)
@@ -192,7 +192,7 @@ def campaign_findings(data: dict) -> list[tuple[str, tuple, str]]:
     """(level, loc, message) of every number of a campaign's plain data outside its
     domain (error) or plausible range (warning), and every non-finite number (error);
     loc is the field's path, as pydantic's error locations are."""
-    from .benchtests import REGISTRY
+    from ..benchtests import REGISTRY
     out: list[tuple[str, tuple, str]] = []
 
     def add(loc, quantity, value, name=None):

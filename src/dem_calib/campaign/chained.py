@@ -18,10 +18,10 @@ import os
 from pathlib import Path
 from typing import Any
 
-from .manifest import problems
-from .materials import liggghts_to_edem_rolling
+from ..manifest import problems
+from ..materials import liggghts_to_edem_rolling
 from .schema import PROPERTIES
-from .source import CampaignError, field_error
+from ..source import CampaignError, field_error
 
 #: stands in for a pair whose calibration cannot be taken, so the rest of the file is checked
 STAND_IN = {"restitution": 0.5, "static_friction": 0.5, "rolling_friction": 0.1}

@@ -42,6 +42,17 @@ def liggghts_to_edem_rolling(mu_r_liggghts: float, particle_particle: bool) -> f
     return mu_r_liggghts / 2.0 if particle_particle else mu_r_liggghts
 
 
+def rolling_in(pair: str, value: float, given: str, wanted: str) -> float:
+    """A rolling friction of `pair` ('soil-soil', 'soil-steel') given in the convention
+    `given` ('liggghts' or 'edem'), in the convention `wanted`: the one conversion every
+    deck, table, card and chained campaign goes through."""
+    a, _, b = pair.partition("-")
+    if given == wanted:
+        return float(value)
+    convert = edem_to_liggghts_rolling if wanted == "liggghts" else liggghts_to_edem_rolling
+    return convert(float(value), particle_particle=(a == b))
+
+
 def prime_seed(index: int) -> int:
     """A distinct prime seed above 10,000 for every index (LIGGGHTS insists on primes).
 

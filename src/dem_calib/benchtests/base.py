@@ -22,7 +22,6 @@ from typing import Any, ClassVar, Literal, final
 from pydantic import BaseModel, ConfigDict, Field, model_serializer
 
 from ..decks.render import render
-from ..materials import liggghts_to_edem_rolling
 from .common import Contact, InvalidReading, RunFailed, contact
 
 #: test name -> the bench test (every subclass of BenchTest with a name)
@@ -105,7 +104,7 @@ class DeckInputs:
         ww = self.pair(wall_wall, wall_wall) if wall_wall else None
         pw = self.pair(particle, wall)
         if self.names[particle] == self.names[wall]:
-            pw = pw | {"rolling_friction": liggghts_to_edem_rolling(pw["rolling_friction"], particle_particle=True)}
+            pw = pw | {"rolling_friction": pw["rolling_friction"] / 2.0}
         return contact(self.materials[particle], self.materials[wall], self.pair(particle, particle), pw, ww)
 
 

@@ -19,7 +19,7 @@ from pathlib import Path
 from typing import Any
 
 from ..manifest import problems
-from ..materials import liggghts_to_edem_rolling
+from ..materials import rolling_in
 from .schema import PROPERTIES
 from ..source import CampaignError, field_error
 
@@ -93,7 +93,7 @@ def pair_from(path: Path, pair: str, entry: dict, edem: bool, materials: Any) ->
         else:
             continue
         if prop == "rolling_friction" and edem:      # calibration.json's value is LIGGGHTS'
-            v = liggghts_to_edem_rolling(v, particle_particle=(a == b))
+            v = rolling_in(f"{a}-{b}", v, "liggghts", "edem")
         values[prop] = float(v)
     notes += _material_notes(file, source, (a, b), materials)
     return values, notes

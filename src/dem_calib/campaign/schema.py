@@ -476,8 +476,5 @@ class Campaign(Strict):
 
     def to_liggghts_rolling(self, pair: str, value: float) -> float:
         """A rolling-friction value of this campaign's convention in LIGGGHTS' convention."""
-        from ..materials import edem_to_liggghts_rolling
-        a, _, b = pair.partition("-")
-        if self.rolling_friction_convention == "edem":
-            return edem_to_liggghts_rolling(value, particle_particle=(a == b))
-        return value
+        from ..materials import rolling_in
+        return rolling_in(pair, value, self.rolling_friction_convention, "liggghts")

@@ -24,7 +24,7 @@ from ..execution.build import build_run, pair_values
 from ..execution.store import write_json, write_text
 from ..execution.profile import MACHINE_FIELDS
 from ..manifest import campaign_sha256
-from ..materials import liggghts_to_edem_rolling, rayleigh_time, youngs_modulus
+from ..materials import rayleigh_time, rolling_in, youngs_modulus
 from ..numbers import fmt, fmt_interval, unit_of
 
 PROPERTIES = ("restitution", "static_friction", "rolling_friction", "cohesion")
@@ -202,9 +202,8 @@ def _timestep(result) -> dict | None:
 def _rolling_entry(v: dict, source: str, p: dict | None, convention: str) -> dict:
     """Rolling friction under both conventions' keys: value_liggghts and value_edem (and
     interval_95_liggghts, interval_95_edem where calibrated), by the source pair's geometry
-    (`materials.liggghts_to_edem_rolling`: particle-particle halves, particle-wall keeps)."""
-    a, _, b = source.partition("-")
-    to_edem = lambda x: liggghts_to_edem_rolling(float(x), particle_particle=(a == b))  # noqa: E731
+    (`materials.rolling_in`: particle-particle halves, particle-wall keeps)."""
+    to_edem = lambda x: rolling_in(source, x, "liggghts", "edem")  # noqa: E731
     v["value_edem"] = to_edem(v["value_liggghts"])
     if p is not None:
         iv = p.get("interval_95")
@@ -458,7 +457,7 @@ def edem_rows(card: dict) -> list[dict]:
         rows.append({"kind": "interaction", "material": a, "other": b,
                      "restitution": e["restitution"]["value_liggghts"],
                      "static_friction": e["static_friction"]["value_liggghts"],
-                     "rolling_friction_edem": rf.get("value_edem", liggghts_to_edem_rolling(rf["value_liggghts"], a == b)),
+                     "rolling_friction_edem": rf.get("value_edem", rolling_in(f"{a}-{b}", rf["value_liggghts"], "liggghts", "edem")),
                      "rolling_friction_liggghts": rf["value_liggghts"], "note": note})
     return rows
 

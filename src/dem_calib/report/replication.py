@@ -23,7 +23,7 @@ from ..source import CampaignError
 from ..doe.coding import to_coded
 from ..execution.store import read_json
 from ..manifest import problems
-from ..materials import edem_to_liggghts_rolling
+from ..materials import rolling_in
 from ..study import (ANOVA_COLUMNS, FitSource, NoSource, ParameterSource, PublishedAnova, Row, SimulatedSource, Study,
                      VerificationSource, load_study, printed_number, table_path)
 from ..numbers import fmt, missing
@@ -101,8 +101,7 @@ class Value:
 
 def _to_convention(pair: str, value_liggghts: float, convention: str) -> float:
     """A LIGGGHTS-convention rolling friction in `convention` (EDEM halves particle-particle)."""
-    a, _, b = pair.partition("-")
-    return value_liggghts if convention == "liggghts" else value_liggghts / edem_to_liggghts_rolling(1.0, a == b)
+    return rolling_in(pair, value_liggghts, "liggghts", convention)
 
 
 def _first(outputs: dict[str, Output], names: list[str], has) -> Output | None:

@@ -12,7 +12,7 @@ from pydantic import Field
 from ..analysis.identification import family, surrogate_noise
 from ..analysis.response_surface import ResponseSurface
 from ..benchtests import bench_test, response_unit
-from ..materials import liggghts_to_edem_rolling
+from ..materials import rolling_in
 from ..numbers import fmt_difference
 from ..measurements import calibration_targets, case_label, case_of, family_measurement, measurement_cases
 from ..space import on_bound
@@ -65,10 +65,9 @@ def rolling_conventions(campaign, name: str, entry: dict) -> dict:
     `value` and `interval_95` stay in the campaign's convention. Other entries as given."""
     if not name.endswith("rolling_friction"):
         return entry
-    pair = name.rpartition(".")[0]
-    a, _, b = pair.partition("-")
-    lig = lambda v: campaign.to_liggghts_rolling(pair, float(v))                          # noqa: E731
-    edem = lambda v: liggghts_to_edem_rolling(lig(v), particle_particle=(a == b))         # noqa: E731
+    pair, given = name.rpartition(".")[0], campaign.rolling_friction_convention
+    lig = lambda v: rolling_in(pair, v, given, "liggghts")                                # noqa: E731
+    edem = lambda v: rolling_in(pair, v, given, "edem")                                   # noqa: E731
     iv = entry.get("interval_95")
     return entry | {"value_liggghts": lig(entry["value"]), "value_edem": edem(entry["value"]),
                     "interval_95_liggghts": [lig(v) for v in iv] if iv else None,
@@ -80,10 +79,9 @@ def fixed_values(campaign) -> dict[str, dict[str, float]]:
     under both conventions' keys (rolling_friction_liggghts, rolling_friction_edem)."""
     out = {}
     for pair, values in campaign.pair_values().items():
-        a, _, b = pair.partition("-")
         rolling = values.pop("rolling_friction")
         out[pair] = values | {"rolling_friction_liggghts": rolling,
-                              "rolling_friction_edem": liggghts_to_edem_rolling(rolling, particle_particle=(a == b))}
+                              "rolling_friction_edem": rolling_in(pair, rolling, "liggghts", "edem")}
     return out
 
 

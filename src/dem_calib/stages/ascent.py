@@ -40,8 +40,8 @@ class SteepestAscentStage(StageConfig):
     solves: ClassVar[bool] = True
     needs: ClassVar[tuple[str, ...]] = ("plackett_burman",)
     needs_adjacent: ClassVar[bool] = True
-    example: ClassVar[dict] = {"steps": 3}
     needs_why: ClassVar[str] = "its first-order model gives the path"
+    example: ClassVar[dict] = {"steps": 3}
     steps: int = Field(default=5, ge=2, le=20)
     base_step: float = Field(default=0.5, gt=0, le=2, description="coded units per step of the largest factor")
     replicates: int = Field(default=1, ge=1)

@@ -13,9 +13,10 @@
 #   0.20-0.45, where LIGGGHTS heaps reach the measured angle.
 # - The calibrated reading is the fixed-base cone angle atan(H / R98) (ISO 4324 style) of a
 #   heap that fills its 60 mm plate, quieter than the sector slope fit on this small heap
-#   (1.9 degrees seed to seed). Its own spread varies over the factor space: 5 seeds at one
-#   point spread 0.4 degrees, but one demo run's centre points read 43.1 / 44.8 / 45.1 and its
-#   verification seeds 40.7-45.5 (sd 1.5): its Box-Behnken surface was not significant
+#   (at the declared values, 12 seeds: sd 1.2 degrees against 2.9, bench/noise.py). Its own
+#   spread varies over the factor space: 5 seeds at one point spread 0.4 degrees, but one
+#   demo run's centre points read 43.1 / 44.8 / 45.1 and its verification seeds 40.7-45.5
+#   (sd 1.5): its Box-Behnken surface was not significant
 #   (model p 0.054, predicted R2 -0.37), and the answer rested on the verification runs
 #   (page 1 of report.pdf says which). Both readings are in runs.csv; soil-funnel.yaml
 #   calibrates the slope on a larger heap.

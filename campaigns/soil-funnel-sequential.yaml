@@ -14,8 +14,9 @@
 # - Ranges are widened from Table 4 (static 0.70-0.80, rolling 0.20-0.32) to 0.6-1.0 and
 #   0.20-0.45, where LIGGGHTS heaps reach the measured angle.
 # - The calibrated reading is the fixed-base cone angle atan(H / R98) (ISO 4324 style) of a
-#   heap that fills its 60 mm plate: its seed-to-seed spread is 0.4 degrees against 1.9 for
-#   the sector slope fit on this small heap, so 21 runs can calibrate it to 1 degree. Both
+#   heap that fills its 60 mm plate: at the declared values its seed-to-seed sd is 1.2
+#   degrees against 2.9 for the sector slope fit on this small heap (12 seeds,
+#   bench/noise.py; 0.4 at one other point), 2.5 times quieter at the same cost. Both
 #   readings are in runs.csv; soil-funnel.yaml calibrates the slope on a larger heap.
 name: soil-funnel-sequential
 description: Soil-soil contact by a sequential design on Gaussian-process surrogates, the demo heap

@@ -8,8 +8,9 @@ whose `kind` names it) registers itself; the schema's union of stage entries is 
 from the registry, as the bench tests' settings are, and the conformance suite
 (`dem_calib.testing.stage_checks`) checks every registered kind.
 
-Adding a stage kind: its module here (a StageConfig subclass and a Stage subclass whose
-`Config` it is) and its tests. Nothing else needs to know it.
+Adding a stage kind: its module here (a StageConfig subclass, a Stage subclass whose
+`Config` it is, and the StageResult it returns, which names its output files and draws its
+report pages) and its tests. Nothing else needs to know it.
 """
 
 from __future__ import annotations

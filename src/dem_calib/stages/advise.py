@@ -22,11 +22,12 @@ from pydantic import Field
 
 from ..analysis.discrimination import advise, family_points, rank
 from ..benchtests import REGISTRY, bench_test
-from ..measurements import case_label, case_of
 from ..execution.runner import Job, Runner
-from ..source import Strict
+from ..measurements import case_label, case_of
+from ..numbers import fmt, unit_of
 from ..report.layout import Sheet
 from ..report.pages import short
+from ..source import Strict
 from .base import CampaignResult, Stage, StageConfig, StageResult
 
 #: seed indices of the advisor's runs
@@ -211,13 +212,19 @@ def sentence(ranked: list, unidentified: list[str], library: dict[str, str] | No
     best = ranked[0]
     test = (library or {}).get(best.test)
     what = (f"{best.response} in {test}" if test else f"{best.test}.{best.response}") + \
-        (f" at {best.conditions}" if best.conditions else "")
-    narrowed = ", ".join(f"{n} from {best.width_before[n]:.3g} to {best.width_after[n]:.3g}" for n in best.pins)
+        (f" at {_conditions(best.conditions)}" if best.conditions else "")
+    narrowed = ", ".join(f"{n} from {fmt(best.width_before[n], unit_of(n), True)} to "
+                         f"{fmt(best.width_after[n], unit_of(n), True)}" for n in best.pins)
     if not best.pins:
         return (f"no candidate pins {', '.join(unidentified) or 'a parameter'}: the best, {what}, moves "
                 f"{best.z_span:.1f} times its seed noise along the family; measure at other conditions or another test")
     return (f"measure {what} next: along the family of equally fitting parameter sets it moves "
             f"{best.z_span:.1f} times its seed noise, and measured it would narrow the 95 % intervals of {narrowed}")
+
+
+def _conditions(conditions: dict) -> str:
+    """'plate_radius=0.045, n_particles=500': a candidate's conditions as settings."""
+    return ", ".join(f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}" for k, v in conditions.items())
 
 
 def advice_page(book, advice: dict) -> None:
@@ -230,12 +237,16 @@ def advice_page(book, advice: dict) -> None:
     sheet.para("Unidentified now: " + (", ".join(advice["unidentified"]) or "none") + ".")
     sheet.para("z_span: the reading's span along the family over its seed standard deviation; widths: the "
                "95 % interval now -> if the lab measured the reading.", size=7.5)
-    header = ["", "test", "conditions", "reading", "z_span"] + [f"{short(n).split(' ')[-1]} width" for n in names]
+    units = {n: unit_of(n) for n in names}
+    header = ["", "test", "conditions", "reading", "z_span"] + [
+        f"{short(n).split(' ')[-1]} width" + (f" ({units[n]})" if units[n] not in ("", "1") else "") for n in names]
     rows = [[str(c["rank"]), c["test"].removeprefix("advise_"),
-             ", ".join(f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}" for k, v in c["conditions"].items()),
+             _conditions(c["conditions"]),
              c["response"], f"{c['z_span']:.1f}"]
-            + [f"{c['width_before'][n]:.3g} -> {c['width_after'][n]:.3g}" for n in names] for c in cands[:40]]
-    sheet.table(header, rows, [0.04, 0.17, 0.19, 0.16, 0.06] + [0.12] * len(names), size=7,
+            + [f"{fmt(c['width_before'][n], units[n])} -> {fmt(c['width_after'][n], units[n])}" for n in names]
+            for c in cands[:40]]
+    sheet.table(header, rows, [0.04, 0.16, 0.15, 0.17, 0.06] + [min(0.14, 0.4 / max(1, len(names)))] * len(names),
+                size=7,
                 align=["right", "left", "left", "left", "right"] + ["right"] * len(names))
     if len(cands) > 40:
         sheet.para(f"... {len(cands) - 40} more in advise.json", size=7.5)

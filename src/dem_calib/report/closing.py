@@ -10,6 +10,7 @@ from ..analysis.discrimination import PROMISE_FACTOR
 from ..benchtests import response_unit
 from ..execution.launcher import TRANSIENT_FAILURES
 from ..numbers import fmt, fmt_difference, fmt_pm, unit_of
+from .pages import settings_text
 
 #: what a user can do about a failed run, by how its kind is retried
 WHAT_TO_DO = {True: "the next `dem-calib run` tries it again",
@@ -75,7 +76,7 @@ def advice_sentences(checks: list[dict]) -> list[str]:
         parts = [f"{n} {fmt(ch['width_before'][n], unit_of(n))} -> {fmt(ch['width_after'][n], unit_of(n))} "
                  f"predicted, {fmt(w, unit_of(n))} achieved ({word(ch['ratio'][n])})"
                  for n, w in ch["width_achieved"].items() if n in ch.get("width_before", {})]
-        where = " at " + ", ".join(f"{k}={v}" for k, v in ch["conditions"].items()) if ch.get("conditions") else ""
+        where = " at " + settings_text(ch["conditions"]) if ch.get("conditions") else ""
         out.append(f"The advised {ch['test']}.{ch['response']}{where} (rank {ch.get('rank')}), widths of the 95 % "
                    f"intervals: " + "; ".join(parts) + f" (within a factor {PROMISE_FACTOR:g} counts as predicted).")
     return out

@@ -26,7 +26,13 @@ def short(column: str) -> str:
 
 
 def conditions_text(cond: dict) -> str:
+    """'plate_radius 0.045, n_particles 1500': a case's conditions in a table cell."""
     return ", ".join(f"{k} {v:g}" if isinstance(v, (int, float)) else f"{k} {v}" for k, v in (cond or {}).items())
+
+
+def settings_text(cond: dict) -> str:
+    """'plate_radius=0.045, n_particles=500': conditions as the settings a user would write."""
+    return ", ".join(f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}" for k, v in (cond or {}).items())
 
 
 def frame_page(book: Book, title: str, frame) -> None:

@@ -26,7 +26,7 @@ from ..execution.runner import Job, Runner
 from ..measurements import case_label, case_of
 from ..numbers import fmt, unit_of
 from ..report.layout import Sheet
-from ..report.pages import short
+from ..report.pages import settings_text, short
 from ..source import Strict
 from .base import CampaignResult, Stage, StageConfig, StageResult
 
@@ -212,7 +212,7 @@ def sentence(ranked: list, unidentified: list[str], library: dict[str, str] | No
     best = ranked[0]
     test = (library or {}).get(best.test)
     what = (f"{best.response} in {test}" if test else f"{best.test}.{best.response}") + \
-        (f" at {_conditions(best.conditions)}" if best.conditions else "")
+        (f" at {settings_text(best.conditions)}" if best.conditions else "")
     narrowed = ", ".join(f"{n} from {fmt(best.width_before[n], unit_of(n), True)} to "
                          f"{fmt(best.width_after[n], unit_of(n), True)}" for n in best.pins)
     if not best.pins:
@@ -220,11 +220,6 @@ def sentence(ranked: list, unidentified: list[str], library: dict[str, str] | No
                 f"{best.z_span:.1f} times its seed noise along the family; measure at other conditions or another test")
     return (f"measure {what} next: along the family of equally fitting parameter sets it moves "
             f"{best.z_span:.1f} times its seed noise, and measured it would narrow the 95 % intervals of {narrowed}")
-
-
-def _conditions(conditions: dict) -> str:
-    """'plate_radius=0.045, n_particles=500': a candidate's conditions as settings."""
-    return ", ".join(f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}" for k, v in conditions.items())
 
 
 def advice_page(book, advice: dict) -> None:
@@ -241,7 +236,7 @@ def advice_page(book, advice: dict) -> None:
     header = ["", "test", "conditions", "reading", "z_span"] + [
         f"{short(n).split(' ')[-1]} width" + (f" ({units[n]})" if units[n] not in ("", "1") else "") for n in names]
     rows = [[str(c["rank"]), c["test"].removeprefix("advise_"),
-             _conditions(c["conditions"]),
+             settings_text(c["conditions"]),
              c["response"], f"{c['z_span']:.1f}"]
             + [f"{fmt(c['width_before'][n], units[n])} -> {fmt(c['width_after'][n], units[n])}" for n in names]
             for c in cands[:40]]

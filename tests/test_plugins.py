@@ -138,7 +138,7 @@ SUITE = '''
 import json, sys
 from pathlib import Path
 from fake_liggghts import FakeLauncher
-from dem_calib.testing import bench_test_checks, stage_checks
+from dem_calib.testing import bench_test_checks, check_bench_test, stage_checks
 failed = []
 for i, check in enumerate([*bench_test_checks("vane"), *stage_checks("centre", FakeLauncher())]):
     folder = Path(sys.argv[1]) / str(i)
@@ -147,7 +147,12 @@ for i, check in enumerate([*bench_test_checks("vane"), *stage_checks("centre", F
         check(folder)
     except AssertionError as exc:
         failed.append(str(check))
-print(json.dumps({"checks": i + 1, "failed": failed}))
+try:
+    check_bench_test("vane", Path(sys.argv[1]) / "whole")
+    whole = "passed"
+except AssertionError:
+    whole = "failed"
+print(json.dumps({"checks": i + 1, "failed": failed, "whole": whole}))
 '''
 
 
@@ -166,7 +171,7 @@ def _suite(tmp_path, site):
 def test_a_labs_bench_test_and_stage_pass_the_conformance_suites(tmp_path):
     _lab_package(tmp_path / "site")
     got = _suite(tmp_path, tmp_path / "site")
-    assert got["failed"] == [] and got["checks"] >= 20, got
+    assert got["failed"] == [] and got["checks"] >= 20 and got["whole"] == "passed", got
 
 
 def test_the_suite_fails_a_lab_parser_that_reads_a_run_that_never_ended(tmp_path):
@@ -179,6 +184,7 @@ def test_the_suite_fails_a_lab_parser_that_reads_a_run_that_never_ended(tmp_path
     got = _suite(tmp_path, site)
     assert "vane-malformed_output_fails[empty log]" in got["failed"], got
     assert all(f.startswith("vane-malformed_output_fails[") for f in got["failed"]), got
+    assert got["whole"] == "failed"                 # check_bench_test, all checks at once, raises
 
 
 def test_a_lab_package_that_reuses_a_shipped_name_is_refused(tmp_path):

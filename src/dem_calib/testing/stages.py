@@ -1,8 +1,8 @@
 """The stage conformance suite: every check a registered stage kind passes, derived from
 the registry alone (each kind's `needs` and `example`), callable from a lab's own tests.
 
-    @pytest.mark.parametrize("check", stage_checks("hold", launcher), ids=str)
-    def test_hold_conforms(check, tmp_path):
+    @pytest.mark.parametrize("check", stage_checks("centre", launcher), ids=str)
+    def test_centre_conforms(check, tmp_path):
         check(tmp_path)
 
 The checks put the kind at the end of the shortest stage list that gives it what it
@@ -21,9 +21,9 @@ from pathlib import Path
 import numpy as np
 
 from ..campaign.loading import load_campaign
+from ..campaign.schema import STAGE_KINDS, Stage as StageEntry
 from ..execution.local import LocalExecutor
 from ..progress import Progress
-from ..campaign.schema import STAGE_KINDS, Stage as StageEntry
 from ..space import FactorSpace
 from ..stages import REGISTRY, CampaignResult, stages_of
 from ..stages.base import StageResult

@@ -67,11 +67,14 @@ def main(argv: list[str]) -> None:
     campaign, test, runs = load_campaign(Path(argv[0])), argv[1], Path(argv[2])
     settings = campaign.tests[test]
     folders = sorted(p for p in runs.glob(f"{test}_*/runs/*") if (p / "final.dump").exists())
+    if len(folders) < 2:
+        sys.exit(f"{runs}: {len(folders)} finished {test} runs (<test>_<seed>/runs/<key>/final.dump); "
+                 "a seed spread needs 2 or more (bench/noise.py --keep)")
     rows = [readings(p, settings) for p in folders]
     print(header(f"bench/heap_readings.py: ways of reading the {test} heaps of {Path(argv[0]).name} "
                  f"({len(rows)} seeds, the same runs)"))
     print(f"{'reading':14s} {'mean deg':>9s} {'sd deg':>7s}  per seed")
-    for way in rows[0] if rows else []:
+    for way in rows[0]:
         values = [r[way] for r in rows]
         print(f"{way:14s} {statistics.mean(values):9.2f} {statistics.stdev(values):7.2f}  "
               + " ".join(f"{v:.2f}" for v in values))

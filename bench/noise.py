@@ -60,6 +60,8 @@ def main(argv: list[str]) -> None:
     args = ap.parse_args(argv)
     campaign = load_campaign(args.campaign)
     tests = args.tests or list(campaign.tests)
+    if unknown := [t for t in tests if t not in campaign.tests]:
+        ap.error(f"{args.campaign}: no test {', '.join(unknown)}; its tests: {', '.join(campaign.tests)}")
     print(header(f"bench/noise.py: seed noise per core-second of {args.campaign.name}'s readings "
                  f"({args.seeds} seeds at the declared contact values, 2 runs at a time)"))
     print(f"{'test':14s} {'reading':18s} {'unit':6s} {'n':>2s} {'mean':>10s} {'sd':>9s} {'core-s':>7s} "

@@ -21,8 +21,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from scipy.optimize import lsq_linear
-
+from ..analysis.correction import Check, correct
 from ..analysis.gaussian_process import fit_gaussian_process
 from ..analysis.response_surface import ResponseSurface, fit_response_surface
 from ..analysis.target import solve_targets
@@ -272,10 +271,9 @@ class Loop:
         runs plus every earlier run that lies in the space, and the parameters that fit
         all measurements jointly (least squares scaled by their noise) are solved on the
         surfaces. The solution is simulated with fresh seeds; while the misfit stays
-        significant, a Gauss-Newton step (the simulated residual over the slopes of the
-        surfaces refitted with the checks) is simulated in turn; a step that makes the
-        misfit worse is halved back. The checked point with the smallest misfit is the
-        result."""
+        significant, a corrective step (`analysis.correction.correct`, the verification's:
+        the slopes of the surfaces refitted with the checks) is simulated in turn. The
+        checked point with the smallest misfit is the result."""
         names = moving + ([] if cand.is_setting else [cand.key])
         ranges = [self.bounds[n] for n in moving] + ([] if cand.is_setting else [cand.bounds])
         space = FactorSpace(tuple(names), *(np.array(b, float) for b in zip(*ranges))) if names else None
@@ -300,8 +298,9 @@ class Loop:
                 x = np.asarray(sol.point, float)
                 out |= {"solved": dict(zip(names, map(float, space.actual(x)))), "predicted": sol.predicted}
         fitted = max(self.fitted, len(names))
-        history, x_best, chi2_best = [], x, np.inf
-        for i in range(self.stage.steps):
+        history, sigma_of = [], {}
+
+        def check(x, i: int) -> Check:
             values = dict(self.theta) | (dict(zip(names, map(float, space.actual(x)))) if names else {})
             (after,) = self.simulate([(100 + i, values, cand.settings, f"with {cand.label}")], CHECK_SEED_BASE + 1000 * i)
             r, sigma = self.residuals(after)
@@ -311,19 +310,17 @@ class Loop:
                             "misfit": test, "error": _errors(self.measurements, after, sigma)})
             self.progress.log(f"{self.name}: with {cand.label}, check {i + 1}: misfit chi2 = "
                               f"{test['statistic']:.1f} on {test['df']} df, p = {test['p']:.3g}")
-            if test["p"] >= self.stage.alpha or i == self.stage.steps - 1 or not names:
-                break
-            if test["statistic"] >= chi2_best:       # worse: back off toward the best point
-                x = x_best + 0.5 * (x - x_best)
-                continue
-            x_best, chi2_best = x, test["statistic"]
-            surfaces = self.fit_surfaces(cand, space)
-            rows = [j for j in surfaces if ok[j]]
-            if not rows:
-                break
-            slopes = np.array([surfaces[j].gradient(x) / sigma[j] for j in rows])
-            x = x + lsq_linear(slopes, (r / sigma)[rows], bounds=(-1 - x, 1 - x)).x
-        chosen = min(history, key=lambda h: h["misfit"]["statistic"])
+            sigma_of[i] = sigma
+            return Check(test["statistic"], np.where(ok, -r / sigma, np.nan), test["p"] >= self.stage.alpha or not names)
+
+        def slopes(x) -> np.ndarray:
+            """Slopes of the surfaces refitted with every check, over the latest check's noise."""
+            surfaces, sigma = self.fit_surfaces(cand, space), sigma_of[max(sigma_of)]
+            return np.array([surfaces[j].gradient(x) / sigma[j] if j in surfaces else np.full(len(names), np.nan)
+                             for j in range(len(self.measurements))])
+
+        *_, best = correct(x, check, slopes, self.stage.steps, log=lambda said: self.progress.log(f"{self.name}: {said}"))
+        chosen = history[best]
         coded = to_coded(np.array([[chosen["parameters"][n] for n in names]]), space.lows, space.highs)[0] if names else []
         bounds = [{"finding": "on_bound", "parameter": n, "bound": b, "value": chosen["parameters"][n]}
                   for n, c in zip(names, coded) if (b := on_bound(float(c)))]

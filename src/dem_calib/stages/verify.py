@@ -9,6 +9,7 @@ import numpy as np
 import pandas as pd
 from pydantic import Field
 
+from ..analysis.correction import Check, correct
 from ..analysis.identification import family, surrogate_noise
 from ..analysis.response_surface import ResponseSurface
 from ..benchtests import bench_test, response_unit
@@ -92,21 +93,28 @@ def declared_value(campaign, name: str) -> float:
     return float(campaign.interactions[pair].values()[prop])
 
 
-def uninformed(campaign, result: CampaignResult, stage, steps: int = 11) -> dict[str, str]:
-    """Calibrated factors that no measured target answers to at the solution: moved over
-    its whole range (the others at the solution), the factor changes no target's surface
-    by its tolerance (`target_tolerance`). The verification holds each at its declared
+def uninformed(campaign, result: CampaignResult, stage) -> dict[str, str]:
+    """Calibrated factors that no measured target answers to at the solution
+    (`uninformed_at` on the latest surfaces). The verification holds each at its declared
     value, so the calibration does not report the middle of a range as calibrated:
     {name: why}."""
     targets = [m for m in calibration_targets(campaign) if surface_of(result, m) is not None]
     if result.solution is None or not targets:
         return {}
-    space, point = result.space, np.asarray(result.solution.point, dtype=float)
+    return uninformed_at(campaign, targets, [surface_of(result, m) for m in targets], result.space,
+                         np.asarray(result.solution.point, dtype=float), stage)
+
+
+def uninformed_at(campaign, targets: list, surfaces: list, space, point: np.ndarray, stage,
+                  steps: int = 11) -> dict[str, str]:
+    """Factors that no target's surface answers to at a coded point: moved over its whole
+    range (the others at the point), the factor changes no target's surface by its
+    tolerance (`target_tolerance`): {name: why}."""
     out = {}
     for i, n in enumerate(space.names):
         grid = np.repeat(point[None, :], steps, axis=0)
         grid[:, i] = np.linspace(-1.0, 1.0, steps)
-        effects = {target_label(m): float(np.ptp(surface_of(result, m).predict(grid))) for m in targets}
+        effects = {target_label(m): float(np.ptp(s.predict(grid))) for m, s in zip(targets, surfaces)}
         if all(effects[target_label(m)] < target_tolerance(m, stage) for m in targets):
             out[n] = "over its range " + ", ".join(_moves(label, e, target_tolerance(m, stage), m, campaign)
                                                    for m, (label, e) in zip(targets, effects.items()))
@@ -207,9 +215,9 @@ def with_family(cal: dict, fam, campaign, held: dict[str, str] | None = None) ->
 def verify(runner, result: CampaignResult, name: str, stage,
            held: dict[str, str] | None = None) -> tuple[pd.DataFrame, dict]:
     """Simulate the solution with seed replicates; while a target's mean misses its
-    measurement by more than its tolerance, take up to `stage.refine` corrective steps (a
-    Gauss-Newton step on the simulator, the surfaces giving the slopes), each verified with
-    fresh seeds. The `held` factors (`uninformed`) stay at their declared values. The
+    measurement by more than its tolerance, take up to `stage.refine` corrective steps
+    (`analysis.correction.correct`, the loop's too: a Gauss-Newton step on the simulator,
+    the surfaces giving the slopes), each verified with fresh seeds. The `held` factors (`uninformed`) stay at their declared values. The
     attempt nearest the measurements is the calibration: (every run of the stage,
     calibration.json)."""
     held = held or {}
@@ -228,7 +236,7 @@ def verify(runner, result: CampaignResult, name: str, stage,
         point = pd.DataFrame([{f"{n}_coded": float(c) for n, c in zip(space.names, coded)} | {"point": attempt}])
         return runner.run(name, replicated(point, stage.replicates), seeds, space, cases=cases)
 
-    for attempt in range(stage.refine + 1):
+    def check(coded, attempt: int) -> Check:
         runs = run_at(coded, attempt)
         frames.append(runs)
         means = np.array([target_runs(runs, name, m)[f"resp_{m.response}"].mean() for m in targets])
@@ -237,21 +245,15 @@ def verify(runner, result: CampaignResult, name: str, stage,
                         "simulated_mean": {target_label(m): float(v) for m, v in zip(targets, means)},
                         "error": {target_label(m): float(e) for m, e in zip(targets, errors)},
                         "misfit": float(np.sum((errors / scales) ** 2))})
-        if not np.all(np.isfinite(errors)) or np.all(np.abs(errors) <= tolerances) or attempt == stage.refine:
-            break
-        jacobian = np.array([s.gradient(coded) for s in surfaces]) / scales[:, None] * free[None, :]
-        if not np.any(jacobian):
-            break
-        step = np.clip(coded - np.linalg.lstsq(jacobian, errors / scales, rcond=None)[0], -1.0, 1.0)
-        if np.allclose(step, coded, atol=1e-3):     # the misses are the targets' compromise
-            progress.log(f"{name}: no corrective step moves the point (the targets conflict on the surfaces)")
-            break
-        coded = step
-        progress.log(f"{name}: " + ", ".join(f"{target_label(m)} {v:.4g} misses {m.value} by {e:+.3g}"
-                                             for m, v, e in zip(targets, means, errors))
-                     + f"; corrective step {attempt + 1} to coded {np.round(coded, 3).tolist()}")
-    # seed noise can make a corrective step worse: the attempt nearest the measurements wins
-    best = min(history, key=lambda h: h["misfit"] if np.isfinite(h["misfit"]) else np.inf)
+        done = not np.all(np.isfinite(errors)) or bool(np.all(np.abs(errors) <= tolerances))
+        if not done and attempt < stage.refine:
+            progress.log(f"{name}: " + ", ".join(f"{target_label(m)} {v:.4g} misses {m.value} by {e:+.3g}"
+                                                 for m, v, e in zip(targets, means, errors)))
+        return Check(history[-1]["misfit"], errors / scales, done)
+
+    *_, chosen = correct(coded, check, lambda x: np.array([s.gradient(x) for s in surfaces]) / scales[:, None],
+                         stage.refine + 1, free, lambda said: progress.log(f"{name}: {said}"))
+    best = history[chosen]          # the attempt nearest the measurements
     checked = checked_cases(campaign)
     if checked:             # checked measurements of cases no target has: once, at the chosen attempt
         frames.append(run_at(best["coded"], best["attempt"], checked))

@@ -163,6 +163,10 @@ def test_sequential_stage_verifies_in_fewer_runs_and_verify_reuses_its_replicate
     history = result.latest(SequentialResult).history
     assert history.action.iloc[0] == "start" and "replicate" in set(history.action)
     assert history["stop"].iloc[-1].startswith("verified")
+    # "stopped shrinking" is judged on batches that explore: replicates at one point cannot
+    # narrow the intervals, so a verified point is followed by at least one batch that does
+    first_verified = int(history.verified.astype(bool).idxmax())
+    assert "explore" in set(history.action.iloc[first_verified + 1:])
     assert cal["rule"] == "most_probable"
     # restitution does not act on the fake's angle: not identified by the measurement
     assert not cal["parameters"]["soil-soil.restitution"]["identified"]

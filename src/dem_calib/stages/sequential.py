@@ -17,7 +17,10 @@ from the same runs) and a small Latin hypercube. Then, batch by batch:
 3. otherwise the batch goes where the plausibility-weighted surrogate variance is
    largest (runs where the family is and the surrogates are unsure);
 4. stop when the candidate is verified and the 95 % intervals stopped shrinking, or at
-   the budget.
+   the budget. Shrinking is judged across the batches that explore (the start, then each
+   batch placed by the surrogates): replicates at one point cannot narrow the intervals,
+   so a batch of them leaves the verdict as it was, and a verified point is followed by
+   at least one batch that explores.
 
 Every decision depends only on finished runs and fixed seeds, so a killed stage resumes
 by replaying them from the store and proposes the same next points.
@@ -48,7 +51,7 @@ from ..report.pages import short
 from ..report.sequence_plot import sequence_plot
 from .base import CampaignResult, DesignResult, Stage, StageConfig
 from .common import fit_stage, solve, target_label, target_scale, target_tolerance
-from .verify import VERIFY_SEED_BASE
+from .verify import VERIFY_SEED_BASE, held_point, uninformed_at
 
 #: seed indices of the stage's exploring runs
 SEQUENTIAL_SEED_BASE = 60_000
@@ -133,9 +136,11 @@ class Sequential(Stage):
 
     def initial_design(self, space, warm_points: int = 0) -> np.ndarray:
         k = len(space.names)
-        # 2k runs (at least the surrogate's MIN_RUNS with the store's), never under 2
-        n = self.config.initial if self.config.initial is not None else max(max(2 * k, MIN_RUNS) - warm_points, 2)
-        return latin_hypercube(k, n, self.config.seed)
+        # 2k points (at least the surrogate's MIN_RUNS), the store's counted: none new when it
+        # has them all, else never under 2
+        n = self.config.initial if self.config.initial is not None else max(2 * k, MIN_RUNS) - warm_points
+        n = n if n <= 0 or n >= 2 else 2
+        return latin_hypercube(k, n, self.config.seed) if n > 0 else np.zeros((0, k))
 
     def preview(self, space):
         coded = self.initial_design(space)
@@ -225,11 +230,14 @@ class _Sequence:
         if len(self.warm):
             self.progress.log(f"{self.name}: starting from {len(self.warm)} finished runs in the store")
         warm_points = len(self.warm.drop_duplicates(self.cols)) if len(self.warm) else 0
-        self.explore(self.stage.initial_design(self.space, warm_points))
-        self.record("start", "Latin hypercube" + (f" after {len(self.warm)} runs from the store" if len(self.warm) else ""))
+        start = self.stage.initial_design(self.space, warm_points)
+        if len(start):
+            self.explore(start)
+        self.record("start", (f"{len(start)}-point Latin hypercube" if len(start) else "no new runs")
+                    + (f" after {len(self.warm)} runs from the store" if len(self.warm) else ""))
         k = len(self.space.names)
         cand = seq.candidates(k, self.cfg.seed)
-        chosen, abandoned, widths, stop = None, [], None, None
+        chosen, abandoned, widths, shrinking, stop = None, [], None, True, None
         while stop is None:
             data = self.data()
             surrogates = self.surrogates(data)
@@ -254,11 +262,12 @@ class _Sequence:
                 for bad in abandoned:
                     p[np.all(np.isclose(points, bad, atol=1e-9), axis=1)] = -1.0
                 chosen = points[int(np.argmax(p))]
+            chosen = self.hold(surrogates, chosen)
             p_chosen = self._p(surrogates, chosen)
             n, means = self.at(chosen)
-            new_widths = hi - lo
-            shrinking = widths is None or bool(np.any(new_widths < (1 - self.cfg.shrink) * widths))
-            widths = new_widths
+            if self.history[-1]["action"] != "replicate":   # replicates at one point cannot narrow them
+                shrinking = widths is None or bool(np.any(hi - lo < (1 - self.cfg.shrink) * widths))
+                widths = hi - lo
             self.history[-1] |= self._state(surrogates, chosen, p_chosen, lo, hi)
             if self.verified(chosen) and not shrinking:
                 stop = "verified, and the intervals stopped shrinking"
@@ -286,6 +295,14 @@ class _Sequence:
         self.history[-1]["stop"] = stop
         return self.result(surrogates if len(surrogates) == len(self.labels) else {}, chosen)
 
+    def hold(self, surrogates, coded) -> np.ndarray:
+        """The point with each factor no measurement answers to there at its declared value,
+        as the verify stage holds it (`uninformed_at`), so that the replicates made here
+        are the runs it verifies."""
+        held = uninformed_at(self.campaign, self.targets, [surrogates[label] for label in self.labels],
+                             self.space, np.asarray(coded, float), self.cfg)
+        return held_point(self.campaign, self.space, np.asarray(coded, float), held)
+
     def _p(self, surrogates, coded) -> np.ndarray | float:
         x = np.atleast_2d(coded)
         p = seq.verification_probability(surrogates, self.tolerance, self.measured, x, self.cfg.replicates)
@@ -293,7 +310,7 @@ class _Sequence:
 
     def _point_id(self, coded) -> int:
         runs = self.runs
-        same = runs[np.all(np.isclose(runs[self.cols].to_numpy(), coded, atol=1e-9), axis=1)]
+        same = runs[np.all(np.isclose(runs[self.cols].to_numpy(), coded, atol=1e-9), axis=1)] if len(runs) else runs
         if len(same):
             return int(same.point.iloc[0])
         self.proposed += 1

@@ -15,17 +15,26 @@ virtual environment under the output folder, made on first use; the product's is
 touched. Its answer is verified as the campaigns verify theirs (the same replicates and
 tolerance, by `dem-calib simulate`), and those runs count too.
 
-Every route's result is kept in OUT/<campaign>-<route>-s<seed set>/bench.json, so the
-benchmark resumes where it stopped and a table can be printed from what has finished.
+`--shifts` moves a one-measurement campaign's measured value (the demo's heap angle, in
+its units) to calibrate against a target the campaign was not written for. The `warm`
+route is the sequential campaign's second calibration: another batch of the same material
+(the measured value moved by `--warm-shift`), run in the output folder of the sequential
+route's first (same seed set and shift); it counts the runs the second one adds.
+
+Every route's result is kept in OUT/<campaign><shift>-<route>-s<seed set>/bench.json, so
+the benchmark resumes where it stopped and a table can be printed from what has finished.
 
 Usage: python bench/run_count.py [--campaigns demo four] [--routes box_behnken sequential
-grainlearning] [--seed-sets 0 1 2] [--out out/bench-run-count] [--table-only]
+grainlearning warm] [--seed-sets 0 1 2] [--shifts 0 -2 1.5] [--warm-shift -1]
+[--out out/bench-run-count] [--table-only]
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import re
+import shutil
 import subprocess
 import sys
 import time
@@ -44,7 +53,7 @@ from dem_calib.stages.common import target_tolerance  # noqa: E402
 ROOT = Path(__file__).parents[1]
 CAMPAIGNS = {"demo": ("soil-funnel-demo.yaml", "soil-funnel-sequential.yaml"),
              "four": ("soil-identify-four.yaml", "soil-identify-four-sequential.yaml")}
-ROUTES = ("box_behnken", "sequential", "grainlearning")
+ROUTES = ("box_behnken", "sequential", "grainlearning", "warm")
 GRAINLEARNING = "grainlearning==2.0.5"
 #: GrainLearning's runs take seed indices from here (apart from every stage's)
 GL_SEED_BASE = 700_000
@@ -64,11 +73,29 @@ def with_seed_set(text: str, seed_set: int) -> str:
     return text.replace("engine: {", f"engine: {{seed_set: {seed_set}, ", 1)
 
 
-def campaign_route(folder: Path, source: Path, seed_set: int) -> dict:
-    """`dem-calib run` of the campaign (with this seed set) into `folder`: runs, time, answer."""
+MEASURED = re.compile(r"(^  - \{test: [\w-]+, response: \w+, value: )([-+0-9.eE]+)", re.M)
+
+
+def shifted(text: str, shift: float) -> str:
+    """A one-measurement campaign's text with its measured value moved by `shift`."""
+    if not shift:
+        return text
+    if len(MEASURED.findall(text)) != 1:
+        raise ValueError("--shifts needs a campaign with one measurement")
+    return MEASURED.sub(lambda m: f"{m.group(1)}{float(m.group(2)) + shift:g}", text)
+
+
+def campaign_route(folder: Path, text: str, warm_from: Path | None = None) -> dict:
+    """`dem-calib run` of the campaign text into `folder` (into a copy of `warm_from`'s
+    output folder when given, counting only the runs it adds): runs, time, answer."""
     folder.mkdir(parents=True, exist_ok=True)
     path = folder / "campaign.yaml"
-    path.write_text(with_seed_set(source.read_text(), seed_set))
+    path.write_text(text)
+    before = 0
+    if warm_from is not None:
+        shutil.rmtree(folder / "out", ignore_errors=True)
+        shutil.copytree(warm_from, folder / "out")
+        before = sum(1 for d in (folder / "out" / "runs").iterdir() if not d.name.startswith("."))
     start = time.monotonic()
     done = subprocess.run([str(DEM_CALIB), "run", str(path), "--out", str(folder / "out")],
                           capture_output=True, text=True)
@@ -76,8 +103,8 @@ def campaign_route(folder: Path, source: Path, seed_set: int) -> dict:
     (folder / "run.log").write_text(done.stderr)
     runs = pd.read_csv(folder / "out" / "runs.csv")
     cal = json.loads((folder / "out" / "calibration.json").read_text())
-    made = [d for d in (folder / "out" / "runs").iterdir() if not d.name.startswith(".")]   # retries included
-    return {"runs": len(made), "runs_to_verified": runs_to_verified(folder / "out", len(made)),
+    made = sum(1 for d in (folder / "out" / "runs").iterdir() if not d.name.startswith(".")) - before  # retries too
+    return {"runs": made, "runs_to_verified": runs_to_verified(folder / "out", made),
             "failed": int((runs.drop_duplicates("key").status != "done").sum()),
             "wall_s": wall, "verified": bool(cal["met"]),
             "parameters": {n: p["value"] for n, p in cal["parameters"].items()},
@@ -88,7 +115,8 @@ def campaign_route(folder: Path, source: Path, seed_set: int) -> dict:
 
 def runs_to_verified(out: Path, runs: int) -> int:
     """Runs made when a sequential stage first had its point verified (it may go on while
-    the intervals shrink); a fixed design's are all its runs."""
+    the intervals shrink; a warm start's runs from the store are not counted); a fixed
+    design's are all its runs."""
     for path in out.glob("sequence_*.csv"):
         history = pd.read_csv(path)
         done = history[history.verified.astype(bool)]
@@ -169,16 +197,27 @@ def kept(folder: Path) -> dict | None:
     return result
 
 
-def measure(name: str, route: str, seed_set: int, out: Path) -> dict:
-    folder = out / f"{name}-{route}-s{seed_set}"
+def folder_of(out: Path, name: str, route: str, seed_set: int, shift: float) -> Path:
+    return out / f"{name}{f'{shift:+g}' if shift else ''}-{route}-s{seed_set}"
+
+
+def measure(name: str, route: str, seed_set: int, out: Path, shift: float = 0.0, warm_shift: float = -1.0) -> dict:
+    folder = folder_of(out, name, route, seed_set, shift)
     if (result := kept(folder)) is not None:
         return result
-    kept_path = folder / "bench.json"
     bb, seq = (ROOT / "campaigns" / f for f in CAMPAIGNS[name])
-    result = (grainlearning_route(folder, bb, seed_set, out) if route == "grainlearning"
-              else campaign_route(folder, seq if route == "sequential" else bb, seed_set))
-    result |= {"campaign": name, "route": route, "seed_set": seed_set}
-    kept_path.write_text(json.dumps(result, indent=2))
+    source = seq if route in ("sequential", "warm") else bb
+    text = with_seed_set(shifted(source.read_text(), shift), seed_set)
+    if route == "grainlearning":
+        result = grainlearning_route(folder, bb, seed_set, out)
+    elif route == "warm":               # the first calibration first, then the second in its folder
+        measure(name, "sequential", seed_set, out, shift)
+        first = folder_of(out, name, "sequential", seed_set, shift) / "out"
+        result = campaign_route(folder, shifted(text, warm_shift), warm_from=first) | {"warm_shift": warm_shift}
+    else:
+        result = campaign_route(folder, text)
+    result |= {"campaign": name + (f"{shift:+g}" if shift else ""), "route": route, "seed_set": seed_set}
+    (folder / "bench.json").write_text(json.dumps(result, indent=2))
     return result
 
 
@@ -211,21 +250,26 @@ def main() -> None:
     parser.add_argument("--campaigns", nargs="+", default=list(CAMPAIGNS), choices=list(CAMPAIGNS))
     parser.add_argument("--routes", nargs="+", default=list(ROUTES), choices=ROUTES)
     parser.add_argument("--seed-sets", nargs="+", type=int, default=[0, 1, 2])
+    parser.add_argument("--shifts", nargs="+", type=float, default=[0.0],
+                        help="move the one measured value by these amounts (its units)")
+    parser.add_argument("--warm-shift", type=float, default=-1.0,
+                        help="the warm route's second batch: its measured value moved by this")
     parser.add_argument("--out", type=Path, default=ROOT / "out" / "bench-run-count")
     parser.add_argument("--table-only", action="store_true", help="print what has finished, run nothing")
     a = parser.parse_args()
     a.out.mkdir(parents=True, exist_ok=True)
     results = []
     for name in a.campaigns:
-        for route in a.routes:
-            for s in a.seed_sets:
-                if a.table_only:
-                    results += [r for r in [kept(a.out / f"{name}-{route}-s{s}")] if r is not None]
-                    continue
-                r = measure(name, route, s, a.out)
-                print(f"{name} {route} seed set {s}: {r['runs']} runs, {r['wall_s'] / 60:.1f} min, "
-                      f"verified {r['verified']}", file=sys.stderr, flush=True)
-                results.append(r)
+        for shift in a.shifts:
+            for route in a.routes:
+                for s in a.seed_sets:
+                    if a.table_only:
+                        results += [r for r in [kept(folder_of(a.out, name, route, s, shift))] if r is not None]
+                        continue
+                    r = measure(name, route, s, a.out, shift, a.warm_shift)
+                    print(f"{r['campaign']} {route} seed set {s}: {r['runs']} runs, {r['wall_s'] / 60:.1f} min, "
+                          f"verified {r['verified']}", file=sys.stderr, flush=True)
+                    results.append(r)
     print(header("run_count.py: LIGGGHTS runs to a verified calibration"))
     if results:
         print(table(results).to_markdown(index=False) if _has_tabulate() else table(results).to_string(index=False))

@@ -261,8 +261,13 @@ class _Sequence:
                 p = self._p(surrogates, points)
                 for bad in abandoned:
                     p[np.all(np.isclose(points, bad, atol=1e-9), axis=1)] = -1.0
-                chosen = points[int(np.argmax(p))]
-            chosen = self.hold(surrogates, chosen)
+                chosen = self.hold(surrogates, points[int(np.argmax(p))])
+            elif self.verified(chosen) and not np.allclose(held := self.hold(surrogates, chosen), chosen):
+                # the verify stage would hold a factor there that no measurement answers to now:
+                # verify the point it would run instead
+                self.progress.log(f"{self.name}: the verified point has a factor no measurement answers to; "
+                                  "verifying it at the factor's declared value")
+                chosen = held
             p_chosen = self._p(surrogates, chosen)
             n, means = self.at(chosen)
             if self.history[-1]["action"] != "replicate":   # replicates at one point cannot narrow them
@@ -296,9 +301,11 @@ class _Sequence:
         return self.result(surrogates if len(surrogates) == len(self.labels) else {}, chosen)
 
     def hold(self, surrogates, coded) -> np.ndarray:
-        """The point with each factor no measurement answers to there at its declared value,
-        as the verify stage holds it (`uninformed_at`), so that the replicates made here
-        are the runs it verifies."""
+        """A newly chosen point with each factor no measurement answers to there at its
+        declared value, as the verify stage holds it (`uninformed_at`), so that the
+        replicates made here are the runs it verifies. A point kept while its verification
+        runs go on is not moved: a factor's effect seen through seed noise can cross its
+        tolerance from one batch to the next, and moving the point would waste its runs."""
         held = uninformed_at(self.campaign, self.targets, [surrogates[label] for label in self.labels],
                              self.space, np.asarray(coded, float), self.cfg)
         return held_point(self.campaign, self.space, np.asarray(coded, float), held)

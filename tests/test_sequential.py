@@ -233,6 +233,24 @@ def test_a_sequence_starts_from_matching_runs_already_in_the_store(whole, tmp_pa
     assert len(warm_runs(runner, space, "1-sequential", measurement_cases(calibration_targets(other)))) == 0
 
 
+def test_a_second_batch_calibrated_in_the_first_ones_folder_starts_from_its_runs(whole, tmp_path):
+    """The same campaign with another measured value (another batch of the same soil) in
+    the first calibration's folder: its stage does not replay the first one's (empty) warm
+    start as a resume; it takes every stored run, runs no new Latin hypercube and verifies
+    the new value in a handful of runs."""
+    _, folder, result, made = whole
+    shutil.copytree(folder / "out", tmp_path / "out")
+    calls = []
+    again = _run(_campaign(tmp_path, base=CAMPAIGN.replace("value: 38.0", "value: 37.0")), tmp_path / "out", calls)
+    assert again.stages[0].warm_start == len(made)
+    assert again.latest(SequentialResult).history.why.iloc[0].startswith("no new runs")
+    cal = again.calibration
+    mu = cal["parameters"]["soil-soil.static_friction"]["value"]
+    mur = cal["parameters"]["soil-soil.rolling_friction"]["value"]
+    assert abs(fake_angle(mu, mur) - 37.0) < 1.0 and cal["verification"][0]["met"]
+    assert len(calls) <= 3 + 2                  # the new point's replicates and one batch that explores
+
+
 def test_seed_index_inverts_prime_seed():
     """Warm start finds a stored run's seed index from its seed: the inverse must be exact
     for every index and refuse a seed no index gives."""

@@ -83,8 +83,9 @@ class SequentialResult(DesignResult):
         for _, h in history.iterrows():
             sheet.para(f"batch {h['batch']}: {h['action']}, {h['runs']} runs so far: {h['why']}", size=7.5,
                        bullet="-")
-            said = ", ".join(f"{label.rpartition('.')[2]} {fmt_pm(h[f'{label}.mean'], h[f'{label}.sd'])}"
-                             for label, *_ in targets if f"{label}.mean" in h and not missing(h[f"{label}.mean"]))
+            said = ", ".join(f"{label.rpartition('.')[2]} {fmt_pm(h[f'{label}.mean'], h[f'{label}.sd'], unit, True)}"
+                             for label, _, _, _, unit in targets
+                             if f"{label}.mean" in h and not missing(h[f"{label}.mean"]))
             if said:
                 sheet.para(f"then at the candidate: {said} (surrogate sd), probability to verify "
                            f"{h['p_verify']:.2f}{', verified' if h['verified'] else ''}; 95 %: " + "; ".join(
@@ -399,11 +400,15 @@ def warm_runs(runner, space, name: str, cases) -> pd.DataFrame:
     deck, rebuilt from its parameter values and seed for one of `cases`, has the same key
     (so the test, settings, materials, fixed pairs and held parameters all match) and
     whose active values lie inside the box. Taken once, at the stage's first start; the
-    keys are kept in `<name>_warm_start.json` (with the campaign's name) for a resume."""
+    keys are kept in `<name>_warm_start.json` (with the campaign's name and its
+    measurements) for a resume. Another campaign, or the same one with other measured
+    values (a second batch of the material calibrated in the first one's folder), starts
+    afresh from every run in the store."""
     path = runner.out / f"{name}_warm_start.json"
     kept = read_json(path)
-    if kept and kept.get("campaign") != runner.campaign.name:    # another campaign's start
-        kept = None
+    measured = [m.model_dump(mode="json") for m in runner.campaign.measurements]
+    if kept and (kept.get("campaign"), kept.get("measurements", measured)) != (runner.campaign.name, measured):
+        kept = None                                              # another calibration's start
     store = RunStore(runner.out)
     keys = kept["keys"] if kept else None
     rows = []
@@ -412,7 +417,7 @@ def warm_runs(runner, space, name: str, cases) -> pd.DataFrame:
         if row is not None:
             rows.append(row)
     if kept is None:
-        write_json(path, {"campaign": runner.campaign.name, "keys": [r["key"] for r in rows]})
+        write_json(path, {"campaign": runner.campaign.name, "measurements": measured, "keys": [r["key"] for r in rows]})
     return pd.DataFrame(rows)
 
 

@@ -267,8 +267,7 @@ def _parameter_table(sheet: Sheet, c, cal: dict, edem: bool) -> None:
     for n, p in cal["parameters"].items():
         pair, _, prop = n.rpartition(".")
         unit = unit_of(n)
-        value = p.get("declared", p["value"]) if n in declared else p["value"]
-        row = [pair, prop.replace("_", " "), "-" if unit == "1" else unit, fmt(value, unit)]
+        row = [pair, prop.replace("_", " "), "-" if unit == "1" else unit, fmt(p["value"], unit)]
         if edem:
             row.append(fmt(p.get("value_liggghts"), unit) if "value_liggghts" in p else "same")
         row += [fmt_interval(p.get("interval_95"), unit), fmt_interval(factors.get(n), unit), status(p)]
@@ -276,9 +275,11 @@ def _parameter_table(sheet: Sheet, c, cal: dict, edem: bool) -> None:
     widths = [0.1, 0.13, 0.05, 0.07] + ([0.09] if edem else []) + [0.14, 0.13, 0.27]
     sheet.table(header, rows, widths, align=["left", "left", "left"] + ["right"] * (len(header) - 4) + ["left"])
     for n, p in declared.items():
-        why = p.get("not_informed_why")
-        sheet.para(f"{n} keeps its declared value, {fmt(p.get('declared', p['value']), unit_of(n), True)}, as no "
-                   "measured reading answers to it" + (f": {why}" if why else "") + ".", size=7.5)
+        why, unit = p.get("not_informed_why"), unit_of(n)
+        at = (f"keeps its declared value, {fmt(p['value'], unit, True)}" if np.isclose(p["value"], p["declared"])
+              else f"stays at {fmt(p['value'], unit, True)}, where the verified point has it (declared "
+                   f"{fmt(p['declared'], unit, True)})")
+        sheet.para(f"{n} {at}, as no measured reading answers to it" + (f": {why}" if why else "") + ".", size=7.5)
     diagnostics = (cal.get("family") or {}).get("diagnostics") or {}
     noise, error = diagnostics.get("noise_std") or {}, diagnostics.get("model_std") or {}
     if noise or error:

@@ -59,6 +59,7 @@ class DesignResult(StageResult):
     surfaces: dict = field(default_factory=dict)   # (stage, case, response) -> ResponseSurface or GP
     solution: object = None                        # TargetSolution, None if no surface was fitted
     polynomials: dict = field(default_factory=dict)   # where a GP is the surrogate: its polynomial, for the ANOVA
+    point_verified: bool = False                   # its solution was simulated and met every target already
 
     def files(self):
         """anova_<name>.csv of each polynomial, surrogate_<name>.json (kernel and noise) of

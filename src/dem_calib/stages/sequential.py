@@ -51,7 +51,7 @@ from ..report.pages import short
 from ..report.sequence_plot import sequence_plot
 from .base import CampaignResult, DesignResult, Stage, StageConfig
 from .common import fit_stage, solve, target_label, target_scale, target_tolerance
-from .verify import VERIFY_SEED_BASE, held_point, uninformed_at
+from .verify import VERIFY_SEED_BASE
 
 #: seed indices of the stage's exploring runs
 SEQUENTIAL_SEED_BASE = 60_000
@@ -262,13 +262,7 @@ class _Sequence:
                 p = self._p(surrogates, points)
                 for bad in abandoned:
                     p[np.all(np.isclose(points, bad, atol=1e-9), axis=1)] = -1.0
-                chosen = self.hold(surrogates, points[int(np.argmax(p))])
-            elif self.verified(chosen) and not np.allclose(held := self.hold(surrogates, chosen), chosen):
-                # the verify stage would hold a factor there that no measurement answers to now:
-                # verify the point it would run instead
-                self.progress.log(f"{self.name}: the verified point has a factor no measurement answers to; "
-                                  "verifying it at the factor's declared value")
-                chosen = held
+                chosen = points[int(np.argmax(p))]
             p_chosen = self._p(surrogates, chosen)
             n, means = self.at(chosen)
             if self.history[-1]["action"] != "replicate":   # replicates at one point cannot narrow them
@@ -300,16 +294,6 @@ class _Sequence:
         self.progress.log(f"{self.name}: stopped after {self.used()} runs: {stop}")
         self.history[-1]["stop"] = stop
         return self.result(surrogates if len(surrogates) == len(self.labels) else {}, chosen)
-
-    def hold(self, surrogates, coded) -> np.ndarray:
-        """A newly chosen point with each factor no measurement answers to there at its
-        declared value, as the verify stage holds it (`uninformed_at`), so that the
-        replicates made here are the runs it verifies. A point kept while its verification
-        runs go on is not moved: a factor's effect seen through seed noise can cross its
-        tolerance from one batch to the next, and moving the point would waste its runs."""
-        held = uninformed_at(self.campaign, self.targets, [surrogates[label] for label in self.labels],
-                             self.space, np.asarray(coded, float), self.cfg)
-        return held_point(self.campaign, self.space, np.asarray(coded, float), held)
 
     def _p(self, surrogates, coded) -> np.ndarray | float:
         x = np.atleast_2d(coded)
@@ -351,8 +335,9 @@ class _Sequence:
         data = self.data()
         polynomials = _anova_polynomials(data.assign(stage=self.name), self.campaign, self.name, self.space) \
             if len(data) else {}
-        return SequentialResult(self.name, self.runs, self.space, surfaces, solution,
-                                history=pd.DataFrame(self.history), warm_start=len(self.warm), polynomials=polynomials)
+        return SequentialResult(self.name, self.runs, self.space, surfaces, solution, polynomials=polynomials,
+                                point_verified=chosen is not None and self.verified(chosen),
+                                history=pd.DataFrame(self.history), warm_start=len(self.warm))
 
 
 def _anova_polynomials(data: pd.DataFrame, campaign, name: str, space) -> dict:

@@ -52,9 +52,13 @@ class Verify(Stage):
 
     def run(self, runner, before: CampaignResult) -> VerifyResult:
         held = uninformed(runner.campaign, before, self.config)
+        # a point the stage before already verified by simulation is kept as it is: its
+        # uninformed factors are reported as such, not moved (its runs are the verification)
+        kept = bool(before.stages) and getattr(before.stages[-1], "point_verified", False)
         for n, why in held.items():
-            runner.progress.log(f"{self.name}: {n} is not informed by the measurements ({why})")
-        runs, calibration_json = verify(runner, before, self.name, self.config, held)
+            runner.progress.log(f"{self.name}: {n} is not informed by the measurements ({why})"
+                                + ("; kept where the verified point has it" if kept else ""))
+        runs, calibration_json = verify(runner, before, self.name, self.config, held, move_held=not kept)
         fam = identify(runner.campaign, before, runner.progress, self.name, runs, held)
         return VerifyResult(self.name, runs, before.space_now,
                             with_family(calibration_json, fam, runner.campaign, held), fam)
@@ -176,7 +180,7 @@ def identify(campaign, result: CampaignResult, progress, name: str, runs: pd.Dat
         return None
     held = held or {}
     progress.log(f"{name}: 95 % intervals " + "; ".join(
-        f"{n} declared {declared_value(campaign, n):.3g} (not informed)" if n in held else
+        f"{n} not informed (declared {declared_value(campaign, n):.3g})" if n in held else
         f"{n} {lo:.3g}..{hi:.3g}" + ("" if fam.identified[n] else " (NOT identified)")
         + (f" (cut by its {fam.cut_by_bound[n]} bound)" if fam.cut_by_bound.get(n) else "")
         for n, (lo, hi) in fam.interval_95.items()))
@@ -213,11 +217,12 @@ def with_family(cal: dict, fam, campaign, held: dict[str, str] | None = None) ->
 
 
 def verify(runner, result: CampaignResult, name: str, stage,
-           held: dict[str, str] | None = None) -> tuple[pd.DataFrame, dict]:
+           held: dict[str, str] | None = None, move_held: bool = True) -> tuple[pd.DataFrame, dict]:
     """Simulate the solution with seed replicates; while a target's mean misses its
     measurement by more than its tolerance, take up to `stage.refine` corrective steps
     (`analysis.correction.correct`, the loop's too: a Gauss-Newton step on the simulator,
-    the surfaces giving the slopes), each verified with fresh seeds. The `held` factors (`uninformed`) stay at their declared values. The
+    the surfaces giving the slopes), each verified with fresh seeds. The `held` factors
+    (`uninformed`) take no step; with `move_held` they start at their declared values. The
     attempt nearest the measurements is the calibration: (every run of the stage,
     calibration.json)."""
     held = held or {}
@@ -226,7 +231,8 @@ def verify(runner, result: CampaignResult, name: str, stage,
     surfaces, space = [surface_of(result, m) for m in targets], result.space
     scales = np.array([target_scale(m) for m in targets])
     tolerances = np.array([target_tolerance(m, stage) for m in targets])
-    coded = held_point(campaign, space, np.asarray(result.solution.point, dtype=float), held)
+    coded = np.asarray(result.solution.point, dtype=float)
+    coded = held_point(campaign, space, coded, held) if move_held else coded
     free = np.array([n not in held for n in space.names])
     frames, history = [], []
 

@@ -334,19 +334,37 @@ replication:
       where the slope meets the floor (a sheet stops at 20 mm, a rigid flake at 25).
 
 validation:
-  - quantity: film-picking torque on the elastic teeth, simulated
+  - quantity: film-picking torque on one elastic tooth about its root, simulated
     section: "3.3"
     unit: N m
     study: 5.5
     printed: 5-6
+    source: {kind: simulated, output: picking, response: tooth_torque_root_mean}
+    note: >-
+      The study's "torque magnitude of the elastic teeth during the film picking process"
+      (Figure 11, a time series on a tooth) comes from an EDEM-RecurDyn coupling with 2 mm
+      soil grains; an elastic tooth bends about its root, so dem-calib compares it with one
+      tooth's torque about the root of its bar, averaged while the tooth's tip is in the
+      soil at full depth. From a 1:5 Froude-scaled model (lengths x k, speeds x sqrt(k)),
+      reported at full size (model torque x k^-4), with 4 mm grains that are not scaled, so
+      its soil is coarse beside the teeth (bench/film_picking.md). The study does not give
+      the bin, the soil's depth and state, or how many teeth are in the soil.
+  - quantity: film-picking torque on one tooth about the wheel axle, simulated
+    section: "3.3"
+    unit: N m
+    study: null
+    source: {kind: simulated, output: picking, response: tooth_torque_axis_mean}
+    note: >-
+      The same tooth's torque about the axle: the arm is the wheel radius, not the tooth's
+      length. Not printed by the study; beside the root's to show what the arm does.
+  - quantity: film-picking torque on the whole wheel about its axle, simulated
+    section: "3.3"
+    unit: N m
+    study: null
     source: {kind: simulated, output: picking, response: torque_mean}
     note: >-
-      The study's torque comes from an EDEM-RecurDyn coupling with 2 mm soil grains; it does
-      not give the bin, the soil's depth and state, how many teeth are in the soil, or
-      whether 5-6 N m is per tooth or for the wheel. dem-calib's is the whole wheel's torque
-      about its axle from a 1:5 Froude-scaled model (lengths x k, speeds x sqrt(k)), reported
-      at full size (model torque x k^-4), with 4 mm grains that are not scaled, so its soil
-      is coarse beside the teeth (bench/film_picking.md).
+      Every tooth in the soil together (two rows of six teeth), about the axle: the drive
+      torque, not the quantity of Figure 11. Not printed by the study.
   - quantity: pick rate, simulated
     section: "3.4"
     study: 0.90

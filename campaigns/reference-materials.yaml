@@ -1,5 +1,5 @@
 # The reference study's materials and every contact it measured (Fang et al. 2025,
-# Sections 2.3-2.4 and 3.1-3.2), with the six bench tests declared, so that each can be
+# Sections 2.3-2.4 and 3.1-3.2), with the seven bench tests declared, so that each can be
 # tried on its own:
 #   dem-calib simulate campaigns/reference-materials.yaml --test slip --out out/slip
 #   dem-calib simulate campaigns/reference-materials.yaml --test peel \
@@ -12,7 +12,7 @@
 # The measurements are the study's raw lab readings, for `dem-calib simulate` comparisons;
 # no stage runs here.
 name: reference-materials
-description: The study's soil, residual film and 65Mn steel, every measured contact, all six bench tests
+description: The study's soil, residual film and 65Mn steel, every measured contact, all seven bench tests
 rolling_friction_convention: edem
 materials:
   soil: {density: 1610, poisson: 0.36, shear_modulus: 1.0e6, radius: 0.001}      # Section 2.3 (0.5-1 mm grains: 1 mm radius)
@@ -33,6 +33,7 @@ tests:
   collision: {template: collision, material: soil, wall: steel, drop_height: 0.200, plate_length: 0.170,
               plate_angle_deg: 45}
   peel: {template: peel, material: soil, wall: film}
+  picking: {template: film_picking, material: soil, wall: steel, film: film}   # 3.3-3.4, the default 1:5 pass
 measurements:
   - {test: funnel, response: angle_of_repose, value: 43.6, n: 20}       # 2.3: 5 heaps x 4 directions
   - {test: lift, response: angle_of_repose, value: 43.0, n: 10}         # 3.1

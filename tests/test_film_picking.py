@@ -1,6 +1,7 @@
 """Film-picking deck and parser without LIGGGHTS: Froude scaling, the wheel mesh, the
 torque about the moving axle and the film pieces' heights."""
 
+import json
 import math
 
 import numpy as np
@@ -58,8 +59,14 @@ def test_deck_renders_three_types_and_moves_the_wheel(campaign):
     assert "coefficientFriction peratomtypepair 3 0.74 0.5 0.55 0.5 0.5 0.45 0.55 0.45 0.52" in deck
     # EDEM rolling values: same-material pairs doubled (soil-soil, film-film)
     assert "coefficientRollingFriction peratomtypepair 3 0.44 0.31 0.46 0.31 0.31 0.4 0.46 0.4 0.8" in deck
-    assert "move/mesh mesh wheel linear/variable" in deck and "axis 0.0 -1 0.0" in deck
-    v = _vertices(spec.files["wheel.stl"])
+    # a mesh per tooth (teeth x rows), each moved, each one's force and torque sampled
+    n = campaign.tests["picking"].teeth * campaign.tests["picking"].tooth_rows
+    assert sorted(spec.files) == sorted(["in.deck"] + [f"tooth{i}.stl" for i in range(n)])
+    assert deck.count("move/mesh mesh tooth") == 2 * n and deck.count("axis 0.0 -1 0.0") == n
+    assert f"mesh n_meshes {n} meshes tooth0" in deck
+    sampled = deck.split("fix favg all ave/time")[1].splitlines()[0]
+    assert sampled.count("f_tooth") == 6 * n + 3
+    v = np.concatenate([_vertices(spec.files[f"tooth{i}.stl"]) for i in range(n)])
     box = [float(x) for x in deck.split("region          domain block")[1].split()[:6]]
     assert v[:, 0].min() > box[0] and v[:, 2].max() < box[5]
 
@@ -77,8 +84,32 @@ def test_torque_about_the_axle_from_the_reference_point():
     force = np.array([[-2.0, 0.0, 0.0]])
     for point in (axle, np.array([[0.0, 0.0, 0.0]])):
         torque = np.cross(tip - point, force)
-        samples = np.hstack([[[0.0]], force, torque, point])
-        assert film_picking.axle_torque(samples, axle, kinematics.UP_CUT)[0] == pytest.approx(0.1)
+        assert film_picking.torque_about(force, torque, point, axle, kinematics.UP_CUT)[0] == pytest.approx(0.1)
+
+
+def test_a_tooth_root_and_tip_turn_with_the_wheel_and_its_root_torque_takes_the_shorter_arm():
+    """Tooth 0 of 4 starts 45 degrees from straight down (about +y); an up-cut wheel turns
+    it back, so after pi/4 it points straight down. A force on its tip against the turn
+    acts about the root with the tooth's length as arm and about the axle with the radius."""
+    s = film_picking.Settings(template="film_picking", material="soil", teeth=4, tooth_rows=1, scale=1.0,
+                              radius=0.30, tooth_length=0.10)
+    assert film_picking.tooth_direction(s, 0, 0.0) == pytest.approx([-math.sqrt(0.5), 0.0, -math.sqrt(0.5)])
+    assert film_picking.tooth_direction(s, 0, math.pi / 4) == pytest.approx([0.0, 0.0, -1.0])
+    omega = film_picking.model(s)["omega"]
+    t = np.array([1.0, 1.0 + math.pi / 4 / omega])           # start, then tooth 0 straight down
+    axle = np.array([[0.5, 0.0, 0.4], [0.6, 0.0, 0.4]])
+    point = np.zeros((2, 3))                                  # the stress module's point, anywhere
+    force = np.zeros((2, 4, 3))
+    force[1, 0] = [-2.0, 0.0, 0.0]                            # on tooth 0's tip, against an up-cut turn
+    tip = axle[1] + [0.0, 0.0, -0.30]
+    torque = np.zeros((2, 4, 3))
+    torque[1, 0] = np.cross(tip - point[1], force[1, 0])
+    root, axis, in_soil = film_picking.tooth_torques(s, t, np.concatenate([force, torque], axis=2), point, axle,
+                                                    1.0, surface=0.2)
+    assert root[1, 0] == pytest.approx(2.0 * 0.10) and axis[1, 0] == pytest.approx(2.0 * 0.30)
+    assert root[1, 1:] == pytest.approx(0.0)
+    # tooth 0's tip (z 0.1) is below the surface at 0.2; tooth 2 points up; 1 and 3 at 45 degrees
+    assert in_soil[1].tolist() == [True, False, False, False]
 
 
 def test_axle_path_dives_then_runs_level():
@@ -115,7 +146,9 @@ def _pass_dir(run_dir, s, surface_drop=0.0, torque=0.01):
     t = np.arange(start, start + (end_x - hub0[0]) / v0 + 0.1, 0.01)
     axle = film_picking.axle_path(t, start, dive_end, hub0, v0, s.entry_slope * v0)
     sense = kinematics.ROTATIONS[s.rotation]
-    rows = [f"{i} {a:.6g} 0 0 0 0 {sense * torque} 0 {p[0]:.6g} {p[1]:.6g} {p[2]:.6g}" for i, (a, p) in enumerate(zip(t, axle))]
+    n = s.teeth * s.tooth_rows                                # the torque shared by every tooth
+    tooth = f" 0 0 0 0 {sense * torque / n:.6g} 0" * n
+    rows = [f"{i} {a:.6g}{tooth} {p[0]:.6g} {p[1]:.6g} {p[2]:.6g}" for i, (a, p) in enumerate(zip(t, axle))]
     (run_dir / "force.txt").write_text("# Time-averaged data\n# TimeStep v_t ...\n" + "\n".join(rows) + "\n")
     surface = m["bin_depth"] - surface_drop
     xs, ys = np.arange(r, m["bin_length"] - r, 2 * r), np.arange(-m["bin_width"] / 2 + r, m["bin_width"] / 2, 2 * r)
@@ -144,7 +177,11 @@ def test_parser_reads_a_synthetic_pass(tmp_path, campaign):
     r = bench_test("film_picking").read(_pass_dir(tmp_path, s), s)
     assert r["pick_rate"] == 0.5 and r["exposed_rate"] == 0.5 and r["film_pieces"] == 8
     assert r["penetration_model"] == pytest.approx(film_picking.model(s)["penetration"], abs=1e-6)
-    assert r["torque_mean"] == pytest.approx(0.01 / s.scale ** 4)
+    assert r["torque_mean"] == pytest.approx(0.01 / s.scale ** 4, rel=1e-5)
+    # a tooth's share, and a pure torque (no force) is the same about its root as about the axle
+    n = s.teeth * s.tooth_rows
+    for key in ("tooth_torque_axis_mean", "tooth_torque_root_mean", "tooth_torque_root_peak"):
+        assert r[key] == pytest.approx(0.01 / n / s.scale ** 4, rel=1e-4)
 
 
 def test_teeth_skimming_the_soil_are_an_invalid_reading(tmp_path, campaign):
@@ -167,3 +204,21 @@ def test_film_heights_leave_out_a_snapshot_cut_mid_line(tmp_path):
     (tmp_path / "film.dump").write_text(snap + rows + "\n" + snap + rows.replace("0.02", "0.25")[:-2])
     highest, last = film_picking.film_heights(tmp_path, 2)
     assert highest == pytest.approx([0.02, 0.02]) and last == pytest.approx([0.02, 0.02])
+
+
+def test_the_replication_report_draws_each_tooth_through_a_pass(tmp_path, campaign):
+    """A `simulate` folder of the picking test gets the Figure 11 page: one line per tooth
+    of the first row about its root, and the wheel's total about the axle."""
+    from dem_calib.report.replication import Output, torque_figures
+    s = campaign.tests["picking"]
+    run_dir = tmp_path / "sim" / "runs" / "abc"
+    run_dir.mkdir(parents=True)
+    _pass_dir(run_dir, s)
+    (run_dir / "spec.json").write_text(json.dumps({"template": "film_picking", "settings": s.model_dump(mode="json")}))
+    (tmp_path / "sim" / "result.json").write_text(json.dumps({"test": "picking", "key": "abc", "status": "done",
+                                                              "seed": 0, "responses": {}}))
+    (fig,) = torque_figures({"picking": Output("picking", (tmp_path / "sim",))})
+    top, bottom = fig.axes
+    assert len(top.lines) == s.teeth + 1                      # the teeth and the zero line
+    assert [t.get_text() for t in bottom.get_legend().get_texts()] == ["wheel (all teeth)"]
+    assert "Figure 11" in top.get_title()

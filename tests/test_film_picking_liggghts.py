@@ -5,10 +5,12 @@ torque than teeth that stay above it; `dem-calib simulate` runs the test from a 
 import json
 import shutil
 
+import numpy as np
 import pytest
 from click.testing import CliRunner
 
 from campaign_text import write_campaign
+from dem_calib.benchtests import film_picking
 from dem_calib.cli import main
 from dem_calib.campaign.loading import load_campaign
 from dem_calib.execution.build import build_run
@@ -64,7 +66,8 @@ def passes(tmp_path_factory):
     for name, spec in specs.items():
         rec = records[spec.key]
         assert rec["state"] == "done", (name, rec)
-        out[name] = rec["responses"]
+        out[name] = rec["responses"] | {"run_dir": tmp / "out" / "runs" / spec.key}
+    out["settings"] = campaign.tests["picking"].model_copy(update={"penetration": DEPTHS["deep"]})
     return out
 
 
@@ -94,3 +97,20 @@ def test_simulate_runs_the_film_picking_test(tmp_path):
     written = json.loads((out / "result.json").read_text())
     assert written["status"] == "done", written
     assert set(written["responses"]) >= {"torque_mean", "torque_peak", "pick_rate", "exposed_rate"}
+
+
+def test_a_tooth_takes_load_while_its_tip_is_in_the_soil_and_less_about_its_root(passes):
+    """Each tooth's own mesh: its torque about the axle is large while its tip (where the
+    wheel's turn puts it) is below the settled surface and small while it is above, so the
+    tooth geometry follows the deck's rotation; about its root, with the shorter arm, the
+    torque is smaller but still resists the turn."""
+    deep = passes["deep"]
+    series = film_picking.torque_series(deep["run_dir"], passes["settings"])
+    assert series.root.shape[1] == 6
+    in_soil = np.abs(series.axis[series.engaged]).mean()
+    out_of_soil = np.abs(series.axis[~series.in_soil & series.working[:, None]]).mean()
+    assert in_soil > 10.0 * out_of_soil, (in_soil, out_of_soil)
+    assert 0.0 < deep["tooth_torque_root_mean"] < deep["tooth_torque_axis_mean"], deep
+    assert deep["tooth_torque_root_peak"] > deep["tooth_torque_root_mean"]
+    # the teeth add up to the wheel
+    assert series.wheel == pytest.approx(series.axis.sum(axis=1), rel=1e-6, abs=1e-9)

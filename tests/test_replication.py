@@ -60,7 +60,8 @@ def outputs(tmp_path):
          "soil-soil.rolling_friction": {"value": 0.5, "convention": "liggghts", "value_liggghts": 0.5}},
         {"soil-steel": {"restitution": 0.4, "static_friction": 0.49, "rolling_friction": 0.17, "cohesion": 0.0}},
         [_check("funnel", "height_angle", 43.6, [40.0, 42.0, 41.0])])
-    picks = [_result(tmp_path / f"pick{i}", "picking", "done", torque_mean=t, pick_rate=r)
+    picks = [_result(tmp_path / f"pick{i}", "picking", "done", torque_mean=t, tooth_torque_root_mean=t / 20,
+                     pick_rate=r)
              for i, (t, r) in enumerate([(120.0, 1.0), (130.0, 0.875)])]
     failed = _result(tmp_path / "pick-failed", "picking", "failed", torque_mean=1e6, pick_rate=0.0)
     return [soil, *picks, failed]
@@ -98,9 +99,15 @@ def test_verified_angles_and_errors(table):
 
 
 def test_simulated_responses_pool_the_finished_runs_of_one_test(table):
-    torque = table.loc["film-picking torque on the elastic teeth, simulated"]
-    assert torque.dem_calib == pytest.approx(125.0) and "mean of 2 run(s)" in torque.source
+    # the study's 5-6 N m on a tooth beside one tooth's torque about its root; the wheel's apart
+    torque = table.loc["film-picking torque on one elastic tooth about its root, simulated"]
+    assert torque.dem_calib == pytest.approx(6.25) and "mean of 2 run(s)" in torque.source
     assert torque.printed == "5-6" and torque.study == 5.5
+    # the mean's 95 % interval of 2 runs (6.0, 6.5): t(0.975, 1) = 12.71 times sd / sqrt(2)
+    half = 12.706 * 0.35355 / 2 ** 0.5
+    assert f"95 % interval {6.25 - half:.3g} to {6.25 + half:.3g}" in torque.source
+    wheel = table.loc["film-picking torque on the whole wheel about its axle, simulated"]
+    assert wheel.dem_calib == pytest.approx(125.0) and math.isnan(wheel.study)
     assert table.loc["pick rate, experiment"].difference == pytest.approx(0.9375 - 0.92)
 
 

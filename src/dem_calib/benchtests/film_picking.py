@@ -14,14 +14,19 @@ multisphere`, with the mass of `flake.thickness` of film; the default is 150 tim
 film's mass, which a timestep of this size cannot carry) settle in a box bin of the wall
 material with the pieces `burial_top`..`burial_bottom` below the surface, over the part of
 the bin the wheel crosses at full depth. The wheel (`tooth_rows` rows of `teeth` square
-bars, one mesh with the stress module) then turns at `rpm` (up-cut as the study's Eq. 1 or
-down-cut) while moving forward at `forward_speed`; it enters the soil on a ramp of
-`entry_slope` (vertical / forward) until its tips are `penetration` deep, and stops at the
-far end. Responses (full-size equivalents unless said):
+bars, each its own mesh with the stress module) then turns at `rpm` (up-cut as the
+study's Eq. 1 or down-cut) while moving forward at `forward_speed`; it enters the soil on
+a ramp of `entry_slope` (vertical / forward) until its tips are `penetration` deep, and
+stops at the far end. Responses (full-size equivalents unless said):
 
 - `torque_mean`, `torque_peak` (N m): the torque the soil and film put on the wheel about
   its axle against its turning, averaged over the full-depth part of the pass and its
   largest `sample_time` average; the model's torque times k^-4 (Froude: forces k^3, arms k);
+- `tooth_torque_root_mean`, `tooth_torque_root_peak` (N m): one tooth's torque about its
+  root (the bar's inner end, where an elastic tooth bends) against the turning, over the
+  samples at full depth where its tip is below the settled surface, mean of every tooth's
+  and the largest; `tooth_torque_axis_mean`, `tooth_torque_axis_peak` the same about the
+  axle (the study's 5-6 N m is "the torque of the elastic teeth": the root's);
 - `pick_rate`: the fraction of the film pieces whose centre rose `lift_height` above the
   settled soil surface during the pass (lifted out of the soil, as the suction takes it);
 - `exposed_rate`: the fraction whose centre ends above that surface, after `rest_time`;
@@ -36,6 +41,7 @@ penetration is `kinematics.design(...).required_penetration_m` for `burial_botto
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal
 
@@ -145,20 +151,31 @@ def _square_bar(r_in: float, r_out: float, width: float, y: float) -> np.ndarray
     return np.array([[v[a], v[b], v[c]] for a, b, c, d in quads] + [[v[a], v[c], v[d]] for a, b, c, d in quads])
 
 
-def wheel_mesh(s: Settings, hub: tuple[float, float]) -> np.ndarray:
-    """The teeth (model m) of a wheel with its hub at (x, z) = `hub`: `tooth_rows` rows
-    across the bin, `teeth` per row, tooth k at 2 pi (k + 1/2) / z from the bottom."""
+def tooth_angle(s: Settings, k: int) -> float:
+    """Tooth k's angle (rad) from straight down, about +y, when the pass starts."""
+    return 2.0 * math.pi * (k + 0.5) / s.teeth
+
+
+def tooth_meshes(s: Settings, hub: tuple[float, float]) -> list[np.ndarray]:
+    """Every tooth's mesh (model m) of a wheel with its hub at (x, z) = `hub`: `teeth` per
+    row at `tooth_angle`, `tooth_rows` rows across the bin; tooth k of row j is item
+    k * tooth_rows + j."""
     m = model(s)
     lane = m["bin_width"] / s.tooth_rows
     bars = []
     for k in range(s.teeth):
-        a = 2.0 * math.pi * (k + 0.5) / s.teeth
+        a = tooth_angle(s, k)
         turn = np.array([[math.cos(a), 0.0, math.sin(a)], [0.0, 1.0, 0.0], [-math.sin(a), 0.0, math.cos(a)]])
         for row in range(s.tooth_rows):
             y = -m["bin_width"] / 2.0 + (row + 0.5) * lane
             bar = _square_bar(m["radius"] - m["tooth_length"], m["radius"], m["tooth_width"], y)
-            bars.append(bar @ turn.T)
-    return np.concatenate(bars) + np.array([hub[0], 0.0, hub[1]])
+            bars.append(bar @ turn.T + np.array([hub[0], 0.0, hub[1]]))
+    return bars
+
+
+def wheel_mesh(s: Settings, hub: tuple[float, float]) -> np.ndarray:
+    """All the teeth (model m) as one set of triangles."""
+    return np.concatenate(tooth_meshes(s, hub))
 
 
 def flake_radius(s: Settings) -> float:
@@ -192,12 +209,19 @@ def travel(s: Settings) -> tuple[tuple[float, float], float, float]:
     return hub0, full_depth_x, m["bin_length"] - 2.0 * radius - 2.0 * r
 
 
-def axle_torque(samples: np.ndarray, axle: np.ndarray, sense: int) -> np.ndarray:
-    """The torque (N m) the grains put on the wheel about its axle against its turning:
-    T_axle = T_P + (P - axle) x F, along minus the turning axis (0, -sense, 0)."""
-    _, force, torque, point = samples[:, 0], samples[:, 1:4], samples[:, 4:7], samples[:, 7:10]
-    about_axle = torque + np.cross(point - axle, force)
-    return sense * about_axle[:, 1]
+def torque_about(force: np.ndarray, torque: np.ndarray, point: np.ndarray, centre: np.ndarray,
+                 sense: int) -> np.ndarray:
+    """The torque (N m) of a force F with torque T_P about P, about a line through `centre`
+    along the axle, against the wheel's turning: (T_P + (P - centre) x F) . (0, -sense, 0)
+    taken with the sign that makes resisting the turn positive."""
+    return sense * (torque + np.cross(point - centre, force))[..., 1]
+
+
+def tooth_direction(s: Settings, k: int, turned: np.ndarray) -> np.ndarray:
+    """Unit vectors from the axle along tooth k after the wheel turned `turned` rad (in
+    its sense of turning): the deck turns it about (0, -sense, 0)."""
+    phi = tooth_angle(s, k) - kinematics.ROTATIONS[s.rotation] * np.asarray(turned)
+    return np.stack([-np.sin(phi), np.zeros_like(phi), -np.cos(phi)], axis=-1)
 
 
 def axle_path(t: np.ndarray, start: float, dive_end: float, hub0, v0: float, plunge: float) -> np.ndarray:
@@ -206,6 +230,69 @@ def axle_path(t: np.ndarray, start: float, dive_end: float, hub0, v0: float, plu
     moving = np.clip(t - start, 0.0, None)
     diving = np.clip(np.minimum(t, dive_end) - start, 0.0, None)
     return np.stack([hub0[0] + v0 * moving, np.zeros_like(t), hub0[1] - plunge * diving], axis=1)
+
+
+@dataclass(frozen=True)
+class TorqueSeries:
+    """A pass's torque samples (model N m, against the turning) at times `t` (s): the
+    wheel's about its axle, and every tooth's (columns as in `tooth_meshes`) about its root
+    (where an elastic tooth bends) and about the axle; whether each tooth's tip was below
+    the settled `surface` (m), which samples are at full depth (`working`), and the tips'
+    mean depth below the surface there (m)."""
+    t: np.ndarray
+    wheel: np.ndarray
+    root: np.ndarray
+    axis: np.ndarray
+    in_soil: np.ndarray
+    working: np.ndarray
+    surface: float
+    tip_depth: float
+
+    @property
+    def engaged(self) -> np.ndarray:
+        """Samples x teeth: at full depth with the tooth's tip in the soil."""
+        return self.in_soil & self.working[:, None]
+
+
+def tooth_torques(s: Settings, t: np.ndarray, per_tooth: np.ndarray, point: np.ndarray, axle: np.ndarray,
+                  start: float, surface: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Each tooth's torque about its root and about the axle from its force and torque
+    about P (`per_tooth`: samples x teeth x (F xyz, T xyz)), and whether its tip is below
+    `surface`: the root and tip follow the wheel's turn, omega (t - start), from
+    `tooth_angle` -> (root, axis, in_soil), samples x teeth."""
+    m = model(s)
+    turned = m["omega"] * np.clip(t - start, 0.0, None)
+    k = np.arange(s.teeth * s.tooth_rows) // s.tooth_rows          # the tooth's place around the wheel
+    direction = tooth_direction(s, k[None, :], turned[:, None])   # samples x teeth x 3
+    root = axle[:, None, :] + (m["radius"] - m["tooth_length"]) * direction
+    tip_z = axle[:, None, 2] + m["radius"] * direction[..., 2]
+    force, torque, sense = per_tooth[..., :3], per_tooth[..., 3:], kinematics.ROTATIONS[s.rotation]
+    return (torque_about(force, torque, point[:, None, :], root, sense),
+            torque_about(force, torque, point[:, None, :], axle[:, None, :], sense), tip_z < surface)
+
+
+def torque_series(run_dir: Path, s: Settings) -> TorqueSeries:
+    """The pass's torques from its force samples (`FORCE_FILE`), the axle's path and the
+    settled surface (bed.dump)."""
+    m = marks(run_dir)
+    if "pass" not in m:
+        raise RunFailed("missing_output", "the deck did not start the pass")
+    pass_marks, mod = mark_values(m["pass"]), model(s)
+    n_teeth = s.teeth * s.tooth_rows
+    samples = read_samples(run_dir, FORCE_FILE, 1 + 6 * n_teeth + 3)
+    t, point = samples[:, 0], samples[:, -3:]
+    per_tooth = samples[:, 1:-3].reshape(len(t), n_teeth, 6)         # F xyz (N), T xyz (N m) about P
+    hub0, _, end_x = travel(s)
+    v0 = mod["forward_speed"]
+    axle = axle_path(t, pass_marks["start"], pass_marks["dive_end"], hub0, v0, s.entry_slope * v0)
+    wheel = per_tooth.sum(axis=1)
+    working = (t > pass_marks["dive_end"]) & (axle[:, 0] <= end_x)
+    if working.sum() < 3:
+        raise RunFailed("missing_output", "too few torque samples at full depth")
+    surface = bed_surface(read_dump(run_dir / "bed.dump").atoms, s.grain_radius)
+    root, axis, in_soil = tooth_torques(s, t, per_tooth, point, axle, pass_marks["start"], surface)
+    return TorqueSeries(t, torque_about(wheel[:, :3], wheel[:, 3:], point, axle, kinematics.ROTATIONS[s.rotation]),
+                        root, axis, in_soil, working, surface, surface - (axle[working, 2].mean() - mod["radius"]))
 
 
 def film_heights(run_dir: Path, spheres_per_piece: int) -> tuple[np.ndarray, np.ndarray]:
@@ -245,9 +332,12 @@ class FilmPicking(BenchTest):
     name = "film_picking"
     Settings = Settings
     extra_roles = ("film",)
-    responses = {"torque_mean": NM, "torque_peak": NM, "pick_rate": ONE, "exposed_rate": ONE,
-                 "penetration_model": M, "film_pieces": COUNT}
-    readings = ("torque_mean", "torque_peak", "pick_rate")
+    responses = {"torque_mean": NM, "torque_peak": NM,
+                 "tooth_torque_root_mean": NM, "tooth_torque_root_peak": NM,
+                 "tooth_torque_axis_mean": NM, "tooth_torque_axis_peak": NM,
+                 "pick_rate": ONE, "exposed_rate": ONE, "penetration_model": M, "film_pieces": COUNT}
+    readings = ("torque_mean", "torque_peak", "tooth_torque_root_mean", "tooth_torque_root_peak",
+                "tooth_torque_axis_mean", "pick_rate")
     failures = {"not_settled": "the bin had not settled before the pass",
                 "short_insertion": "fewer film pieces were buried than asked"}
     validity = {"engaged": (f"the teeth work the soil at full depth: their tips at least {ENGAGED:.0%} of the "
@@ -319,7 +409,9 @@ class FilmPicking(BenchTest):
             "film_every": sample_steps, "rest_steps": max(1, round(s.rest_time / dt)),
             "check_every": 1000, "thermo_every": 2000, "lift_height": lift,
         }
-        return ctx, {"wheel.stl": meshes.to_stl(wheel_mesh(s, hub0), "wheel")}
+        teeth = tooth_meshes(s, hub0)
+        ctx["teeth_ids"] = list(range(len(teeth)))
+        return ctx, {f"tooth{i}.stl": meshes.to_stl(tooth, f"tooth{i}") for i, tooth in enumerate(teeth)}
 
     def parse(self, run_dir: Path, s: Settings) -> dict[str, float]:
         """Torque from the force samples over the full-depth part of the pass, pick and
@@ -328,7 +420,7 @@ class FilmPicking(BenchTest):
         m = marks(run_dir)
         if "final" not in m or "pass" not in m or "bed" not in m:
             raise RunFailed("missing_output", "the deck did not reach its final print")
-        bed_marks, pass_marks = mark_values(m["bed"]), mark_values(m["pass"])
+        bed_marks = mark_values(m["bed"])
         if bed_marks["settled"] < 1:
             raise RunFailed("not_settled", "the bin had not settled before the pass")
         mod = model(s)
@@ -336,27 +428,25 @@ class FilmPicking(BenchTest):
         inserted = mark_values(m.get("inserted", ["film_spheres", "0"]))["film_spheres"] / n_spheres
         if inserted < s.film_pieces:
             raise RunFailed("short_insertion", f"buried {inserted:.0f} of {s.film_pieces} film pieces")
-        samples = read_samples(run_dir, FORCE_FILE, 10)   # t, F xyz (N), T xyz (N m) about P, P xyz (m)
-        t = samples[:, 0]
-        hub0, _, end_x = travel(s)
-        v0 = mod["forward_speed"]
-        axle = axle_path(t, pass_marks["start"], pass_marks["dive_end"], hub0, v0, s.entry_slope * v0)
-        torque = axle_torque(samples, axle, kinematics.ROTATIONS[s.rotation])
-        working = (t > pass_marks["dive_end"]) & (axle[:, 0] <= end_x)
-        if working.sum() < 3:
-            raise RunFailed("missing_output", "too few torque samples at full depth")
-        bed = read_dump(run_dir / "bed.dump").atoms
-        surface = bed_surface(bed, s.grain_radius)
+        series = torque_series(run_dir, s)
+        surface, working, torque = series.surface, series.working, series.wheel
         highest, last = film_heights(run_dir, n_spheres)
         lift = s.lift_height if s.lift_height is not None else s.flake.side
-        tip_depth = surface - (axle[working, 2].mean() - mod["radius"])
+        tip_depth = series.tip_depth
         if tip_depth < ENGAGED * mod["penetration"]:
             raise InvalidReading("engaged", f"the tips ran {tip_depth * 1e3:.1f} mm below the settled surface "
                                  f"(model), under {ENGAGED:.0%} of the {mod['penetration'] * 1e3:.1f} mm asked")
         if not torque[working].mean() > 0:
             raise InvalidReading("engaged", f"a mean torque of {torque[working].mean():.3g} N m (model) at full depth")
+        engaged = series.engaged
+        if not engaged.any():
+            raise InvalidReading("engaged", "no tooth's tip was below the settled surface at full depth")
         return {"torque_mean": float(torque_to_full_size(s, torque[working].mean())),
                 "torque_peak": float(torque_to_full_size(s, torque[working].max())),
+                "tooth_torque_root_mean": float(torque_to_full_size(s, series.root[engaged].mean())),
+                "tooth_torque_root_peak": float(torque_to_full_size(s, series.root[engaged].max())),
+                "tooth_torque_axis_mean": float(torque_to_full_size(s, series.axis[engaged].mean())),
+                "tooth_torque_axis_peak": float(torque_to_full_size(s, series.axis[engaged].max())),
                 "pick_rate": float(np.mean(highest > surface + lift)),
                 "exposed_rate": float(np.mean(last > surface)),
                 "penetration_model": float(tip_depth), "film_pieces": float(len(highest))}

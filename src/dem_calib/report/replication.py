@@ -16,9 +16,11 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+from scipy import stats
 from matplotlib.backends.backend_pdf import PdfPages
 
 from ..analysis.table_fit import Factor, TableError, TableFit, fit_table
+from ..benchtests import film_picking
 from ..source import CampaignError
 from ..doe.coding import to_coded
 from ..execution.store import read_json
@@ -28,6 +30,7 @@ from ..study import (ANOVA_COLUMNS, FitSource, NoSource, ParameterSource, Publis
                      VerificationSource, load_study, printed_number, table_path)
 from ..numbers import fmt, missing
 from .pdf import _table_page, _text_page
+from .tooth_torque_plot import tooth_torque_plot
 
 COLUMNS = ["group", "quantity", "section", "unit", "study", "printed", "dem_calib", "dem_calib_liggghts",
            "difference", "difference_percent", "source", "note"]
@@ -171,7 +174,10 @@ def simulated_value(s: SimulatedSource, outputs: dict[str, Output]) -> Value:
     if out is None:
         return _missing(s.output, f"result.json {s.response}", outputs)
     v = np.asarray(values(out), dtype=float)
-    spread = f", sd {v.std(ddof=1):.3g}" if len(v) > 1 else ""
+    spread = ""
+    if len(v) > 1:
+        half = stats.t.ppf(0.975, len(v) - 1) * v.std(ddof=1) / math.sqrt(len(v))
+        spread = f", sd {v.std(ddof=1):.3g}, mean's 95 % interval {v.mean() - half:.3g} to {v.mean() + half:.3g}"
     return Value(float(v.mean()), source=f"{out.name}: result.json {s.response}, mean of {len(v)} run(s){spread}")
 
 
@@ -292,9 +298,29 @@ def _notes_pages(pdf: PdfPages, title: str, lines: list[str], per_page: int = 72
         _text_page(pdf, title if not start else f"{title} (continued)", lines[start:start + per_page])
 
 
-def write_replication(table: pd.DataFrame, study: Study, out: str | Path) -> list[Path]:
+def torque_figures(outputs: dict[str, Output]) -> list:
+    """The torque on the teeth through the first finished film-picking pass of each output
+    (`tooth_torque_plot`), the study's Figure 11 beside it."""
+    figures = []
+    for out in outputs.values():
+        for folder in out.folders:
+            result = read_json(folder / "result.json") or {}
+            run_dir = folder / "runs" / str(result.get("key"))
+            spec = read_json(run_dir / "spec.json") or {}
+            if result.get("status") != "done" or spec.get("template") != "film_picking":
+                continue
+            settings = film_picking.Settings.model_validate(spec["settings"])
+            figures.append(tooth_torque_plot(run_dir, settings, f"{out.name} (seed {result.get('seed')}): torque on "
+                                             "the teeth, full size; shaded: full depth\n(the study's Figure 11: "
+                                             "5-6 N m on an elastic tooth)"))
+            break
+    return figures
+
+
+def write_replication(table: pd.DataFrame, study: Study, out: str | Path, figures: list = ()) -> list[Path]:
     """OUT/replication.csv (every row) and OUT/replication.pdf: the replication page, one
-    page per published ANOVA table beside dem-calib's, the validation page, their notes."""
+    page per published ANOVA table beside dem-calib's, the validation page, their notes,
+    and `figures` after them."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     paths = [out / "replication.csv", out / "replication.pdf"]
@@ -315,6 +341,8 @@ def write_replication(table: pd.DataFrame, study: Study, out: str | Path) -> lis
                     notes = [n for n in dict.fromkeys([*a.notes.values(), *a.term_notes.values()]) if n]
                     _notes_pages(pdf, f"{a.name}: what differs", [line for n in notes for line in
                                                                   textwrap.wrap(n, 100) + [""]])
+        for fig in figures:
+            pdf.savefig(fig)
     return paths
 
 
@@ -325,4 +353,4 @@ def replicate(study_file: str | Path, folders: list[str | Path], names: list[str
     study = load_study(study_file)
     outputs = load_outputs(folders, names)
     table = replication_table(study, outputs, fit_tables(study, study_file))
-    return table, write_replication(table, study, out), outputs_not_given(study, outputs)
+    return table, write_replication(table, study, out, torque_figures(outputs)), outputs_not_given(study, outputs)

@@ -1,8 +1,10 @@
 # The demo (soil-funnel-demo.yaml) by a sequential design instead of its Box-Behnken: a
 # 6-run Latin hypercube, then batches placed on Gaussian-process surrogates, the point
-# most likely to verify replicated 4 times (the verify stage reuses those runs).
-# Measured here (bench/run_count.py, three seed sets): verified within 1 degree in 10, 14
-# and 10 LIGGGHTS runs, 3-5 minutes on 2 cores (the Box-Behnken route: 21 runs, 7 minutes).
+# most likely to verify replicated 4 times (the verify stage reuses those runs), then a
+# batch that explores while the parameter intervals still narrow. The README's first
+# command. Measured here (bench/run_count.py, three seed sets): verified within 1 degree
+# after 10, 14 and 10 LIGGGHTS runs, 12, 16 and 12 in all, 5.0-5.8 minutes on 2 cores
+# (the Box-Behnken route: 21-27 runs, 7-9 minutes).
 # Same factors as the study's Box-Behnken (restitution, static and rolling friction).
 #
 # What differs from the study, and why (all measured on LIGGGHTS 3.8.0 here):

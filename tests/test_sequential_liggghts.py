@@ -1,8 +1,9 @@
 """The sequential stage on the real binary (about a minute): the slip of a soil raft on a
 plate of its own grains, measured at a stated truth (soil-soil mu 0.5: 26.76 deg, as in
 tests/test_identify_liggghts.py), calibrated by Gaussian-process batches. It verifies in
-fewer runs than the Box-Behnken route (13 + verification), pins the static friction, holds
-the restitution and rolling friction a slip does not answer to at their declared values, and
+fewer runs than the Box-Behnken route (13 + verification), pins the static friction, reports
+the restitution and rolling friction a slip does not answer to as not informed (the
+verification keeps the point the stage verified), and
 a driver killed part way (SIGKILL) resumes without rerunning a finished run and proposes
 the same points as a run that was never killed."""
 
@@ -47,10 +48,13 @@ def test_sequential_slip_verifies_in_fewer_runs_and_resumes_after_sigkill(tmp_pa
     runs = pd.read_csv(tmp_path / "whole" / "runs.csv")
     sequence, verify = runs[runs.stage == "1-sequential"], runs[runs.stage == "2-verify"]
     assert runs.key.nunique() < 13 + 2
-    # a slip does not answer to restitution or rolling friction: the verification runs at
-    # their declared values (0.5 and 0.2), so it cannot reuse the stage's last replicates
-    assert np.allclose(verify["soil-soil.restitution"], 0.5) and np.allclose(verify["soil-soil.rolling_friction"], 0.2)
     cal = pd.read_json(tmp_path / "whole" / "calibration.json", typ="series")
+    # a slip does not answer to restitution or rolling friction: both are reported as not
+    # informed (the range searched as their interval), and the verification keeps the
+    # point the stage verified, reusing its replicates instead of running the slip again
+    for n in ("soil-soil.restitution", "soil-soil.rolling_friction"):
+        assert cal["parameters"][n]["informed"] is False and cal["parameters"][n]["width_fraction"] == 1.0
+    assert len(verify) and verify.reused.all()
     mu = cal["parameters"]["soil-soil.static_friction"]
     lo, hi = mu["interval_95"]
     assert cal["met"] and lo < 0.5 < hi and hi - lo < 0.1 * (0.9 - 0.3) and mu["identified"]

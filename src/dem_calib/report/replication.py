@@ -310,7 +310,7 @@ def torque_figures(outputs: dict[str, Output]) -> list:
             if result.get("status") != "done" or spec.get("template") != "film_picking":
                 continue
             settings = film_picking.Settings.model_validate(spec["settings"])
-            figures.append(tooth_torque_plot(run_dir, settings, f"{out.name} (seed {result.get('seed')}): torque on "
+            figures.append(tooth_torque_plot(run_dir, settings, f"{out.name} ({folder.name}): torque on "
                                              "the teeth, full size; shaded: full depth\n(the study's Figure 11: "
                                              "5-6 N m on an elastic tooth)"))
             break

@@ -140,7 +140,7 @@ class Sequential(Stage):
         # 2k points (at least the surrogate's MIN_RUNS), the store's counted: none new when it
         # has them all, else never under 2
         n = self.config.initial if self.config.initial is not None else max(2 * k, MIN_RUNS) - warm_points
-        n = n if n <= 0 or n >= 2 else 2
+        n = max(n, 2) if n > 0 else 0
         return latin_hypercube(k, n, self.config.seed) if n > 0 else np.zeros((0, k))
 
     def preview(self, space):

@@ -97,28 +97,21 @@ def declared_value(campaign, name: str) -> float:
     return float(campaign.interactions[pair].values()[prop])
 
 
-def uninformed(campaign, result: CampaignResult, stage) -> dict[str, str]:
-    """Calibrated factors that no measured target answers to at the solution
-    (`uninformed_at` on the latest surfaces). The verification holds each at its declared
-    value, so the calibration does not report the middle of a range as calibrated:
-    {name: why}."""
+def uninformed(campaign, result: CampaignResult, stage, steps: int = 11) -> dict[str, str]:
+    """Calibrated factors that no measured target answers to at the solution: moved over
+    its whole range (the others at the solution), the factor changes no target's surface
+    by its tolerance (`target_tolerance`). The verification holds each at its declared
+    value (or, after a stage that verified its point, reports it as not informed there),
+    so the calibration does not report the middle of a range as calibrated: {name: why}."""
     targets = [m for m in calibration_targets(campaign) if surface_of(result, m) is not None]
     if result.solution is None or not targets:
         return {}
-    return uninformed_at(campaign, targets, [surface_of(result, m) for m in targets], result.space,
-                         np.asarray(result.solution.point, dtype=float), stage)
-
-
-def uninformed_at(campaign, targets: list, surfaces: list, space, point: np.ndarray, stage,
-                  steps: int = 11) -> dict[str, str]:
-    """Factors that no target's surface answers to at a coded point: moved over its whole
-    range (the others at the point), the factor changes no target's surface by its
-    tolerance (`target_tolerance`): {name: why}."""
+    space, point = result.space, np.asarray(result.solution.point, dtype=float)
     out = {}
     for i, n in enumerate(space.names):
         grid = np.repeat(point[None, :], steps, axis=0)
         grid[:, i] = np.linspace(-1.0, 1.0, steps)
-        effects = {target_label(m): float(np.ptp(s.predict(grid))) for m, s in zip(targets, surfaces)}
+        effects = {target_label(m): float(np.ptp(surface_of(result, m).predict(grid))) for m in targets}
         if all(effects[target_label(m)] < target_tolerance(m, stage) for m in targets):
             out[n] = "over its range " + ", ".join(_moves(label, e, target_tolerance(m, stage), m, campaign)
                                                    for m, (label, e) in zip(targets, effects.items()))

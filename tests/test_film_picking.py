@@ -98,12 +98,12 @@ def test_a_tooth_root_and_tip_turn_with_the_wheel_and_its_root_torque_takes_the_
     omega = film_picking.model(s)["omega"]
     t = np.array([1.0, 1.0 + math.pi / 4 / omega])           # start, then tooth 0 straight down
     axle = np.array([[0.5, 0.0, 0.4], [0.6, 0.0, 0.4]])
-    point = np.zeros((2, 3))                                  # the stress module's point, anywhere
+    point = np.zeros((2, 4, 3))                               # each tooth's stress module point, anywhere
     force = np.zeros((2, 4, 3))
     force[1, 0] = [-2.0, 0.0, 0.0]                            # on tooth 0's tip, against an up-cut turn
     tip = axle[1] + [0.0, 0.0, -0.30]
     torque = np.zeros((2, 4, 3))
-    torque[1, 0] = np.cross(tip - point[1], force[1, 0])
+    torque[1, 0] = np.cross(tip - point[1, 0], force[1, 0])
     root, axis, in_soil = film_picking.tooth_torques(s, t, np.concatenate([force, torque], axis=2), point, axle,
                                                     1.0, surface=0.2)
     assert root[1, 0] == pytest.approx(2.0 * 0.10) and axis[1, 0] == pytest.approx(2.0 * 0.30)

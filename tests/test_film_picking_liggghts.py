@@ -1,6 +1,7 @@
 """The film-picking wheel on the real LIGGGHTS binary, in a short, narrow 1:5 bin with one
 row of teeth: teeth that reach the buried film lift it out of the soil and take more
-torque than teeth that stay above it; `dem-calib simulate` runs the test from a campaign."""
+torque than teeth that stay above it; an elastic tooth bends back by its root torque over
+its stiffness; `dem-calib simulate` runs the test from a campaign."""
 
 import json
 import shutil
@@ -10,7 +11,9 @@ import pytest
 from click.testing import CliRunner
 
 from campaign_text import write_campaign
+from dem_calib import kinematics
 from dem_calib.benchtests import film_picking
+from dem_calib.benchtests.common import mark_values, marks
 from dem_calib.cli import main
 from dem_calib.campaign.loading import load_campaign
 from dem_calib.execution.build import build_run
@@ -50,6 +53,8 @@ engine: {jobs: 1, timeout_s: 600}
 
 #: tips 155 mm deep (through the film at 70-120 mm) or 40 mm deep (above it), full size
 DEPTHS = {"deep": 0.155, "shallow": 0.04}
+#: an elastic tooth's stiffness about its root (N m/rad, full size): a soft spring tine
+STIFFNESS = 100.0
 
 
 @pytest.fixture(scope="module")
@@ -61,6 +66,8 @@ def passes(tmp_path_factory):
     specs = {name: build_run(campaign, "picking", {}, 0, launcher.version,
                              settings_override={"penetration": depth})
              for name, depth in DEPTHS.items()}
+    specs["elastic"] = build_run(campaign, "picking", {}, 0, launcher.version,
+                                 settings_override={"penetration": DEPTHS["deep"], "tooth_stiffness": STIFFNESS})
     records = dict((s.key, r) for s, r in LocalExecutor(1).map(list(specs.values()), tmp / "out", launcher, 600))
     out = {}
     for name, spec in specs.items():
@@ -112,5 +119,29 @@ def test_a_tooth_takes_load_while_its_tip_is_in_the_soil_and_less_about_its_root
     assert in_soil > 10.0 * out_of_soil, (in_soil, out_of_soil)
     assert 0.0 < deep["tooth_torque_root_mean"] < deep["tooth_torque_axis_mean"], deep
     assert deep["tooth_torque_root_peak"] > deep["tooth_torque_root_mean"]
-    # the teeth add up to the wheel
-    assert series.wheel == pytest.approx(series.axis.sum(axis=1), rel=1e-6, abs=1e-9)
+    # the teeth add up to the wheel: its summed force and torque about the stress module's point
+    samples = np.loadtxt(deep["run_dir"] / film_picking.FORCE_FILE)[:, 1:]
+    summed = samples[:, 1:-3].reshape(len(samples), 6, 6).sum(axis=1)
+    hub0, _, _ = film_picking.travel(passes["settings"])
+    at = mark_values(marks(deep["run_dir"])["pass"])
+    v0 = film_picking.model(passes["settings"])["forward_speed"]
+    axle = film_picking.axle_path(series.t, at["start"], at["dive_end"], hub0, v0,
+                                  passes["settings"].entry_slope * v0)
+    wheel = film_picking.torque_about(summed[:, :3], summed[:, 3:], samples[:, -3:], axle, kinematics.UP_CUT)
+    assert series.wheel == pytest.approx(wheel, rel=1e-6, abs=1e-9)
+
+
+def test_an_elastic_tooth_turns_back_by_its_root_torque_over_its_stiffness(passes):
+    """With `tooth_stiffness` each tooth turns about its root, in the deck, by its root
+    torque over the stiffness (a first-order lag of 2 ms): over the pass the mean turn is
+    the mean root torque over k, and the soft tine bends by several degrees."""
+    elastic, rigid = passes["elastic"], passes["deep"]
+    s = passes["settings"].model_copy(update={"tooth_stiffness": STIFFNESS})
+    series = film_picking.torque_series(elastic["run_dir"], s)
+    engaged = series.engaged
+    k_model = STIFFNESS * s.scale ** 4
+    assert series.deflection[engaged].mean() == pytest.approx(series.root[engaged].mean() / k_model, rel=0.05)
+    assert np.corrcoef(series.deflection[engaged], series.root[engaged])[0, 1] > 0.9
+    assert elastic["tooth_deflection_mean"] > 3.0 and elastic["tooth_deflection_peak"] > 10.0, elastic
+    assert rigid["tooth_deflection_mean"] == rigid["tooth_deflection_peak"] == 0.0
+    assert elastic["film_pieces"] == 8

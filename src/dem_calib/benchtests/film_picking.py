@@ -27,11 +27,23 @@ stops at the far end. Responses (full-size equivalents unless said):
   samples at full depth where its tip is below the settled surface, mean of every tooth's
   and the largest; `tooth_torque_axis_mean`, `tooth_torque_axis_peak` the same about the
   axle (the study's 5-6 N m is "the torque of the elastic teeth": the root's);
+- `tooth_deflection_mean`, `tooth_deflection_peak` (deg): with `tooth_stiffness`, how far
+  a tooth turned back about its root over the same samples (0 for rigid teeth);
 - `pick_rate`: the fraction of the film pieces whose centre rose `lift_height` above the
   settled soil surface during the pass (lifted out of the soil, as the suction takes it);
 - `exposed_rate`: the fraction whose centre ends above that surface, after `rest_time`;
 - `penetration_model` (m): the tips' depth below the settled surface in the model;
 - `film_pieces`: how many pieces were buried.
+
+Elastic teeth (`tooth_stiffness`, N m/rad about the root at full size, k^4 times that in
+the model): a third `fix move/mesh` per tooth, superposed on the wheel's travel and turn
+(so its origin, the root, moves with them), turns the tooth about its root at
+w = (T_root / k - theta) / `deflection_time`, with T_root the tooth's torque about its root
+from its own stress module and theta the turn so far (the running mean of w since the pass
+began times the time since): the tooth follows its quasi-static deflection T_root / k
+with a short first-order lag, which keeps the explicit coupling stable. The tooth has no
+mass of its own in this coupling; the tips' depth and the tooth's place in the soil are
+read as for a rigid tooth.
 
 The study (EDEM-RecurDyn, 2 mm grains, full size) found 5-6 N m and a 90% pick rate (92%
 in the field). Its Eq. 10 asks for tips h0 below the depth to clear: the default
@@ -43,7 +55,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Literal
+from typing import ClassVar, Literal
 
 import numpy as np
 from pydantic import Field, model_validator
@@ -53,7 +65,7 @@ from ..decks import meshes
 from ..materials import rayleigh_time, sphere_mass
 from ..responses.dump import read_dump
 from . import flake as flakes
-from .base import COUNT, M, NM, ONE, BenchTest, DeckInputs, TestSettings
+from .base import COUNT, DEG, M, NM, ONE, BenchTest, DeckInputs, TestSettings
 from .common import InvalidReading, RunFailed, mark_values, marks, read_samples
 
 
@@ -104,6 +116,13 @@ class Settings(TestSettings):
     timestep_fraction: float = Field(default=0.2, gt=0, le=0.45, description="of the Rayleigh time")
     settle_speed: float = Field(default=0.01, gt=0, description="mean grain speed counted as settled, m/s")
     max_settle_time: float = Field(default=0.8, gt=0, description="model s")
+    tooth_stiffness: float | None = Field(default=None, gt=0, description="N m/rad at full size, about the "
+                                          "tooth's root: each tooth turns back about its root by its root "
+                                          "torque over this (an elastic tooth); default rigid teeth")
+    deflection_time: float = Field(default=0.002, gt=0, description="model s: an elastic tooth follows its "
+                                   "torque with this first-order lag (keeps the coupling stable)")
+
+    KEYLESS_DEFAULTS: ClassVar[dict] = {"tooth_stiffness": None, "deflection_time": 0.002}
 
     @model_validator(mode="after")
     def _burial(self):
@@ -238,7 +257,8 @@ class TorqueSeries:
     wheel's about its axle, and every tooth's (columns as in `tooth_meshes`) about its root
     (where an elastic tooth bends) and about the axle; whether each tooth's tip was below
     the settled `surface` (m), which samples are at full depth (`working`), and the tips'
-    mean depth below the surface there (m)."""
+    mean depth below the surface there (m); with elastic teeth, every tooth's turn about its
+    root against the wheel's turning (`deflection`, rad; else zeros)."""
     t: np.ndarray
     wheel: np.ndarray
     root: np.ndarray
@@ -247,6 +267,7 @@ class TorqueSeries:
     working: np.ndarray
     surface: float
     tip_depth: float
+    deflection: np.ndarray
 
     @property
     def engaged(self) -> np.ndarray:
@@ -257,7 +278,8 @@ class TorqueSeries:
 def tooth_torques(s: Settings, t: np.ndarray, per_tooth: np.ndarray, point: np.ndarray, axle: np.ndarray,
                   start: float, surface: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Each tooth's torque about its root and about the axle from its force and torque
-    about P (`per_tooth`: samples x teeth x (F xyz, T xyz)), and whether its tip is below
+    about its reference point P (`per_tooth`: samples x teeth x (F xyz, T xyz); `point`:
+    samples x teeth x 3), and whether its tip is below
     `surface`: the root and tip follow the wheel's turn, omega (t - start), from
     `tooth_angle` -> (root, axis, in_soil), samples x teeth."""
     m = model(s)
@@ -267,8 +289,8 @@ def tooth_torques(s: Settings, t: np.ndarray, per_tooth: np.ndarray, point: np.n
     root = axle[:, None, :] + (m["radius"] - m["tooth_length"]) * direction
     tip_z = axle[:, None, 2] + m["radius"] * direction[..., 2]
     force, torque, sense = per_tooth[..., :3], per_tooth[..., 3:], kinematics.ROTATIONS[s.rotation]
-    return (torque_about(force, torque, point[:, None, :], root, sense),
-            torque_about(force, torque, point[:, None, :], axle[:, None, :], sense), tip_z < surface)
+    return (torque_about(force, torque, point, root, sense),
+            torque_about(force, torque, point, axle[:, None, :], sense), tip_z < surface)
 
 
 def torque_series(run_dir: Path, s: Settings) -> TorqueSeries:
@@ -279,20 +301,26 @@ def torque_series(run_dir: Path, s: Settings) -> TorqueSeries:
         raise RunFailed("missing_output", "the deck did not start the pass")
     pass_marks, mod = mark_values(m["pass"]), model(s)
     n_teeth = s.teeth * s.tooth_rows
-    samples = read_samples(run_dir, FORCE_FILE, 1 + 6 * n_teeth + 3)
-    t, point = samples[:, 0], samples[:, -3:]
-    per_tooth = samples[:, 1:-3].reshape(len(t), n_teeth, 6)         # F xyz (N), T xyz (N m) about P
+    elastic = s.tooth_stiffness is not None
+    samples = read_samples(run_dir, FORCE_FILE, 1 + 6 * n_teeth + 3 + 4 * n_teeth * elastic)
+    t, point = samples[:, 0], samples[:, 1 + 6 * n_teeth:4 + 6 * n_teeth]
+    per_tooth = samples[:, 1:1 + 6 * n_teeth].reshape(len(t), n_teeth, 6)   # F xyz (N), T xyz (N m) about P
+    sense = kinematics.ROTATIONS[s.rotation]
+    point = np.repeat(point[:, None, :], n_teeth, axis=1)                    # samples x teeth x 3
+    deflection = np.zeros((len(t), n_teeth))
+    if elastic:                 # an elastic tooth's turn carries its reference point with it
+        turn_and_point = samples[:, 4 + 6 * n_teeth:].reshape(len(t), n_teeth, 4)
+        deflection, point = sense * turn_and_point[..., 0], turn_and_point[..., 1:]
     hub0, _, end_x = travel(s)
     v0 = mod["forward_speed"]
     axle = axle_path(t, pass_marks["start"], pass_marks["dive_end"], hub0, v0, s.entry_slope * v0)
-    wheel = per_tooth.sum(axis=1)
     working = (t > pass_marks["dive_end"]) & (axle[:, 0] <= end_x)
     if working.sum() < 3:
         raise RunFailed("missing_output", "too few torque samples at full depth")
     surface = bed_surface(read_dump(run_dir / "bed.dump").atoms, s.grain_radius)
     root, axis, in_soil = tooth_torques(s, t, per_tooth, point, axle, pass_marks["start"], surface)
-    return TorqueSeries(t, torque_about(wheel[:, :3], wheel[:, 3:], point, axle, kinematics.ROTATIONS[s.rotation]),
-                        root, axis, in_soil, working, surface, surface - (axle[working, 2].mean() - mod["radius"]))
+    return TorqueSeries(t, axis.sum(axis=1), root, axis, in_soil, working, surface,
+                        surface - (axle[working, 2].mean() - mod["radius"]), deflection)
 
 
 def film_heights(run_dir: Path, spheres_per_piece: int) -> tuple[np.ndarray, np.ndarray]:
@@ -335,6 +363,7 @@ class FilmPicking(BenchTest):
     responses = {"torque_mean": NM, "torque_peak": NM,
                  "tooth_torque_root_mean": NM, "tooth_torque_root_peak": NM,
                  "tooth_torque_axis_mean": NM, "tooth_torque_axis_peak": NM,
+                 "tooth_deflection_mean": DEG, "tooth_deflection_peak": DEG,
                  "pick_rate": ONE, "exposed_rate": ONE, "penetration_model": M, "film_pieces": COUNT}
     readings = ("torque_mean", "torque_peak", "tooth_torque_root_mean", "tooth_torque_root_peak",
                 "tooth_torque_axis_mean", "pick_rate")
@@ -410,7 +439,13 @@ class FilmPicking(BenchTest):
             "check_every": 1000, "thermo_every": 2000, "lift_height": lift,
         }
         teeth = tooth_meshes(s, hub0)
-        ctx["teeth_ids"] = list(range(len(teeth)))
+        ctx["teeth_ids"], ctx["elastic"] = list(range(len(teeth))), s.tooth_stiffness is not None
+        if ctx["elastic"]:
+            arm = radius - m["tooth_length"]
+            phase = [tooth_angle(s, i // s.tooth_rows) for i in ctx["teeth_ids"]]
+            ctx |= {"stiffness": s.tooth_stiffness * s.scale ** 4, "deflection_time": s.deflection_time,
+                    "sense": sense, "omega": omega, "root_arm": arm, "tooth_phase": phase,
+                    "roots": [[hub0[0] - arm * math.sin(a), hub0[1] - arm * math.cos(a)] for a in phase]}
         return ctx, {f"tooth{i}.stl": meshes.to_stl(tooth, f"tooth{i}") for i, tooth in enumerate(teeth)}
 
     def parse(self, run_dir: Path, s: Settings) -> dict[str, float]:
@@ -447,6 +482,8 @@ class FilmPicking(BenchTest):
                 "tooth_torque_root_peak": float(torque_to_full_size(s, series.root[engaged].max())),
                 "tooth_torque_axis_mean": float(torque_to_full_size(s, series.axis[engaged].mean())),
                 "tooth_torque_axis_peak": float(torque_to_full_size(s, series.axis[engaged].max())),
+                "tooth_deflection_mean": float(np.degrees(series.deflection[engaged].mean())),
+                "tooth_deflection_peak": float(np.degrees(series.deflection[engaged].max())),
                 "pick_rate": float(np.mean(highest > surface + lift)),
                 "exposed_rate": float(np.mean(last > surface)),
                 "penetration_model": float(tip_depth), "film_pieces": float(len(highest))}

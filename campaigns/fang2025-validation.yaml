@@ -57,6 +57,20 @@ tests:
   # torque_peak 275 / 223 N m, pick_rate 1.00 / 0.94 (the study 0.90 simulated, 0.92 lab);
   # with the study's film-film values they were 123.3 / 120.4, 238 / 172 and 1.00 / 1.00
   picking: {template: film_picking, material: soil, wall: steel, film: film}
+  # the same pass with finer model grains, and at 3/4 of the scale with grains and pieces
+  # scaled alike (bench/picking_convergence.py: does the torque converge, does k^-4 hold);
+  # reference-materials.yaml has the same tests at the study's contact values
+  picking_d3mm: {template: film_picking, material: soil, wall: steel, film: film, grain_radius: 0.0015}
+  picking_d2p5mm: {template: film_picking, material: soil, wall: steel, film: film, grain_radius: 0.00125}
+  picking_scale0p15: {template: film_picking, material: soil, wall: steel, film: film, scale: 0.15,
+                      grain_radius: 0.0015, flake: {side: 0.006, spheres_per_side: 3, thickness: 0.001125}}
+  # what the pick rate answers to: one row of teeth, tips half as deep, the field test's 100 rpm
+  picking_one_row: {template: film_picking, material: soil, wall: steel, film: film, tooth_rows: 1}
+  picking_shallow: {template: film_picking, material: soil, wall: steel, film: film, penetration: 0.08}
+  picking_100rpm: {template: film_picking, material: soil, wall: steel, film: film, rpm: 100}
+  # elastic teeth: each turns back about its root by its root torque over 50 N m/rad (a spring
+  # tine of 6-8 mm wire, about 2 N/mm at a 150 mm tip; the study gives no stiffness)
+  picking_elastic: {template: film_picking, material: soil, wall: steel, film: film, tooth_stiffness: 50}
 measurements:
   - {test: peel, response: peel_force, value: 0.37}      # 3.4: five lab pulls
   - {test: picking, response: pick_rate, value: 0.92}    # 3.4: ten lab tests

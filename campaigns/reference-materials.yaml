@@ -34,6 +34,19 @@ tests:
               plate_angle_deg: 45}
   peel: {template: peel, material: soil, wall: film}
   picking: {template: film_picking, material: soil, wall: steel, film: film}   # 3.3-3.4, the default 1:5 pass
+  # the same pass with finer model grains, and at 3/4 of the scale with grains and pieces
+  # scaled alike (bench/picking_convergence.py: does the torque converge, does k^-4 hold)
+  picking_d3mm: {template: film_picking, material: soil, wall: steel, film: film, grain_radius: 0.0015}
+  picking_d2p5mm: {template: film_picking, material: soil, wall: steel, film: film, grain_radius: 0.00125}
+  picking_scale0p15: {template: film_picking, material: soil, wall: steel, film: film, scale: 0.15,
+                      grain_radius: 0.0015, flake: {side: 0.006, spheres_per_side: 3, thickness: 0.001125}}
+  # what the pick rate answers to: one row of teeth, tips half as deep, the field test's 100 rpm
+  picking_one_row: {template: film_picking, material: soil, wall: steel, film: film, tooth_rows: 1}
+  picking_shallow: {template: film_picking, material: soil, wall: steel, film: film, penetration: 0.08}
+  picking_100rpm: {template: film_picking, material: soil, wall: steel, film: film, rpm: 100}
+  # elastic teeth: each turns back about its root by its root torque over 50 N m/rad (a spring
+  # tine of 6-8 mm wire, about 2 N/mm at a 150 mm tip; the study gives no stiffness)
+  picking_elastic: {template: film_picking, material: soil, wall: steel, film: film, tooth_stiffness: 50}
 measurements:
   - {test: funnel, response: angle_of_repose, value: 43.6, n: 20}       # 2.3: 5 heaps x 4 directions
   - {test: lift, response: angle_of_repose, value: 43.0, n: 10}         # 3.1

@@ -1,7 +1,7 @@
 # The reference study's published values (Fang et al. 2025, Agronomy 15, 955), set beside
 # dem-calib's by
 #   dem-calib replicate campaigns/fang2025-study.yaml out/fang2025-soil out/soil-steel-wall \
-#       out/fang2025-film out/picking-0 out/picking-1 out/peel --out out/replication
+#       out/fang2025-film out/picking-0 out/picking-1 out/picking_d2p5mm-0 out/peel --out out/replication
 # which writes replication.csv and replication.pdf. Each row names where dem-calib's
 # counterpart comes from:
 #   parameter:    a contact value in an output's calibration.json (calibrated or held);
@@ -334,7 +334,7 @@ replication:
       where the slope meets the floor (a sheet stops at 20 mm, a rigid flake at 25).
 
 validation:
-  - quantity: film-picking torque on one elastic tooth about its root, simulated
+  - quantity: picking torque, one tooth about its root, simulated
     section: "3.3"
     unit: N m
     study: 5.5
@@ -349,7 +349,32 @@ validation:
       reported at full size (model torque x k^-4), with 4 mm grains that are not scaled, so
       its soil is coarse beside the teeth (bench/film_picking.md). The study does not give
       the bin, the soil's depth and state, or how many teeth are in the soil.
-  - quantity: film-picking torque on one tooth about the wheel axle, simulated
+  - quantity: picking torque, one tooth about its root, 2.5 mm grains
+    section: "3.3"
+    unit: N m
+    study: 5.5
+    printed: 5-6
+    source: {kind: simulated, output: picking_d2p5mm, response: tooth_torque_root_mean}
+    note: >-
+      The same pass with 2.5 mm model grains (12.5 mm at full size; 40,000 grains, about 7
+      times the cost). The torque does not converge with grain size: with the study's
+      contact values, 3 seeds each, the root torque is 12.3 +- 0.4, 10.7 +- 0.2 and 9.87 +-
+      0.05 N m at 4, 3 and 2.5 mm, a straight line in the grain diameter. Carried to the
+      study's 2 mm at full size (0.4 mm in the model), far beyond the measured range, the
+      line gives 6.5 +- 0.3 N m. The k^-4 scaling holds: the pass at 1:6.7 with its grains
+      and pieces scaled alike gives 12.6 +- 0.4 against 12.3 +- 0.4 N m
+      (bench/picking_convergence.py, bench/film_picking.md).
+  - quantity: picking torque, one elastic tooth about its root
+    section: "3.3"
+    unit: N m
+    study: 5.5
+    printed: 5-6
+    source: {kind: simulated, output: picking_elastic, response: tooth_torque_root_mean}
+    note: >-
+      Each tooth turns back about its root by its root torque over a torsional stiffness of
+      50 N m/rad at full size (a spring tine of 6-8 mm wire; the study does not give its
+      tooth's stiffness), in the deck, step by step (tooth_deflection_mean gives the turn).
+  - quantity: picking torque, one tooth about the axle, simulated
     section: "3.3"
     unit: N m
     study: null
@@ -357,7 +382,7 @@ validation:
     note: >-
       The same tooth's torque about the axle: the arm is the wheel radius, not the tooth's
       length. Not printed by the study; beside the root's to show what the arm does.
-  - quantity: film-picking torque on the whole wheel about its axle, simulated
+  - quantity: picking torque, whole wheel about its axle, simulated
     section: "3.3"
     unit: N m
     study: null
@@ -374,7 +399,22 @@ validation:
       The study counts film "picked" in ten simulations without saying how; dem-calib counts
       pieces lifted a flake side above the settled surface during the pass, in a scaled bin
       with a few tens of pieces at most. The pick rate answers to how much of the width the
-      teeth sweep (one row of teeth against two, bench/film_picking.md).
+      teeth sweep and how deep they reach (the next two rows, bench/film_picking.md).
+  - quantity: pick rate with one row of teeth, simulated
+    section: "3.4"
+    study: null
+    source: {kind: simulated, output: picking_one_row, response: pick_rate}
+    note: >-
+      One row of teeth in the middle of the 40 mm model bin instead of two: pieces beside
+      the row's lane escape. Not printed by the study; beside it to show what the rate
+      answers to.
+  - quantity: pick rate with the tips 80 mm deep, simulated
+    section: "3.4"
+    study: null
+    source: {kind: simulated, output: picking_shallow, response: pick_rate}
+    note: >-
+      Tips 80 mm deep (Eq. 10 asks 155 mm for the 0-150 mm layer): the pieces buried below
+      the tips stay. Not printed by the study.
   - quantity: pick rate, experiment
     section: "3.4"
     study: 0.92
@@ -387,7 +427,7 @@ validation:
     section: "3.5"
     study: 0.88
     printed: 88%
-    source: {kind: simulated, output: picking, response: pick_rate}
+    source: {kind: simulated, output: picking_100rpm, response: pick_rate}
     note: >-
       The field test ran the wheel at 100 rpm (Sections 2.1 and 4 give 80 rpm) with an air
       suction unit behind it; dem-calib simulates the pick only, at the test's rpm.

@@ -100,13 +100,13 @@ def test_verified_angles_and_errors(table):
 
 def test_simulated_responses_pool_the_finished_runs_of_one_test(table):
     # the study's 5-6 N m on a tooth beside one tooth's torque about its root; the wheel's apart
-    torque = table.loc["film-picking torque on one elastic tooth about its root, simulated"]
+    torque = table.loc["picking torque, one tooth about its root, simulated"]
     assert torque.dem_calib == pytest.approx(6.25) and "mean of 2 run(s)" in torque.source
     assert torque.printed == "5-6" and torque.study == 5.5
     # the mean's 95 % interval of 2 runs (6.0, 6.5): t(0.975, 1) = 12.71 times sd / sqrt(2)
     half = 12.706 * 0.35355 / 2 ** 0.5
     assert f"95 % interval {6.25 - half:.3g} to {6.25 + half:.3g}" in torque.source
-    wheel = table.loc["film-picking torque on the whole wheel about its axle, simulated"]
+    wheel = table.loc["picking torque, whole wheel about its axle, simulated"]
     assert wheel.dem_calib == pytest.approx(125.0) and math.isnan(wheel.study)
     assert table.loc["pick rate, experiment"].difference == pytest.approx(0.9375 - 0.92)
 
@@ -195,7 +195,8 @@ def test_command_writes_the_csv_and_the_pdf(outputs, tmp_path):
     assert written.loc["film peel force, simulated"].dem_calib == pytest.approx(0.03)
     assert written.loc["soil-soil restitution"].difference == pytest.approx(0.08)
     assert (tmp_path / "rep" / "replication.pdf").read_bytes().startswith(b"%PDF")
-    assert ("outputs not given (their values are empty): fang2025-film, film-steel-wall, soil-film-wall, "
+    assert ("outputs not given (their values are empty): fang2025-film, film-steel-wall, picking_100rpm, "
+            "picking_d2p5mm, picking_elastic, picking_one_row, picking_shallow, soil-film-wall, "
             "soil-steel-wall\n") in result.output
 
 

@@ -6,7 +6,10 @@ point, one folder per seed). Ways, each in degrees:
 - sectors_16: today's reading with 16 sectors instead of the test's;
 - cone_volume: the cone of the heap's height and volume, atan(H / sqrt(3 V / (pi H))),
   V the solid of revolution under every sector's surface points;
-- height_angle: today's atan(H / R98).
+- height_angle: today's atan(H / R98), H the median of the three highest column tops;
+- top_20: atan(H20 / R98), H20 the mean of the 20 highest surface points, and apex_fit:
+  atan(H0 / R98), H0 a parabola's apex fitted to the surface points within 0.3 R98 of the
+  axis (heights read from more of the heap's top).
 
 Usage: python bench/heap_readings.py CAMPAIGN.yaml TEST RUNS_DIR (RUNS_DIR holds
 <TEST>_<seed>/runs/<key>/ folders).
@@ -53,14 +56,26 @@ def cone_volume_angle(heap) -> float:
     return math.degrees(math.atan(heap.height / radius))
 
 
+def top_heights(heap) -> tuple[float, float]:
+    """(mean of the 20 highest surface points, apex of a parabola fitted within 0.3 R98)
+    as angles atan(h / R98), degrees."""
+    r = np.concatenate([s.r for s in heap.sectors])
+    h = np.concatenate([s.height for s in heap.sectors])
+    top = np.sort(h)[-20:].mean()
+    near = r < 0.3 * heap.r98
+    apex = np.linalg.lstsq(np.c_[np.ones(near.sum()), r[near] ** 2], h[near], rcond=None)[0][0]
+    return tuple(math.degrees(math.atan2(v, heap.r98)) for v in (top, apex))
+
+
 def readings(run_dir: Path, settings) -> dict[str, float]:
     test = bench_test(settings.template)
     heap = test.heap(run_dir, settings)
     atoms = read_dump(run_dir / "final.dump").atoms
     wide = heap_angle(atoms.x.to_numpy(), atoms.y.to_numpy(), atoms.z.to_numpy(), atoms.radius.to_numpy(),
                       base_z=0.0, base_radius=settings.plate_radius, n_sectors=16, axis=(0.0, 0.0))
-    return {"sector_mean": heap.angle_deg, "pooled": pooled_angle(heap), "sectors_16": wide.angle_deg,
-            "cone_volume": cone_volume_angle(heap), "height_angle": heap.height_angle_deg}
+    return ({"sector_mean": heap.angle_deg, "pooled": pooled_angle(heap), "sectors_16": wide.angle_deg,
+             "cone_volume": cone_volume_angle(heap), "height_angle": heap.height_angle_deg}
+            | dict(zip(("top_20", "apex_fit"), top_heights(heap))))
 
 
 def main(argv: list[str]) -> None:

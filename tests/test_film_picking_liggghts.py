@@ -59,7 +59,8 @@ STIFFNESS = 100.0
 
 @pytest.fixture(scope="module")
 def passes(tmp_path_factory):
-    """Responses of one pass per tip depth (one LIGGGHTS at a time)."""
+    """Responses of one pass per tip depth, and of the deep pass with elastic teeth (one
+    LIGGGHTS at a time)."""
     tmp = tmp_path_factory.mktemp("picking")
     campaign = load_campaign(write_campaign(tmp, PICKING))
     launcher = Launcher()

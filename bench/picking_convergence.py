@@ -28,7 +28,6 @@ e.g.   python bench/picking_convergence.py campaigns/reference-materials.yaml \
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import statistics
 import sys
@@ -115,7 +114,7 @@ def main(argv: list[str]) -> None:
                 if r["status"] == "done":
                     d.append(diameters[name])
                     y.append(r["responses"][reading])
-        (m0, s0, n0), (m1, s1, n1) = summary(results[series[0]], reading), summary(results[series[-1]], reading)
+        m0, m1 = summary(results[series[0]], reading)[0], summary(results[series[-1]], reading)[0]
         at, se = extrapolate(np.array(d), np.array(y), target)
         p = stats.ttest_ind([v for v, dd in zip(y, d) if dd == first],
                             [v for v, dd in zip(y, d) if dd == last], equal_var=False).pvalue

@@ -71,6 +71,17 @@ def test_deck_renders_three_types_and_moves_the_wheel(campaign):
     assert v[:, 0].min() > box[0] and v[:, 2].max() < box[5]
 
 
+def test_an_elastic_tooth_gets_its_turn_in_the_deck_and_a_lag_too_short_is_refused(campaign):
+    spec = build_run(campaign, "picking", {}, 0, "test", settings_override={"tooth_stiffness": 50.0})
+    deck, n = spec.files["in.deck"], campaign.tests["picking"].teeth * campaign.tests["picking"].tooth_rows
+    assert deck.count("rotate/variable") == n and deck.count("ave running") == n
+    # the model's stiffness is the full-size one times k^4 (torque k^4, angle kept)
+    assert f"/{50.0 * 0.2 ** 4}-v_th0)/0.002" in deck
+    with pytest.raises(ValueError, match="deflection_time"):
+        build_run(campaign, "picking", {}, 0, "test", settings_override={"tooth_stiffness": 50.0,
+                                                                        "deflection_time": 1e-5})
+
+
 def test_build_refuses_a_bin_too_short_for_the_pass(campaign):
     with pytest.raises(ValueError, match="too short"):
         build_run(campaign, "picking", {}, 0, "test", settings_override={"bin_length": 0.6})

@@ -78,6 +78,9 @@ G = 9.81
 #: surface (real passes of tests/test_film_picking_liggghts.py: 5.5-5.8 mm of 8 mm asked,
 #: 28.7 of 31 mm, model)
 ENGAGED = 0.5
+#: an elastic tooth's lag (`deflection_time`) spans at least this many timesteps: the
+#: explicit coupling of its turn to its own torque needs it
+MIN_LAG_STEPS = 20
 #: 8 mm pieces of 3 x 3 touching spheres, as heavy as 1.5 mm of film (150 times a 10 um
 #: film's mass): a 10 um film would need a timestep 12 times shorter
 FLAKE = flakes.Flake(side=0.008, spheres_per_side=3, thickness=0.0015)
@@ -441,6 +444,9 @@ class FilmPicking(BenchTest):
         teeth = tooth_meshes(s, hub0)
         ctx["teeth_ids"], ctx["elastic"] = list(range(len(teeth))), s.tooth_stiffness is not None
         if ctx["elastic"]:
+            if s.deflection_time < MIN_LAG_STEPS * dt:
+                raise ValueError(f"deflection_time {s.deflection_time:.3g} s is under {MIN_LAG_STEPS} timesteps "
+                                 f"({MIN_LAG_STEPS * dt:.2g} s): the elastic teeth's coupling would not be stable")
             arm = radius - m["tooth_length"]
             phase = [tooth_angle(s, i // s.tooth_rows) for i in ctx["teeth_ids"]]
             ctx |= {"stiffness": s.tooth_stiffness * s.scale ** 4, "deflection_time": s.deflection_time,

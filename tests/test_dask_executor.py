@@ -82,12 +82,23 @@ class DaskProcesses:
         self.scheduler = self._start(["scheduler", "--host", "127.0.0.1", "--port", "0",
                                       "--no-dashboard", "--scheduler-file", str(self.scheduler_file)],
                                      "scheduler", env)
-        deadline = time.monotonic() + 60
-        while not self.scheduler_file.exists():
+        try:
+            self.address = self._scheduler_address(deadline=time.monotonic() + 60)
+            self.client = distributed.Client(self.address, timeout=30)
+        except BaseException:
+            self.client = None
+            self.stop()
+            raise
+
+    def _scheduler_address(self, deadline: float) -> str:
+        """The address in the scheduler file, once the scheduler has written all of it (the
+        file appears before its text does)."""
+        while True:
             assert self.scheduler.poll() is None and time.monotonic() < deadline, "no scheduler"
-            time.sleep(0.1)
-        self.address = json.loads(self.scheduler_file.read_text())["address"]
-        self.client = distributed.Client(self.address, timeout=30)
+            try:
+                return json.loads(self.scheduler_file.read_text())["address"]
+            except (FileNotFoundError, json.JSONDecodeError, KeyError):
+                time.sleep(0.1)
 
     def _start(self, args, name, env=None):
         log = open(self.folder / f"{name}.log", "wb")
@@ -109,7 +120,8 @@ class DaskProcesses:
     def stop(self) -> None:
         """Workers first (they say goodbye to the scheduler), then the scheduler."""
         try:
-            self.client.close()
+            if self.client is not None:
+                self.client.close()
         finally:
             for group in (list(self.workers.values()), [self.scheduler]):
                 for proc in group:

@@ -71,7 +71,7 @@ def pitch(flake: Flake, radius_m: float) -> float:
     if flake.flexible and abs(p - 2.0 * radius_m) > 1e-6 * radius_m:
         raise ValueError(f"a flexible flake's spheres must touch: side = 2 r x spheres_per_side = "
                          f"{2.0 * radius_m * flake.spheres_per_side:.6g} m for radius {radius_m} m, not {flake.side}")
-    if not 0.0 < p <= 2.0 * radius_m:
+    if not 0.0 < p <= 2.0 * radius_m * (1.0 + 1e-9):      # touching, to rounding
         raise ValueError(f"a flake {flake.side} m wide of {flake.spheres_per_side} spheres per side "
                          f"needs a sphere radius between {flake.side / (2 * flake.spheres_per_side):.4g} "
                          f"and {flake.side / 2:.4g} m (touching or overlapping spheres), not {radius_m}")
@@ -245,35 +245,58 @@ def sheet_timestep(flake: Flake, radius_m: float, density_kg_m3: float, shear_mo
     return 0.1 * 2.0 * math.pi * math.sqrt(m / k)
 
 
-def sheets_data(flake: Flake, radius_m: float, density_kg_m3: float, centres: np.ndarray, box) -> str:
+def sheets_data(flake: Flake, radius_m: float, density_kg_m3: float, centres: np.ndarray, box,
+                atom_types: int = 2, atom_type: int = 1) -> str:
     """The `read_data` file of sheets whose spheres sit at `centres` (sheets, n^2, 3; m) in
-    `box` (xlo xhi ylo yhi zlo zhi, m): each sphere carries the film's mass in equal
-    shares, every sheet its springs (`sheet_bonds`)."""
+    `box` (xlo xhi ylo yhi zlo zhi, m), of `atom_type` among `atom_types`: each sphere
+    carries the film's mass in equal shares, every sheet its springs (`sheet_bonds`)."""
     per_sphere = mass(flake, density_kg_m3) / flake.spheres_per_side ** 2
-    return data_file.bonded_spheres(tuple(box), 2, 2, centres, 2.0 * radius_m, per_sphere / sphere_mass(radius_m, 1.0),
-                                    1, sheet_bonds(flake))
+    return data_file.bonded_spheres(tuple(box), atom_types, 2, centres, 2.0 * radius_m,
+                                    per_sphere / sphere_mass(radius_m, 1.0), atom_type, sheet_bonds(flake))
 
 
 def sheet_placements(flake: Flake, radius_m: float, n_flakes: int, fill_radius_m: float, bottom_m: float,
                      top_m: float, seed: int, max_tries: int = 200) -> np.ndarray:
     """Sphere centres (n_flakes, n^2, 3) of sheets at random places and orientations in
     the vertical cylinder of `fill_radius_m` about the z axis between `bottom_m` and
-    `top_m`: each sheet whole inside it and no sphere of it within 2 r of another sheet's.
-    Random sequential addition from `seed` (the same sheets every run); a ValueError when
-    a sheet finds no room in `max_tries` tries."""
-    rng = np.random.default_rng(seed)
-    local = np.array(sphere_offsets(flake, radius_m))
+    `top_m`: each sheet's sphere centres inside it and no sphere of it within 2 r of
+    another sheet's. Random sequential addition from `seed` (the same sheets every run); a
+    ValueError when a sheet finds no room in `max_tries` tries."""
     reach = bounding_radius(flake, radius_m) - radius_m
     if fill_radius_m <= reach or top_m - bottom_m <= 2.0 * reach:
         raise ValueError("the fill region is smaller than a sheet")
+
+    def centre(rng):
+        rho = (fill_radius_m - reach) * math.sqrt(rng.uniform())
+        phi = rng.uniform(0.0, 2.0 * math.pi)
+        return np.array([rho * math.cos(phi), rho * math.sin(phi), rng.uniform(bottom_m + reach, top_m - reach)])
+    return _random_sheets(flake, radius_m, n_flakes, centre, seed, max_tries)
+
+
+def sheet_placements_in_box(flake: Flake, radius_m: float, n_flakes: int, low_m, high_m, seed: int,
+                            max_tries: int = 200) -> np.ndarray:
+    """As `sheet_placements`, in the box from `low_m` to `high_m` (x, y, z; m), every
+    sphere of a sheet whole inside it (a box against walls)."""
+    low, high = np.asarray(low_m, dtype=float), np.asarray(high_m, dtype=float)
+    reach = bounding_radius(flake, radius_m)
+    if (high - low <= 2.0 * reach).any():
+        raise ValueError("the fill region is smaller than a sheet")
+    return _random_sheets(flake, radius_m, n_flakes, lambda rng: rng.uniform(low + reach, high - reach), seed,
+                          max_tries)
+
+
+def _random_sheets(flake: Flake, radius_m: float, n_flakes: int, centre, seed: int, max_tries: int) -> np.ndarray:
+    """Random sequential addition of sheets: `centre(rng)` draws a sheet's centre, then a
+    uniformly random rotation; a sheet is kept when none of its spheres lies within 2 r of
+    a sphere of the sheets kept before it."""
+    rng = np.random.default_rng(seed)
+    local = np.array(sphere_offsets(flake, radius_m))
     placed, tree, recent = [], None, np.empty((0, 3))
     for k in range(n_flakes):
         for _ in range(max_tries):
-            rho = (fill_radius_m - reach) * math.sqrt(rng.uniform())
-            phi = rng.uniform(0.0, 2.0 * math.pi)
-            centre = np.array([rho * math.cos(phi), rho * math.sin(phi), rng.uniform(bottom_m + reach, top_m - reach)])
+            at = centre(rng)
             q = rng.normal(size=4)          # a uniformly random rotation: a random unit quaternion
-            spheres = centre + Rotation.from_quat(q[[1, 2, 3, 0]]).apply(local)
+            spheres = at + Rotation.from_quat(q[[1, 2, 3, 0]]).apply(local)
             near = tree is not None and any(tree.query_ball_point(spheres, 2.0 * radius_m))
             if not near and len(recent):
                 near = bool((np.linalg.norm(spheres[:, None] - recent[None], axis=2) < 2.0 * radius_m).any())

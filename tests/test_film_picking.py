@@ -82,6 +82,44 @@ def test_an_elastic_tooth_gets_its_turn_in_the_deck_and_a_lag_too_short_is_refus
                                                                         "deflection_time": 1e-5})
 
 
+#: the rigid default pieces as the film-film calibration's sheets: 3 x 3 touching spheres on springs
+SHEET = {"side": 0.008, "spheres_per_side": 3, "thickness": 0.0015, "flexible": True}
+
+
+def _data_atoms(data):
+    """(id type x y z diameter density molecule) rows of a data file's Atoms section."""
+    section = data.split("Atoms")[1].split("Bonds")[0]
+    return np.array([[float(x) for x in line.split()] for line in section.strip().splitlines()])
+
+
+def test_film_sheets_are_read_whole_into_their_layer_and_the_soil_keeps_its_grains(campaign):
+    """Flexible pieces are sheets placed by dem-calib (LIGGGHTS has no bond insertion): in
+    a data file of three atom types, every sheet's spheres of the film type, whole inside
+    the bin and within the burial layer the rigid pieces are inserted into; the soil fill
+    asks for the sheets' extra spheres, so the bed gets the same grains; the timestep
+    integrates the springs."""
+    rigid = build_run(campaign, "picking", {}, 0, "test").files["in.deck"]
+    spec = build_run(campaign, "picking", {}, 0, "test", settings_override={"flake": SHEET})
+    deck, data = spec.files["in.deck"], spec.files["sheets.data"]
+    lint(deck)
+    assert "atom_style      hybrid sphere molecular" in deck and "read_data       sheets.data" in deck
+    assert "multisphere" not in deck.split("pair_coeff")[1] and "fix integrfilm film nve" in deck and "create_box" not in deck
+    s = campaign.tests["picking"].model_copy(update={"flake": film_picking.flakes.Flake(**SHEET)})
+    atoms, r = _data_atoms(data), film_picking.flake_radius(s)
+    assert "3 atom types" in data and f"{8 * 20} bonds" in data           # 12 grid and 8 diagonal springs a sheet
+    assert len(atoms) == 8 * 9 and set(atoms[:, 1]) == {3} and len(set(atoms[:, 7])) == 8
+    assert atoms[:, 5] == pytest.approx(2.0 * r)
+    layer = [float(x) for x in rigid.split("region filmfill block")[1].split()[:6]]
+    x, y, z = atoms[:, 2], atoms[:, 3], atoms[:, 4]
+    assert layer[0] + r <= x.min() and x.max() <= layer[1] - r and np.abs(y).max() <= layer[3] - r
+    assert layer[4] + r <= z.min() and z.max() <= layer[5] - r
+    fill = lambda d: int(d.split("region fill particles_in_region")[1].split()[0])
+    assert fill(deck) == fill(rigid) - 8 + 8 * 9        # a rigid piece counts once, a sheet by its spheres
+    film = campaign.materials["film"]
+    timestep = float(deck.split("timestep        ")[1].split()[0])
+    assert timestep <= film_picking.flakes.sheet_timestep(s.flake, r, film.density, film.shear_modulus, film.poisson)
+
+
 def test_build_refuses_a_bin_too_short_for_the_pass(campaign):
     with pytest.raises(ValueError, match="too short"):
         build_run(campaign, "picking", {}, 0, "test", settings_override={"bin_length": 0.6})

@@ -1,7 +1,8 @@
 """The film-picking wheel on the real LIGGGHTS binary, in a short, narrow 1:5 bin with one
 row of teeth: teeth that reach the buried film lift it out of the soil and take more
 torque than teeth that stay above it; an elastic tooth bends back by its root torque over
-its stiffness; `dem-calib simulate` runs the test from a campaign."""
+its stiffness; film sheets (spheres on springs) hold together, fold and are lifted;
+`dem-calib simulate` runs the test from a campaign."""
 
 import json
 import shutil
@@ -55,12 +56,14 @@ engine: {jobs: 1, timeout_s: 600}
 DEPTHS = {"deep": 0.155, "shallow": 0.04}
 #: an elastic tooth's stiffness about its root (N m/rad, full size): a soft spring tine
 STIFFNESS = 100.0
+#: the default rigid pieces as the film-film calibration's sheets (3 x 3 touching spheres on springs)
+SHEET = {"side": 0.008, "spheres_per_side": 3, "thickness": 0.0015, "flexible": True}
 
 
 @pytest.fixture(scope="module")
 def passes(tmp_path_factory):
-    """Responses of one pass per tip depth, and of the deep pass with elastic teeth (one
-    LIGGGHTS at a time)."""
+    """Responses of one pass per tip depth, and of the deep pass with elastic teeth through
+    film sheets (one pass for both, to save a pass; one LIGGGHTS at a time)."""
     tmp = tmp_path_factory.mktemp("picking")
     campaign = load_campaign(write_campaign(tmp, PICKING))
     launcher = Launcher()
@@ -68,7 +71,8 @@ def passes(tmp_path_factory):
                              settings_override={"penetration": depth})
              for name, depth in DEPTHS.items()}
     specs["elastic"] = build_run(campaign, "picking", {}, 0, launcher.version,
-                                 settings_override={"penetration": DEPTHS["deep"], "tooth_stiffness": STIFFNESS})
+                                 settings_override={"penetration": DEPTHS["deep"], "tooth_stiffness": STIFFNESS,
+                                                    "flake": SHEET})
     records = dict((s.key, r) for s, r in LocalExecutor(1).map(list(specs.values()), tmp / "out", launcher, 600))
     out = {}
     for name, spec in specs.items():
@@ -146,3 +150,21 @@ def test_an_elastic_tooth_turns_back_by_its_root_torque_over_its_stiffness(passe
     assert elastic["tooth_deflection_mean"] > 3.0 and elastic["tooth_deflection_peak"] > 10.0, elastic
     assert rigid["tooth_deflection_mean"] == rigid["tooth_deflection_peak"] == 0.0
     assert elastic["film_pieces"] == 8
+
+
+def test_film_sheets_hold_together_fold_and_are_lifted(passes):
+    """The elastic pass's film pieces are sheets: they hold together under the teeth (90 %
+    of the spring lengths over the pass within 1 % of rest, none stretched 10 %), they fold
+    (a diagonal shorter than flat), and the deep teeth lift them as they lift rigid pieces."""
+    sheets, rigid = passes["elastic"], passes["deep"]
+    snapshots = film_picking.film_positions(sheets["run_dir"], 9)      # snapshots x sheets x 9 x 3
+    grid = snapshots.reshape(*snapshots.shape[:2], 3, 3, 3)
+    pitch = 2.0 * SHEET["side"] / 6.0
+    springs = np.concatenate([np.linalg.norm(np.diff(grid, axis=a), axis=-1).reshape(len(grid), -1)
+                              for a in (2, 3)], axis=1)
+    strain = np.abs(springs / pitch - 1.0)
+    assert np.quantile(strain, 0.9) < 0.01 and strain.max() < 0.1, np.quantile(strain, [0.5, 0.9, 0.99, 1.0])
+    diagonal = np.linalg.norm(grid[:, :, 0, 0] - grid[:, :, 2, 2], axis=-1) / (2.0 * pitch * np.sqrt(2.0))
+    assert diagonal.min() < 0.9, diagonal.min()
+    assert sheets["film_pieces"] == 8 and sheets["pick_rate"] >= 0.5 and rigid["pick_rate"] >= 0.5, (sheets, rigid)
+

@@ -11,7 +11,9 @@ bin is a few grains deep where the field is hundreds, and the default tooth (30 
 
 The soil and film pieces (`benchtests.flake`: flat rigid clumps of touching spheres, `fix
 multisphere`, with the mass of `flake.thickness` of film; the default is 150 times a 10 um
-film's mass, which a timestep of this size cannot carry) settle in a box bin of the wall
+film's mass, which a timestep of this size cannot carry; with `flake.flexible` sheets of
+touching spheres held by springs, as the film-film calibration used, placed by dem-calib
+and read from a data file, since LIGGGHTS cannot insert bonded pieces) settle in a box bin of the wall
 material with the pieces `burial_top`..`burial_bottom` below the surface, over the part of
 the bin the wheel crosses at full depth. The wheel (`tooth_rows` rows of `teeth` square
 bars, each its own mesh with the stress module) then turns at `rpm` (up-cut as the
@@ -201,9 +203,25 @@ def wheel_mesh(s: Settings, hub: tuple[float, float]) -> np.ndarray:
 
 
 def flake_radius(s: Settings) -> float:
-    """Radius (m) of a film piece's spheres: `spheres_per_side` across its side, 5% larger
-    than touching so that they overlap a little (a closed sheet)."""
-    return 1.05 * s.flake.side / (2.0 * s.flake.spheres_per_side)
+    """Radius (m) of a film piece's spheres: `spheres_per_side` across its side, for a
+    rigid piece 5% larger than touching so that they overlap a little (a closed sheet), for
+    a flexible one touching."""
+    return (1.0 if s.flake.flexible else 1.05) * s.flake.side / (2.0 * s.flake.spheres_per_side)
+
+
+def film_context(s: Settings, film, flake_r: float, low_m, high_m, box, seed: int) -> tuple[dict, dict[str, str]]:
+    """Deck values of the film pieces (type 3 of 3) to go in the box from `low_m` to
+    `high_m` (x, y, z; m): rigid pieces are inserted there by the deck; flexible ones
+    (`benchtests.flake`: sheets of springs) are placed here from `seed` and read from
+    `sheets.data` (the deck's `box`, xlo..zhi, m)."""
+    f = s.flake
+    if not f.flexible:
+        spheres = [c for centre in flakes.sphere_offsets(f, flake_r) for c in (*centre, flake_r)]
+        return {"sheets": False, "flake_spheres": spheres, "flake_mass": flakes.mass(f, film.density),
+                "flake_inertia": list(flakes.inertia_tensor(f, film.density, flake_r))}, {}
+    centres = flakes.sheet_placements_in_box(f, flake_r, s.film_pieces, low_m, high_m, seed)
+    return ({"sheets": True, "springs": flakes.spring_constants(f, flake_r, film.shear_modulus, film.poisson)},
+            {"sheets.data": flakes.sheets_data(f, flake_r, film.density, centres, box, atom_types=3, atom_type=3)})
 
 
 def three_type_context(table, film_tables) -> dict:
@@ -326,16 +344,16 @@ def torque_series(run_dir: Path, s: Settings) -> TorqueSeries:
                         surface - (axle[working, 2].mean() - mod["radius"]), deflection)
 
 
-def film_heights(run_dir: Path, spheres_per_piece: int) -> tuple[np.ndarray, np.ndarray]:
-    """(highest, last) centre heights (m) of every film piece over the snapshots of
-    `film.dump`: a piece is `spheres_per_piece` spheres of consecutive ids. A snapshot cut
-    short (a line cut mid-way included) is left out."""
+def film_positions(run_dir: Path, spheres_per_piece: int) -> np.ndarray:
+    """Every film sphere's centre (m) over the snapshots of `film.dump`, as (snapshots,
+    pieces, spheres_per_piece, xyz): a piece is `spheres_per_piece` spheres of consecutive
+    ids. A snapshot cut short (a line cut mid-way included) is left out, and those after it."""
     path = Path(run_dir) / FILM_FILE
     if not path.exists():
         raise RunFailed("missing_output", f"no {FILM_FILE}")
     text = path.read_text()
     lines = text.splitlines() if text.endswith("\n") else text.splitlines()[:-1]
-    heights = []
+    snapshots = []
     for i, line in enumerate(lines):
         if line.startswith("ITEM: NUMBER OF ATOMS"):
             n = int(lines[i + 1])
@@ -343,10 +361,16 @@ def film_heights(run_dir: Path, spheres_per_piece: int) -> tuple[np.ndarray, np.
             if len(rows) != n or n % spheres_per_piece:
                 break                                   # a snapshot cut short: stop before it
             rows = rows[np.argsort(rows[:, 0])]
-            heights.append(rows[:, 4].reshape(-1, spheres_per_piece).mean(axis=1))
-    if not heights:
+            snapshots.append(rows[:, 2:5].reshape(-1, spheres_per_piece, 3))
+    if not snapshots:
         raise RunFailed("missing_output", f"{FILM_FILE} holds no complete snapshot")
-    z = np.array(heights)
+    return np.array(snapshots)
+
+
+def film_heights(run_dir: Path, spheres_per_piece: int) -> tuple[np.ndarray, np.ndarray]:
+    """(highest, last) centre heights (m) of every film piece over the snapshots of
+    `film.dump` (`film_positions`)."""
+    z = film_positions(run_dir, spheres_per_piece)[..., 2].mean(axis=2)
     return z.max(axis=0), z[-1]
 
 
@@ -385,7 +409,6 @@ class FilmPicking(BenchTest):
         film_tables = (inputs.contact("material", "film", wall_wall="film"), inputs.contact("film", "wall"))
         m, r = model(s), s.grain_radius
         flake_r = flake_radius(s)
-        spheres = [c for centre in flakes.sphere_offsets(flakes.rigid(s.flake), flake_r) for c in (*centre, flake_r)]
         if m["tooth_width"] < 2.0 * r:
             raise ValueError(f"the model tooth ({m['tooth_width']} m) is narrower than a grain diameter")
         if m["bin_depth"] < m["penetration"] + 2.0 * r:
@@ -395,9 +418,9 @@ class FilmPicking(BenchTest):
             raise ValueError("burial_bottom must lie a grain diameter above the bin floor")
         if m["penetration"] >= m["radius"] - m["tooth_length"] + m["radius"]:
             raise ValueError("the tips cannot reach that deep")
-        dt = s.timestep_fraction * min(
-            rayleigh_time(r, material.density, material.shear_modulus, material.poisson),
-            flakes.flake_rayleigh_time(s.flake, flake_r, film.density, film.shear_modulus, film.poisson))
+        dt = min(s.timestep_fraction * rayleigh_time(r, material.density, material.shear_modulus, material.poisson),
+                 flakes.flake_timestep(s.flake, flake_r, film.density, film.shear_modulus, film.poisson,
+                                       s.timestep_fraction))
         v0, omega, radius = m["forward_speed"], m["omega"], m["radius"]
         sense = kinematics.ROTATIONS[s.rotation]
         length, width, depth = m["bin_length"], m["bin_width"], m["bin_depth"]
@@ -429,9 +452,7 @@ class FilmPicking(BenchTest):
             "seed": seeds[0], "seed_template": seeds[1], "seed_distribution": seeds[2],
             "n_soil": n_soil, "fill_top": fill_top, "film_pieces": s.film_pieces,
             "film_x": [full_depth_x, end_x], "film_y": width / 2.0, "film_z": film_z,
-            "flake_nspheres": s.flake.spheres_per_side ** 2, "flake_spheres": spheres, "film_density": film.density,
-            "flake_mass": flakes.mass(s.flake, film.density),
-            "flake_inertia": list(flakes.inertia_tensor(s.flake, film.density, flake_r)),
+            "flake_nspheres": s.flake.spheres_per_side ** 2, "film_density": film.density,
             "ke_threshold": n_soil * 0.5 * sphere_mass(r, material.density) * s.settle_speed ** 2,
             "chunk_steps": max(1, int(0.02 / dt)), "max_settle_time": s.max_settle_time,
             "min_settle_time": math.sqrt(2.0 * fill_top / G) + 0.1,
@@ -441,6 +462,13 @@ class FilmPicking(BenchTest):
             "film_every": sample_steps, "rest_steps": max(1, round(s.rest_time / dt)),
             "check_every": 1000, "thermo_every": 2000, "lift_height": lift,
         }
+        film_ctx, files = film_context(s, film, flake_r, (full_depth_x, -width / 2.0, film_z[0]),
+                                       (end_x, width / 2.0, film_z[1]),
+                                       (*ctx["box_x"], *ctx["box_y"], *ctx["box_z"]), seeds[1])
+        ctx |= film_ctx
+        # insert/pack fills its region up to a count that includes what is in it: a rigid piece
+        # counts once, a sheet by its spheres; the soil gets the same grains either way
+        ctx["fill_count"] = n_soil + s.film_pieces * (s.flake.spheres_per_side ** 2 - 1) * ctx["sheets"]
         teeth = tooth_meshes(s, hub0)
         ctx["teeth_ids"], ctx["elastic"] = list(range(len(teeth))), s.tooth_stiffness is not None
         if ctx["elastic"]:
@@ -452,7 +480,7 @@ class FilmPicking(BenchTest):
             ctx |= {"stiffness": s.tooth_stiffness * s.scale ** 4, "deflection_time": s.deflection_time,
                     "sense": sense, "omega": omega, "root_arm": arm, "tooth_phase": phase,
                     "roots": [[hub0[0] - arm * math.sin(a), hub0[1] - arm * math.cos(a)] for a in phase]}
-        return ctx, {f"tooth{i}.stl": meshes.to_stl(tooth, f"tooth{i}") for i, tooth in enumerate(teeth)}
+        return ctx, files | {f"tooth{i}.stl": meshes.to_stl(tooth, f"tooth{i}") for i, tooth in enumerate(teeth)}
 
     def parse(self, run_dir: Path, s: Settings) -> dict[str, float]:
         """Torque from the force samples over the full-depth part of the pass, pick and

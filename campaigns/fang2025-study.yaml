@@ -415,6 +415,23 @@ validation:
     note: >-
       Tips 80 mm deep (Eq. 10 asks 155 mm for the 0-150 mm layer): the pieces buried below
       the tips stay. Not printed by the study.
+  - quantity: pick rate, film as sheets, simulated
+    section: "3.4"
+    study: 0.90
+    printed: 90%
+    source: {kind: simulated, output: picking_sheets, response: pick_rate}
+    note: >-
+      The same pass with the film pieces as the film-film calibration's flexible sheets (3 x 3
+      touching spheres held by springs, placed by dem-calib and read from a data file) in
+      place of rigid flakes of the same size and mass; bench/film_picking.md compares them.
+  - quantity: pick rate, film as sheets, tips 80 mm deep, simulated
+    section: "3.4"
+    study: null
+    source: {kind: simulated, output: picking_sheets_shallow, response: pick_rate}
+    note: >-
+      Sheets with the tips 80 mm deep, beside the rigid pieces' row above: where the tips
+      leave pieces behind, whether a sheet escapes more or less often than a rigid flake.
+      Not printed by the study.
   - quantity: pick rate, experiment
     section: "3.4"
     study: 0.92

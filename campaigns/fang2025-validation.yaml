@@ -5,7 +5,8 @@
 #   dem-calib simulate campaigns/fang2025-validation.yaml --test picking --seed 0 --out out/picking-0
 # Every contact is the one dem-calib calibrated, taken from the calibrations' out folders
 # (scripts/reference-study.sh runs them first, in order). Film-film was calibrated on
-# flexible sheets (fang2025-film.yaml); the picking pass's film pieces are rigid flakes,
+# flexible sheets (fang2025-film.yaml); the picking pass's film pieces are rigid flakes
+# (picking_sheets: the same pass with sheets, bench/film_picking.md compares them),
 # and meet one another rarely, so the film-film value changes little there. The study's
 # values for every pair are in reference-materials.yaml (EDEM convention).
 #
@@ -71,6 +72,13 @@ tests:
   # elastic teeth: each turns back about its root by its root torque over 50 N m/rad (a spring
   # tine of 6-8 mm wire, about 2 N/mm at a 150 mm tip; the study gives no stiffness)
   picking_elastic: {template: film_picking, material: soil, wall: steel, film: film, tooth_stiffness: 50}
+  # film pieces as the film-film calibration's flexible sheets (3 x 3 touching spheres held by
+  # springs, the same 8 mm and mass as the rigid pieces), at the default depth and shallow:
+  # bench/film_picking.md compares them with the rigid pieces
+  picking_sheets: {template: film_picking, material: soil, wall: steel, film: film,
+                   flake: {side: 0.008, spheres_per_side: 3, thickness: 0.0015, flexible: true}}
+  picking_sheets_shallow: {template: film_picking, material: soil, wall: steel, film: film, penetration: 0.08,
+                           flake: {side: 0.008, spheres_per_side: 3, thickness: 0.0015, flexible: true}}
 measurements:
   - {test: peel, response: peel_force, value: 0.37}      # 3.4: five lab pulls
   - {test: picking, response: pick_rate, value: 0.92}    # 3.4: ten lab tests

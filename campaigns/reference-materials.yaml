@@ -47,6 +47,13 @@ tests:
   # elastic teeth: each turns back about its root by its root torque over 50 N m/rad (a spring
   # tine of 6-8 mm wire, about 2 N/mm at a 150 mm tip; the study gives no stiffness)
   picking_elastic: {template: film_picking, material: soil, wall: steel, film: film, tooth_stiffness: 50}
+  # film pieces as the film-film calibration's flexible sheets (3 x 3 touching spheres held by
+  # springs, the same 8 mm and mass as the rigid pieces), at the default depth and shallow:
+  # bench/film_picking.md compares them with the rigid pieces
+  picking_sheets: {template: film_picking, material: soil, wall: steel, film: film,
+                   flake: {side: 0.008, spheres_per_side: 3, thickness: 0.0015, flexible: true}}
+  picking_sheets_shallow: {template: film_picking, material: soil, wall: steel, film: film, penetration: 0.08,
+                           flake: {side: 0.008, spheres_per_side: 3, thickness: 0.0015, flexible: true}}
 measurements:
   - {test: funnel, response: angle_of_repose, value: 43.6, n: 20}       # 2.3: 5 heaps x 4 directions
   - {test: lift, response: angle_of_repose, value: 43.0, n: 10}         # 3.1

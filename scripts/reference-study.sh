@@ -22,8 +22,10 @@ for seed in 0 1 2 3 4 5 6 7 8 9; do
   picks+=("picking-$seed")
 done
 # the torque's convergence with grain size, the k^-4 law at a second scale, and what the
-# pick rate answers to (bench/picking_convergence.py reads the same tests), 3 seeds each
-for test in picking_d3mm picking_d2p5mm picking_scale0p15 picking_one_row picking_shallow picking_100rpm; do
+# pick rate answers to (bench/picking_convergence.py reads the same tests), elastic teeth
+# and film sheets, 3 seeds each
+for test in picking_d3mm picking_d2p5mm picking_scale0p15 picking_one_row picking_shallow picking_100rpm \
+            picking_elastic picking_sheets picking_sheets_shallow; do
   for seed in 0 1 2; do
     $dc simulate campaigns/fang2025-validation.yaml --test "$test" --seed "$seed" --out "$out/$test-$seed" || status=1
     picks+=("$test-$seed")

@@ -196,8 +196,8 @@ def test_command_writes_the_csv_and_the_pdf(outputs, tmp_path):
     assert written.loc["soil-soil restitution"].difference == pytest.approx(0.08)
     assert (tmp_path / "rep" / "replication.pdf").read_bytes().startswith(b"%PDF")
     assert ("outputs not given (their values are empty): fang2025-film, film-steel-wall, picking_100rpm, "
-            "picking_d2p5mm, picking_elastic, picking_one_row, picking_shallow, soil-film-wall, "
-            "soil-steel-wall\n") in result.output
+            "picking_d2p5mm, picking_elastic, picking_one_row, picking_shallow, picking_sheets, "
+            "picking_sheets_shallow, soil-film-wall, soil-steel-wall\n") in result.output
 
 
 STUDY_ROWS = """study: test

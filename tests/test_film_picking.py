@@ -183,10 +183,11 @@ def test_film_heights_follow_each_piece(tmp_path):
 
 # --- the parser on a synthetic pass --------------------------------------------------------
 
-def _pass_dir(run_dir, s, surface_drop=0.0, torque=0.01):
+def _pass_dir(run_dir, s, surface_drop=0.0, torque=0.01, bend=0.0):
     """A finished pass: a level bed whose surface lies `surface_drop` (model m) under the bin's
     depth, the tips `penetration` below that depth at full depth, a steady model `torque`
-    (N m) against the turning, and half of the 8 film pieces lifted out."""
+    (N m) against the turning, and half of the 8 film pieces lifted out; with elastic teeth
+    (`s.tooth_stiffness`) every tooth bent back by `bend` rad about its root."""
     m = film_picking.model(s)
     hub0, _, end_x = film_picking.travel(s)
     v0, r = m["forward_speed"], s.grain_radius
@@ -198,6 +199,8 @@ def _pass_dir(run_dir, s, surface_drop=0.0, torque=0.01):
     n = s.teeth * s.tooth_rows                                # the torque shared by every tooth
     tooth = f" 0 0 0 0 {sense * torque / n:.6g} 0" * n
     rows = [f"{i} {a:.6g}{tooth} {p[0]:.6g} {p[1]:.6g} {p[2]:.6g}" for i, (a, p) in enumerate(zip(t, axle))]
+    if s.tooth_stiffness is not None:          # each tooth's turn and its own reference point
+        rows = [row + f" {sense * bend:.6g} {p[0]:.6g} {p[1]:.6g} {p[2]:.6g}" * n for row, p in zip(rows, axle)]
     (run_dir / "force.txt").write_text("# Time-averaged data\n# TimeStep v_t ...\n" + "\n".join(rows) + "\n")
     surface = m["bin_depth"] - surface_drop
     xs, ys = np.arange(r, m["bin_length"] - r, 2 * r), np.arange(-m["bin_width"] / 2 + r, m["bin_width"] / 2, 2 * r)
@@ -271,3 +274,15 @@ def test_the_replication_report_draws_each_tooth_through_a_pass(tmp_path, campai
     assert len(top.lines) == s.teeth + 1                      # the teeth and the zero line
     assert [t.get_text() for t in bottom.get_legend().get_texts()] == ["wheel (all teeth)"]
     assert "Figure 11" in top.get_title()
+
+
+def test_the_figure_draws_how_far_elastic_teeth_bend(tmp_path, campaign):
+    """With elastic teeth the Figure 11 page gets a third panel: each tooth's bend about its
+    root (deg), its mean at full depth written on it."""
+    from dem_calib.report.tooth_torque_plot import tooth_torque_plot
+    s = campaign.tests["picking"].model_copy(update={"tooth_stiffness": 50.0})
+    fig = tooth_torque_plot(_pass_dir(tmp_path, s, bend=0.1), s)
+    top, bottom, bend = fig.axes
+    assert len(bend.lines) == s.teeth + 1
+    assert np.nanmax(bend.lines[0].get_ydata()) == pytest.approx(np.degrees(0.1), rel=1e-4)
+    assert "mean 5.7 deg" in bend.texts[0].get_text() and "50 N m/rad" in bend.get_ylabel()

@@ -147,10 +147,7 @@ def test_a_single_flake_test_reads_one_sheet_parallel_to_its_plate(tmp_path, tes
     assert coeffs == [pytest.approx([k1, r1]), pytest.approx([k2, r2])]
 
 
-def test_flexible_flakes_are_refused_where_no_test_builds_them():
-    """The film-picking pass takes rigid flakes."""
-    with pytest.raises(ValueError, match="this test takes a rigid flake"):
-        flake.rigid(SHEET)
-    assert flake.rigid(SHEET.model_copy(update={"flexible": False})).flexible is False
+def test_a_flexible_flake_is_not_curled():
+    """A sheet takes its shape from what it lies on."""
     with pytest.raises(ValueError, match="bend_deg is for rigid flakes"):
         flake.Flake(side=0.006, flexible=True, bend_deg=90)

@@ -216,9 +216,7 @@ def film_context(s: Settings, film, flake_r: float, low_m, high_m, box, seed: in
     `sheets.data` (the deck's `box`, xlo..zhi, m)."""
     f = s.flake
     if not f.flexible:
-        spheres = [c for centre in flakes.sphere_offsets(f, flake_r) for c in (*centre, flake_r)]
-        return {"sheets": False, "flake_spheres": spheres, "flake_mass": flakes.mass(f, film.density),
-                "flake_inertia": list(flakes.inertia_tensor(f, film.density, flake_r))}, {}
+        return flakes.deck_context(f, flake_r, film.density) | {"sheets": False}, {}
     centres = flakes.sheet_placements_in_box(f, flake_r, s.film_pieces, low_m, high_m, seed)
     return ({"sheets": True, "springs": flakes.spring_constants(f, flake_r, film.shear_modulus, film.poisson)},
             {"sheets.data": flakes.sheets_data(f, flake_r, film.density, centres, box, atom_types=3, atom_type=3)})

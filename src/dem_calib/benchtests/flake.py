@@ -21,7 +21,7 @@ neighbours (side = 2 r x spheres per side): this build's granular contacts ignor
 ones meet only when the sheet is squeezed, and a sheet folded onto itself meets itself.
 Debian's LIGGGHTS has no bond insertion, so the sheets are placed by `sheet_placements`
 and read from a data file. The single-flake tests (slip, roll, collision) build either kind
-of flake, one at a time. Pure functions, SI units.
+of flake, one at a time; the cylinder lift and the film-picking pass place many. Pure functions, SI units.
 """
 
 from __future__ import annotations
@@ -148,18 +148,11 @@ PLACEMENT_CUBE = 0.0011
 PLACEMENT_SEEDS = (15485863, 15485867, 32452843)
 
 
-def rigid(flake: Flake) -> Flake:
-    """The flake, or a ValueError for a flexible one (for a test that builds rigid ones only)."""
-    if flake.flexible:
-        raise ValueError("flexible flakes are built by the cylinder lift and the slip, roll and collision "
-                         "tests; this test takes a rigid flake")
-    return flake
-
-
 def deck_context(flake: Flake, radius_m: float, density_kg_m3: float) -> dict:
     """Template values of one rigid flake for `particletemplate/multisphere`: its spheres
     (x y z r each), mass and thin-plate inertia tensor."""
-    rigid(flake)
+    if flake.flexible:
+        raise ValueError("a flexible flake is a sheet of springs (sheets_data), not a multisphere template")
     spheres = [c for centre in sphere_offsets(flake, radius_m) for c in (*centre, radius_m)]
     return {"flake": True, "flake_nspheres": flake.spheres_per_side ** 2, "flake_spheres": spheres,
             "flake_mass": mass(flake, density_kg_m3),

@@ -159,7 +159,7 @@ def test_film_sheets_hold_together_fold_and_are_lifted(passes):
     sheets, rigid = passes["elastic"], passes["deep"]
     snapshots = film_picking.film_positions(sheets["run_dir"], 9)      # snapshots x sheets x 9 x 3
     grid = snapshots.reshape(*snapshots.shape[:2], 3, 3, 3)
-    pitch = 2.0 * SHEET["side"] / 6.0
+    pitch = SHEET["side"] / SHEET["spheres_per_side"]                  # touching spheres: 2 r
     springs = np.concatenate([np.linalg.norm(np.diff(grid, axis=a), axis=-1).reshape(len(grid), -1)
                               for a in (2, 3)], axis=1)
     strain = np.abs(springs / pitch - 1.0)

@@ -118,6 +118,8 @@ def test_film_sheets_are_read_whole_into_their_layer_and_the_soil_keeps_its_grai
     film = campaign.materials["film"]
     timestep = float(deck.split("timestep        ")[1].split()[0])
     assert timestep <= film_picking.flakes.sheet_timestep(s.flake, r, film.density, film.shear_modulus, film.poisson)
+    with pytest.raises(ValueError, match="film_pieces: 500 sheets do not fit in the burial layer"):
+        build_run(campaign, "picking", {}, 0, "test", settings_override={"flake": SHEET, "film_pieces": 500})
 
 
 def test_build_refuses_a_bin_too_short_for_the_pass(campaign):

@@ -217,7 +217,12 @@ def film_context(s: Settings, film, flake_r: float, low_m, high_m, box, seed: in
     f = s.flake
     if not f.flexible:
         return flakes.deck_context(f, flake_r, film.density) | {"sheets": False}, {}
-    centres = flakes.sheet_placements_in_box(f, flake_r, s.film_pieces, low_m, high_m, seed)
+    try:
+        centres = flakes.sheet_placements_in_box(f, flake_r, s.film_pieces, low_m, high_m, seed)
+    except ValueError as e:
+        raise ValueError(f"film_pieces: {s.film_pieces} sheets do not fit in the burial layer "
+                         f"(burial_top {s.burial_top} m to burial_bottom {s.burial_bottom} m, full size): {e}; "
+                         "bury fewer pieces or widen the layer") from None
     return ({"sheets": True, "springs": flakes.spring_constants(f, flake_r, film.shear_modulus, film.poisson)},
             {"sheets.data": flakes.sheets_data(f, flake_r, film.density, centres, box, atom_types=3, atom_type=3)})
 

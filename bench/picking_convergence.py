@@ -35,6 +35,7 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
+import statsmodels.api as sm
 from scipy import stats
 
 sys.path.insert(0, str(Path(__file__).parent))
@@ -69,13 +70,10 @@ def summary(runs: list[dict], reading: str) -> tuple[float, float, int]:
 
 def extrapolate(d: np.ndarray, y: np.ndarray, target: float) -> tuple[float, float]:
     """The straight line y = a + b d fitted by least squares through every run, at `target`,
-    with its standard error."""
-    x = np.c_[np.ones_like(d), d]
-    coef, res, *_ = np.linalg.lstsq(x, y, rcond=None)
-    dof = len(y) - 2
-    s2 = float(np.sum((y - x @ coef) ** 2) / dof) if dof > 0 else math.nan
-    at = np.array([1.0, target])
-    return float(at @ coef), math.sqrt(s2 * at @ np.linalg.inv(x.T @ x) @ at)
+    with its standard error (statsmodels OLS)."""
+    fit = sm.OLS(y, sm.add_constant(d)).fit()
+    at = fit.get_prediction(np.array([[1.0, target]]))
+    return float(at.predicted_mean[0]), float(at.se_mean[0])
 
 
 def main(argv: list[str]) -> None:
